@@ -1,0 +1,15 @@
+# cli/: the mpshade command. The only place that sees every stage (core, refrender, conformance, reports, perf).
+add_executable(mpshade
+  main.cpp
+  command_planned.cpp
+  command_check.cpp
+  command_compile.cpp
+  command_render.cpp
+  command_ref.cpp
+  command_diff.cpp
+  command_conform.cpp
+  command_sweep.cpp
+  command_perf.cpp
+  command_info.cpp)
+mpshade_target_defaults(mpshade)
+target_link_libraries(mpshade PRIVATE mpshade_support mpshade_gl CLI11::CLI11)

@@ -1,0 +1,31 @@
+// How a subcommand plugs into the mpshade command line.
+//
+// Each subcommand lives in its own cli/command_NAME.cpp and exports one add_NAME_command function that
+// declares its options on a CLI11 subcommand and returns the action to run after a successful parse.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace mpshade::cli {
+
+struct Command {
+  CLI::App* app = nullptr;   // the subcommand, owned by the parent CLI::App
+  std::function<int()> run;  // returns an ExitCode (cli/exit_codes.h)
+};
+
+Command add_check_command(CLI::App& parent);
+Command add_compile_command(CLI::App& parent);
+Command add_render_command(CLI::App& parent);
+Command add_ref_command(CLI::App& parent);
+Command add_diff_command(CLI::App& parent);
+Command add_conform_command(CLI::App& parent);
+Command add_sweep_command(CLI::App& parent);
+Command add_perf_command(CLI::App& parent);
+Command add_info_command(CLI::App& parent);
+
+// For subcommands whose issue has not landed yet: a subcommand that explains what it will do and,
+// when run, says plainly that it is not available yet (exit 1), rather than pretending to work.
+Command add_planned_command(CLI::App& parent, const char* name, const char* description, const char* planned_in);
+
+}  // namespace mpshade::cli

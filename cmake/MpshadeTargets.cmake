@@ -1,0 +1,40 @@
+# Project-wide target conventions: warnings as errors for our code, sanitizers, and helpers that
+# declare libraries, executables and GoogleTest suites the same way everywhere.
+
+set(MPSHADE_WARNING_FLAGS -Wall -Wextra -Wpedantic -Werror)
+
+if(MPSHADE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# mpshade_target_defaults(TARGET): our warning flags and the repository root on the include path,
+# so that project headers are included as "core/gl/framebuffer.h".
+function(mpshade_target_defaults target)
+  target_compile_options(${target} PRIVATE ${MPSHADE_WARNING_FLAGS})
+  target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})
+endfunction()
+
+# mpshade_add_library(NAME SOURCES ... [DEPENDS ...]): a static library of the project.
+function(mpshade_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  mpshade_target_defaults(${name})
+  target_link_libraries(${name} PUBLIC ${ARG_DEPENDS} PRIVATE ${ARG_PRIVATE_DEPENDS})
+endfunction()
+
+# mpshade_add_gtest(NAME SOURCES ... DEPENDS ... [LABELS ...]): a GoogleTest executable whose cases
+# ctest discovers one by one. Every case carries the "unit" label unless LABELS says otherwise.
+function(mpshade_add_gtest name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS;LABELS" ${ARGN})
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS unit)
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  mpshade_target_defaults(${name})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} GTest::gtest GTest::gmock GTest::gtest_main)
+  gtest_discover_tests(${name}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    PROPERTIES LABELS "${ARG_LABELS}"
+    DISCOVERY_TIMEOUT 60)
+endfunction()

@@ -1,0 +1,3 @@
+# conformance/: GoogleTest suites (unit tests of every stage, command-line tests, later the corpus run).
+add_subdirectory(support)
+add_subdirectory(unit)

@@ -1,0 +1,1 @@
+mpshade_add_library(mpshade_test_support SOURCES gl_test_environment.cpp DEPENDS mpshade_gl)

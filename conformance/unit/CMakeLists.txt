@@ -1,0 +1,3 @@
+# Unit tests, one folder per stage of the product they test.
+add_subdirectory(gl)
+add_subdirectory(cli)

@@ -1,0 +1,1 @@
+# refrender/: see README.md
