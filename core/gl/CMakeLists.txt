@@ -1,3 +1,4 @@
 mpshade_add_library(mpshade_gl
-  SOURCES gl_error.cpp offscreen_context.cpp render_target.cpp format_probe.cpp
-  DEPENDS mpshade_support PkgConfig::OSMESA)
+  SOURCES gl_error.cpp offscreen_context.cpp render_target.cpp format_probe.cpp internal_program.cpp
+          mesh_buffer.cpp gbuffer.cpp
+  DEPENDS mpshade_support mpshade_scene PkgConfig::OSMESA)
