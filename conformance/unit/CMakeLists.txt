@@ -2,3 +2,4 @@
 add_subdirectory(gl)
 add_subdirectory(cli)
 add_subdirectory(scene)
+add_subdirectory(refrender)

@@ -87,6 +87,8 @@ std::string_view geometry_name(GeometryKind kind) {
   MPSHADE_UNREACHABLE("unknown GeometryKind");
 }
 
+std::ostream& operator<<(std::ostream& out, GeometryKind kind) { return out << geometry_name(kind); }
+
 std::optional<GeometryKind> parse_geometry(std::string_view name) {
   for (const NamedKind& entry : kinds)
     if (entry.name == name) return entry.kind;

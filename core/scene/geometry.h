@@ -7,6 +7,7 @@
 #pragma once
 
 #include <optional>
+#include <ostream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -20,6 +21,8 @@ enum class GeometryKind { quad, plane, sphere, torus, cube, cylinder };
 // "quad", "plane", …
 std::string_view geometry_name(GeometryKind kind);
 std::optional<GeometryKind> parse_geometry(std::string_view name);
+// Prints the name (for test output and messages).
+std::ostream& operator<<(std::ostream& out, GeometryKind kind);
 // Every name parse_geometry accepts, comma-separated, for error messages.
 std::string geometry_names();
 

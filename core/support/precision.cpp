@@ -37,6 +37,8 @@ unsigned precision_gl_internal_format(Precision precision) {
   MPSHADE_UNREACHABLE("unknown Precision value");
 }
 
+std::ostream& operator<<(std::ostream& out, Precision precision) { return out << precision_name(precision); }
+
 bool precision_is_float(Precision precision) { return precision != Precision::rgba8; }
 
 }  // namespace mpshade

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <string_view>
 
@@ -23,5 +24,7 @@ std::optional<Precision> parse_precision(std::string_view name);
 unsigned precision_gl_internal_format(Precision precision);
 // Whether the format can hold values outside [0,1] (fp16 and fp32 can; rgba8 cannot).
 bool precision_is_float(Precision precision);
+// Prints the name (for test output and messages).
+std::ostream& operator<<(std::ostream& out, Precision precision);
 
 }  // namespace mpshade
