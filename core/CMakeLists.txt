@@ -1,4 +1,5 @@
 # core/: the product. Depends on third-party libraries only, never on refrender, conformance, perf or reports.
 add_subdirectory(support)
 add_subdirectory(scene)
+add_subdirectory(pass)
 add_subdirectory(gl)

@@ -1,0 +1,237 @@
+// The pass IR: a shader compiled for the multipass machine, as a flat list of rendering passes.
+//
+// Each pass is one instruction of "OpenGL as a SIMD computer" (Peercy et al. 2000, §2): a GeomPass
+// draws the object (or its screen bounding box under its stencil) with a source colour; a CopyPass
+// copies the framebuffer onto itself through exactly one pixel operation; a CopyTexturePass saves the
+// framebuffer into a texture variable; a QueryPass counts pixels to end a varying loop; a ClearPass
+// clears stencil bits. Every pass carries its whole OpenGL state and the source line that produced it,
+// so a pass list is self-describing: the GL executor, the CPU pass simulator and the text dump
+// (pass_text.h) all read the same structure and nothing else.
+#pragma once
+
+#include <array>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "core/scene/vector_math.h"
+
+namespace mpshade::pass {
+
+using Colour = std::array<double, 4>;
+
+// ---- Fixed-function state ---------------------------------------------------------------------------
+
+// GL_FUNC_ADD: S·s + D·d; subtract: S·s − D·d; reverse_subtract: D·d − S·s; min, max: per channel, factors ignored.
+enum class BlendEquation { add, subtract, reverse_subtract, min, max };
+enum class BlendFactor {
+  zero,
+  one,
+  source_colour,
+  one_minus_source_colour,
+  destination_colour,
+  one_minus_destination_colour,
+  source_alpha,
+  one_minus_source_alpha,
+  destination_alpha,
+  one_minus_destination_alpha,
+};
+
+struct Blend {
+  bool enabled = false;  // off: the source replaces the destination
+  BlendEquation equation = BlendEquation::add;
+  BlendFactor source = BlendFactor::one;
+  BlendFactor destination = BlendFactor::zero;
+  friend bool operator==(const Blend&, const Blend&) = default;
+};
+
+struct ChannelMask {
+  bool red = true, green = true, blue = true, alpha = true;
+  friend bool operator==(const ChannelMask&, const ChannelMask&) = default;
+};
+
+enum class Comparison { never, less, less_equal, equal, greater_equal, greater, not_equal, always };
+enum class StencilOperation { keep, zero, replace, increment, decrement, invert };
+
+struct Stencil {
+  bool enabled = false;
+  Comparison comparison = Comparison::always;  // (reference & read_mask) COMPARE (stencil & read_mask)
+  unsigned reference = 0;
+  unsigned read_mask = 0xff;
+  unsigned write_mask = 0;
+  StencilOperation on_stencil_fail = StencilOperation::keep;
+  StencilOperation on_depth_fail = StencilOperation::keep;
+  StencilOperation on_pass = StencilOperation::keep;
+  friend bool operator==(const Stencil&, const Stencil&) = default;
+};
+
+struct AlphaTest {
+  bool enabled = false;
+  Comparison comparison = Comparison::always;  // source alpha COMPARE reference
+  double reference = 0;
+  friend bool operator==(const AlphaTest&, const AlphaTest&) = default;
+};
+
+struct DepthTest {
+  bool enabled = false;
+  Comparison comparison = Comparison::equal;  // geometry passes after the depth pre-pass shade visible pixels only
+  bool write = false;
+  friend bool operator==(const DepthTest&, const DepthTest&) = default;
+};
+
+struct PassState {
+  Blend blend;
+  ChannelMask mask;
+  Stencil stencil;
+  AlphaTest alpha_test;
+  DepthTest depth;
+  friend bool operator==(const PassState&, const PassState&) = default;
+};
+
+// ---- Where a pass came from -------------------------------------------------------------------------
+
+struct SourceOrigin {
+  std::string file;  // empty for passes the compiler adds itself (pre-pass, clears)
+  int line = 0;
+  friend bool operator==(const SourceOrigin&, const SourceOrigin&) = default;
+};
+
+// ---- Geometry passes: what colour the drawn fragments carry ------------------------------------------
+
+// A colour fixed for the whole pass. `parameter_slot` ≥ 0 names a host-side hidden parameter (seed 002):
+// the host recomputes it when a shader parameter changes and the pass draws its current value.
+struct ConstantColour {
+  Colour value{0, 0, 0, 1};
+  int parameter_slot = -1;
+  friend bool operator==(const ConstantColour&, const ConstantColour&) = default;
+};
+
+// texture(name, matrix): the texture at (s, t, 0, 1) · matrix (row vector, ISL convention).
+struct TextureLookup {
+  std::string texture;
+  scene::Matrix4 coordinate_matrix = scene::Matrix4::identity();
+  friend bool operator==(const TextureLookup&, const TextureLookup&) = default;
+};
+
+// project(name, matrix): the texture at the world position · matrix, divided by its w.
+struct ProjectiveLookup {
+  std::string texture;
+  scene::Matrix4 projection_matrix = scene::Matrix4::identity();
+  friend bool operator==(const ProjectiveLookup&, const ProjectiveLookup&) = default;
+};
+
+// environment(name): the sphere map at the reflected view direction.
+struct EnvironmentLookup {
+  std::string texture;
+  friend bool operator==(const EnvironmentLookup&, const EnvironmentLookup&) = default;
+};
+
+// ambient(), diffuse(), specular(e): one fragment-lighting pass summing over the scene's lights of that
+// kind (formulas in refrender/README.md, shared by the executor and the reference).
+enum class LightingTerm { ambient, diffuse, specular };
+struct Lighting {
+  LightingTerm term = LightingTerm::diffuse;
+  double specular_exponent = 0;
+  friend bool operator==(const Lighting&, const Lighting&) = default;
+};
+
+// Draws a saved texture variable back at the pixels it was saved from (window-aligned lookup).
+struct RestoreVariable {
+  int texture_variable = 0;
+  friend bool operator==(const RestoreVariable&, const RestoreVariable&) = default;
+};
+
+using FragmentSource =
+    std::variant<ConstantColour, TextureLookup, ProjectiveLookup, EnvironmentLookup, Lighting, RestoreVariable>;
+
+enum class Coverage {
+  object_geometry,            // draw the object's triangles (depth-tested against the pre-pass)
+  bounding_box_under_stencil  // draw the object's screen bounding box; the stencil selects its pixels
+};
+
+struct GeomPass {
+  FragmentSource source;
+  Coverage coverage = Coverage::object_geometry;
+  PassState state;
+  SourceOrigin origin;
+};
+
+// ---- Copy passes: framebuffer → framebuffer through one pixel operation ------------------------------
+
+// out = in · matrix + bias, with the pixel as the row vector (r, g, b, a) (ISL's transform()).
+struct ColourMatrix {
+  scene::Matrix4 matrix = scene::Matrix4::identity();
+  Colour bias{0, 0, 0, 0};
+  friend bool operator==(const ColourMatrix&, const ColourMatrix&) = default;
+};
+
+// Each channel through its row of lookup table `table` (PassProgram::lookup_tables).
+struct ChannelLookup {
+  int table = 0;
+  friend bool operator==(const ChannelLookup&, const ChannelLookup&) = default;
+};
+
+// Pixel texture (isl+): the framebuffer's red and green channels are the (s, t) of a texture read.
+struct DependentRead {
+  std::string texture;
+  friend bool operator==(const DependentRead&, const DependentRead&) = default;
+};
+
+// out = in · scale + bias per channel (glPixelTransfer's scale/bias).
+struct ScaleBias {
+  Colour scale{1, 1, 1, 1};
+  Colour bias{0, 0, 0, 0};
+  friend bool operator==(const ScaleBias&, const ScaleBias&) = default;
+};
+
+using PixelOperation = std::variant<ColourMatrix, ChannelLookup, DependentRead, ScaleBias>;
+
+struct CopyPass {
+  PixelOperation operation;
+  PassState state;
+  SourceOrigin origin;
+};
+
+// ---- Saving, counting, clearing ---------------------------------------------------------------------
+
+// Copies the framebuffer (the object's screen bounding box) into texture variable `texture_variable`.
+struct CopyTexturePass {
+  int texture_variable = 0;
+  SourceOrigin origin;
+};
+
+// Counts the pixels of the bounding box whose stencil passes `state.stencil`; when the count is not
+// zero, execution continues at pass `jump_to` (the start of a varying loop's body), else falls through.
+struct QueryPass {
+  PassState state;
+  int jump_to = 0;
+  int max_iterations = 0;  // a bound the executor enforces, so that a shader cannot hang the harness
+  SourceOrigin origin;
+};
+
+// Clears the stencil bits in `stencil_bits` to zero over the bounding box.
+struct ClearPass {
+  unsigned stencil_bits = 0;
+  SourceOrigin origin;
+};
+
+using Pass = std::variant<GeomPass, CopyPass, CopyTexturePass, QueryPass, ClearPass>;
+
+// ---- A compiled shader ------------------------------------------------------------------------------
+
+// A per-channel lookup table: entries[c][i] is channel c's value at index i. Indexing follows the GL
+// colour-table convention: index = clamp(value, 0, 1) · (size − 1), linearly interpolated.
+struct LookupTable {
+  std::string function;  // what the table computes, for dumps ("sqrt", "user table greentable", …)
+  int size = 0;
+  std::array<std::vector<double>, 4> entries;
+};
+
+struct PassProgram {
+  std::vector<Pass> passes;
+  std::vector<LookupTable> lookup_tables;
+  int texture_variable_count = 0;  // texture variables the allocator handed out (reused by live range)
+  unsigned stencil_bits_used = 0;  // mask of the stencil bits any pass reads or writes
+};
+
+}  // namespace mpshade::pass

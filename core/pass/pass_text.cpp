@@ -1,0 +1,211 @@
+// Prints pass lists in the golden-file text format (see pass_text.h).
+#include "core/pass/pass_text.h"
+
+#include <cstdio>
+
+#include "core/support/internal_error.h"
+
+namespace mpshade::pass {
+
+namespace {
+
+std::string number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", value);
+  return text;
+}
+
+std::string colour(const Colour& value) {
+  return "(" + number(value[0]) + " " + number(value[1]) + " " + number(value[2]) + " " + number(value[3]) + ")";
+}
+
+std::string matrix(const scene::Matrix4& m) {
+  if (m == scene::Matrix4::identity()) return "identity";
+  std::string text = "[";
+  for (int row = 0; row < 4; ++row) {
+    if (row > 0) text += "; ";
+    for (int column = 0; column < 4; ++column) text += (column > 0 ? " " : "") + number(m[row][column]);
+  }
+  return text + "]";
+}
+
+std::string hex(unsigned value) {
+  char text[16];
+  std::snprintf(text, sizeof text, "0x%02x", value);
+  return text;
+}
+
+const char* name(BlendEquation equation) {
+  switch (equation) {
+    case BlendEquation::add: return "add";
+    case BlendEquation::subtract: return "subtract";
+    case BlendEquation::reverse_subtract: return "reverse_subtract";
+    case BlendEquation::min: return "min";
+    case BlendEquation::max: return "max";
+  }
+  MPSHADE_UNREACHABLE("BlendEquation");
+}
+
+const char* name(BlendFactor factor) {
+  switch (factor) {
+    case BlendFactor::zero: return "zero";
+    case BlendFactor::one: return "one";
+    case BlendFactor::source_colour: return "src_colour";
+    case BlendFactor::one_minus_source_colour: return "one_minus_src_colour";
+    case BlendFactor::destination_colour: return "dst_colour";
+    case BlendFactor::one_minus_destination_colour: return "one_minus_dst_colour";
+    case BlendFactor::source_alpha: return "src_alpha";
+    case BlendFactor::one_minus_source_alpha: return "one_minus_src_alpha";
+    case BlendFactor::destination_alpha: return "dst_alpha";
+    case BlendFactor::one_minus_destination_alpha: return "one_minus_dst_alpha";
+  }
+  MPSHADE_UNREACHABLE("BlendFactor");
+}
+
+const char* name(Comparison comparison) {
+  switch (comparison) {
+    case Comparison::never: return "never";
+    case Comparison::less: return "less";
+    case Comparison::less_equal: return "lequal";
+    case Comparison::equal: return "equal";
+    case Comparison::greater_equal: return "gequal";
+    case Comparison::greater: return "greater";
+    case Comparison::not_equal: return "notequal";
+    case Comparison::always: return "always";
+  }
+  MPSHADE_UNREACHABLE("Comparison");
+}
+
+const char* name(StencilOperation operation) {
+  switch (operation) {
+    case StencilOperation::keep: return "keep";
+    case StencilOperation::zero: return "zero";
+    case StencilOperation::replace: return "replace";
+    case StencilOperation::increment: return "incr";
+    case StencilOperation::decrement: return "decr";
+    case StencilOperation::invert: return "invert";
+  }
+  MPSHADE_UNREACHABLE("StencilOperation");
+}
+
+std::string origin(const SourceOrigin& from) {
+  if (from.file.empty()) return "  @compiler";
+  return "  @" + from.file + ":" + std::to_string(from.line);
+}
+
+struct SourceText {
+  std::string operator()(const ConstantColour& c) const {
+    if (c.parameter_slot >= 0) return "constant(parameter " + std::to_string(c.parameter_slot) + ")";
+    return "constant" + colour(c.value);
+  }
+  std::string operator()(const TextureLookup& t) const {
+    return "texture(\"" + t.texture + "\" " + matrix(t.coordinate_matrix) + ")";
+  }
+  std::string operator()(const ProjectiveLookup& p) const {
+    return "project(\"" + p.texture + "\" " + matrix(p.projection_matrix) + ")";
+  }
+  std::string operator()(const EnvironmentLookup& e) const { return "environment(\"" + e.texture + "\")"; }
+  std::string operator()(const Lighting& l) const {
+    switch (l.term) {
+      case LightingTerm::ambient: return "ambient";
+      case LightingTerm::diffuse: return "diffuse";
+      case LightingTerm::specular: return "specular(" + number(l.specular_exponent) + ")";
+    }
+    MPSHADE_UNREACHABLE("LightingTerm");
+  }
+  std::string operator()(const RestoreVariable& r) const {
+    return "variable(" + std::to_string(r.texture_variable) + ")";
+  }
+};
+
+struct OperationText {
+  std::string operator()(const ColourMatrix& m) const {
+    return "matrix(" + matrix(m.matrix) + " bias" + colour(m.bias) + ")";
+  }
+  std::string operator()(const ChannelLookup& l) const { return "lookup(table " + std::to_string(l.table) + ")"; }
+  std::string operator()(const DependentRead& d) const { return "dependent_read(\"" + d.texture + "\")"; }
+  std::string operator()(const ScaleBias& s) const {
+    return "scale_bias(scale" + colour(s.scale) + " bias" + colour(s.bias) + ")";
+  }
+};
+
+struct PassText {
+  std::string operator()(const GeomPass& p) const {
+    return std::string("geom    cover=") + (p.coverage == Coverage::object_geometry ? "geometry" : "bbox") +
+           " source=" + std::visit(SourceText{}, p.source) + " " + format_pass_state(p.state) + origin(p.origin);
+  }
+  std::string operator()(const CopyPass& p) const {
+    return "copy    op=" + std::visit(OperationText{}, p.operation) + " " + format_pass_state(p.state) +
+           origin(p.origin);
+  }
+  std::string operator()(const CopyTexturePass& p) const {
+    return "copytex variable=" + std::to_string(p.texture_variable) + origin(p.origin);
+  }
+  std::string operator()(const QueryPass& p) const {
+    return "query   " + format_pass_state(p.state) + " jump=" + std::to_string(p.jump_to) +
+           " max_iterations=" + std::to_string(p.max_iterations) + origin(p.origin);
+  }
+  std::string operator()(const ClearPass& p) const {
+    return "clear   stencil=" + hex(p.stencil_bits) + origin(p.origin);
+  }
+};
+
+}  // namespace
+
+std::string format_pass_state(const PassState& state) {
+  std::string text = "blend=";
+  if (!state.blend.enabled) {
+    text += "off";
+  } else {
+    text += name(state.blend.equation);
+    if (state.blend.equation != BlendEquation::min && state.blend.equation != BlendEquation::max)
+      text += std::string("(") + name(state.blend.source) + "," + name(state.blend.destination) + ")";
+  }
+  text += " mask=";
+  text += state.mask.red ? 'r' : '-';
+  text += state.mask.green ? 'g' : '-';
+  text += state.mask.blue ? 'b' : '-';
+  text += state.mask.alpha ? 'a' : '-';
+  text += " stencil=";
+  if (!state.stencil.enabled) {
+    text += "off";
+  } else {
+    const Stencil& s = state.stencil;
+    text += std::string(name(s.comparison)) + "(ref=" + hex(s.reference) + ",read=" + hex(s.read_mask) +
+            ",write=" + hex(s.write_mask) + ";" + name(s.on_stencil_fail) + "," + name(s.on_depth_fail) + "," +
+            name(s.on_pass) + ")";
+  }
+  text += " alpha=";
+  text += state.alpha_test.enabled
+              ? std::string(name(state.alpha_test.comparison)) + "(" + number(state.alpha_test.reference) + ")"
+              : std::string("off");
+  text += " depth=";
+  if (!state.depth.enabled) {
+    text += "off";
+  } else {
+    text += name(state.depth.comparison);
+    if (state.depth.write) text += ",write";
+  }
+  return text;
+}
+
+std::string format_pass(const Pass& pass) { return std::visit(PassText{}, pass); }
+
+std::string format_pass_program(const PassProgram& program) {
+  std::string text = "# mpshade passes: " + std::to_string(program.passes.size()) + " passes, " +
+                     std::to_string(program.texture_variable_count) + " texture variables, " +
+                     std::to_string(program.lookup_tables.size()) + " lookup tables, stencil bits " +
+                     hex(program.stencil_bits_used) + "\n";
+  for (size_t index = 0; index < program.lookup_tables.size(); ++index) {
+    const LookupTable& table = program.lookup_tables[index];
+    text += "table " + std::to_string(index) + " size=" + std::to_string(table.size) + " " + table.function + "\n";
+  }
+  for (size_t index = 0; index < program.passes.size(); ++index) {
+    char label[32];
+    std::snprintf(label, sizeof label, "%3zu ", index);
+    text += label + format_pass(program.passes[index]) + "\n";
+  }
+  return text;
+}
+
+}  // namespace mpshade::pass
