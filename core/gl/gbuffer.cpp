@@ -70,7 +70,7 @@ GLenum float_format(int components) {
 
 }  // namespace
 
-GBuffer rasterize_gbuffer(const scene::Scene& scene, const AttributeSet& wanted) {
+GBuffer rasterize_gbuffer(const scene::Scene& scene, const AttributeSet& wanted, int only_object) {
   GBuffer result;
   result.width = scene.width;
   result.height = scene.height;
@@ -108,6 +108,14 @@ GBuffer rasterize_gbuffer(const scene::Scene& scene, const AttributeSet& wanted)
     throw GlError("rasterize_gbuffer: G-buffer framebuffer is incomplete");
 
   glViewport(0, 0, scene.width, scene.height);
+  // Set every piece of state the clears and draws depend on: whoever drew before may have left masks
+  // off (a depth mask of false would silently keep the depth buffer from being cleared).
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glDepthMask(GL_TRUE);
+  glStencilMask(0xff);
+  glDisable(GL_SCISSOR_TEST);
+  glDisable(GL_STENCIL_TEST);
+  glDisable(GL_ALPHA_TEST);
   // Object code 0 means "no surface"; objects are 1-based in the target and 0-based in the result.
   float zero[4] = {0, 0, 0, 0};
   for (size_t index = 0; index < textures.size(); ++index) glClearBufferfv(GL_COLOR, static_cast<GLint>(index), zero);
@@ -126,6 +134,7 @@ GBuffer rasterize_gbuffer(const scene::Scene& scene, const AttributeSet& wanted)
   for (int i = 0; i < 16; ++i) matrix[i] = static_cast<float>(world_to_clip[i / 4][i % 4]);
   glUniformMatrix4fv(program.uniform("world_to_clip"), 1, GL_FALSE, matrix);
   for (size_t index = 0; index < scene.objects.size(); ++index) {
+    if (only_object >= 0 && static_cast<size_t>(only_object) != index) continue;
     const scene::SceneObject& object = scene.objects[index];
     MeshBuffer mesh(
         scene::transform_mesh(scene::tessellate(object.geometry, object.tessellation), object.object_to_world));

@@ -41,8 +41,10 @@ struct GBuffer {
   bool covered(int x, int y) const { return object_index[pixel(x, y)] >= 0; }
 };
 
-// Rasterises every object of the scene with the scene's camera into a width × height G-buffer.
-// Requires a current OffscreenContext. Back faces are not culled (closed shapes hide them by depth).
-GBuffer rasterize_gbuffer(const scene::Scene& scene, const AttributeSet& wanted);
+// Rasterises every object of the scene (or only scene.objects[only_object]) with the scene's camera into
+// a width × height G-buffer. Requires a current OffscreenContext. Back faces are not culled (closed
+// shapes hide them by depth). The pass simulator uses one G-buffer per object, each drawn alone, to
+// replay the executor's per-object depth pre-pass.
+GBuffer rasterize_gbuffer(const scene::Scene& scene, const AttributeSet& wanted, int only_object = -1);
 
 }  // namespace mpshade::gl

@@ -234,4 +234,12 @@ struct PassProgram {
   unsigned stencil_bits_used = 0;  // mask of the stencil bits any pass reads or writes
 };
 
+// One object's compiled shader with the values its hidden parameters have this frame: what the
+// executor and the simulator run.
+struct ObjectProgram {
+  int object_index = 0;                   // into scene.objects
+  const PassProgram* program = nullptr;   // the object's passes
+  std::vector<Colour> hidden_parameters;  // values of ConstantColour::parameter_slot
+};
+
 }  // namespace mpshade::pass

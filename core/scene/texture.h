@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -32,6 +33,9 @@ struct TextureImage {
     return texels[static_cast<size_t>(row) * static_cast<size_t>(width) + static_cast<size_t>(column)];
   }
 };
+
+// Resolves a texture name of a shader to its texels (built-in first, then files); nullopt if unknown.
+using TextureResolver = std::function<std::optional<TextureImage>(const std::string& name)>;
 
 // The built-in texture of that name, or nullopt if there is none.
 std::optional<TextureImage> builtin_texture(std::string_view name);

@@ -1,0 +1,670 @@
+// The GL executor: applies each pass's state and draws it with the one internal program its kind needs.
+#include "core/gl/pass_executor.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include "core/gl/gl_api.h"
+#include "core/gl/gl_entry_points.h"
+#include "core/gl/gl_error.h"
+#include "core/gl/internal_program.h"
+#include "core/gl/mesh_buffer.h"
+#include "core/gl/texture_object.h"
+#include "core/pass/pass_text.h"
+#include "core/scene/screen_bounds.h"
+#include "core/support/internal_error.h"
+
+namespace mpshade::gl {
+
+namespace {
+
+constexpr int max_lights = 8;
+
+// ---- Internal programs: one per fragment source and one per pixel operation ------------------------
+
+// Every program that draws the mesh uses this vertex shader, with an invariant position, so that the
+// shading passes' depth EQUAL test matches the pre-pass exactly.
+const char* mesh_vertex_source = R"(#version 450 compatibility
+layout(location = 0) in vec3 in_position;
+layout(location = 1) in vec3 in_normal;
+layout(location = 3) in vec2 in_texcoord;
+uniform mat4 world_to_clip;
+invariant gl_Position;
+out vec3 v_position;
+out vec3 v_normal;
+out vec2 v_texcoord;
+void main() {
+  v_position = in_position;
+  v_normal = in_normal;
+  v_texcoord = in_texcoord;
+  gl_Position = world_to_clip * vec4(in_position, 1.0);
+}
+)";
+
+// Bounding-box passes draw a screen rectangle given in normalised device coordinates.
+const char* rectangle_vertex_source = R"(#version 450 compatibility
+uniform vec4 rectangle;
+void main() {
+  vec2 corner = vec2((gl_VertexID & 1) != 0 ? rectangle.z : rectangle.x, (gl_VertexID & 2) != 0 ? rectangle.w : rectangle.y);
+  gl_Position = vec4(corner, 0.0, 1.0);
+}
+)";
+
+const char* fragment_header =
+    "#version 450 compatibility\nin vec3 v_position;\nin vec3 v_normal;\nin vec2 v_texcoord;\n"
+    "out vec4 colour;\n";
+
+std::string constant_fragment() {
+  return std::string(fragment_header) + "uniform vec4 value;\nvoid main() { colour = value; }\n";
+}
+
+std::string texture_fragment() {
+  return std::string(fragment_header) +
+         "uniform sampler2D image;\nuniform mat4 coordinate_matrix;\n"
+         "void main() { vec4 c = coordinate_matrix * vec4(v_texcoord, 0.0, 1.0); colour = texture(image, c.xy / c.w); "
+         "}\n";
+}
+
+std::string project_fragment() {
+  return std::string(fragment_header) +
+         "uniform sampler2D image;\nuniform mat4 projection_matrix;\n"
+         "void main() { vec4 c = projection_matrix * vec4(v_position, 1.0); colour = texture(image, c.xy / c.w); }\n";
+}
+
+// GL's sphere-map formula (OpenGL 4.5 compatibility profile §12.1.1) on the eye-space reflection vector.
+std::string environment_fragment() {
+  return std::string(fragment_header) + R"(uniform sampler2D image;
+uniform mat4 world_to_view;
+uniform bool orthographic;
+void main() {
+  vec3 eye_position = (world_to_view * vec4(v_position, 1.0)).xyz;
+  vec3 u = orthographic ? vec3(0.0, 0.0, -1.0) : normalize(eye_position);
+  vec3 n = normalize(mat3(world_to_view) * normalize(v_normal));
+  vec3 r = u - 2.0 * dot(n, u) * n;
+  float m = 2.0 * sqrt(r.x * r.x + r.y * r.y + (r.z + 1.0) * (r.z + 1.0));
+  colour = texture(image, r.xy / m + 0.5);
+}
+)";
+}
+
+// The formulas of refrender/lighting.h. pow(0, e) is spelled out because GLSL leaves pow(0, 0) undefined
+// while the reference (C's pow) gives 1.
+std::string lighting_fragment() {
+  return std::string(fragment_header) + R"(uniform int light_count;
+uniform vec3 light_colour[8];
+uniform vec4 light_vector[8];
+uniform vec3 eye;
+uniform vec3 to_viewer_orthographic;
+uniform bool orthographic;
+uniform bool specular_term;
+uniform float exponent;
+float power(float x, float e) { return x > 0.0 ? pow(x, e) : (e == 0.0 ? 1.0 : 0.0); }
+void main() {
+  vec3 n = normalize(v_normal);
+  vec3 v = orthographic ? to_viewer_orthographic : normalize(eye - v_position);
+  vec3 sum = vec3(0.0);
+  for (int i = 0; i < light_count; ++i) {
+    vec3 l = light_vector[i].w == 0.0 ? normalize(light_vector[i].xyz) : normalize(light_vector[i].xyz - v_position);
+    float n_dot_l = dot(n, l);
+    if (!specular_term) {
+      sum += light_colour[i] * max(0.0, n_dot_l);
+    } else if (n_dot_l > 0.0) {
+      sum += light_colour[i] * power(max(0.0, dot(n, normalize(l + v))), exponent);
+    }
+  }
+  colour = vec4(sum, 1.0);
+}
+)";
+}
+
+std::string restore_fragment() {
+  return std::string(fragment_header) +
+         "uniform sampler2D variable;\nvoid main() { colour = texelFetch(variable, ivec2(gl_FragCoord.xy), 0); }\n";
+}
+
+// Pixel operations read the framebuffer through a scratch copy: a framebuffer cannot be sampled while
+// it is being drawn into (a feedback loop), so the copy is the modern stand-in for glCopyPixels.
+const char* pixel_header =
+    "#version 450 compatibility\nuniform sampler2D framebuffer_copy;\nout vec4 colour;\n"
+    "vec4 pixel() { return texelFetch(framebuffer_copy, ivec2(gl_FragCoord.xy), 0); }\n";
+
+std::string colour_matrix_fragment() {
+  return std::string(pixel_header) +
+         "uniform mat4 matrix;\nuniform vec4 bias;\nvoid main() { colour = matrix * pixel() + bias; }\n";
+}
+
+// GL colour-table indexing: index = clamp(c, 0, 1)·(size − 1), interpolated linearly between entries,
+// which a bilinear read at texel coordinate index + ½ of a size × 1 table texture does exactly.
+std::string lookup_fragment() {
+  return std::string(pixel_header) + R"(uniform sampler2D table;
+uniform float table_size;
+float entry(float c, int channel) {
+  float index = clamp(c, 0.0, 1.0) * (table_size - 1.0);
+  return texture(table, vec2((index + 0.5) / table_size, 0.5))[channel];
+}
+void main() {
+  vec4 c = pixel();
+  colour = vec4(entry(c.r, 0), entry(c.g, 1), entry(c.b, 2), entry(c.a, 3));
+}
+)";
+}
+
+std::string dependent_read_fragment() {
+  return std::string(pixel_header) + "uniform sampler2D image;\nvoid main() { colour = texture(image, pixel().rg); }\n";
+}
+
+std::string scale_bias_fragment() {
+  return std::string(pixel_header) +
+         "uniform vec4 scale;\nuniform vec4 bias;\nvoid main() { colour = pixel() * scale + bias; }\n";
+}
+
+// ---- GL state ---------------------------------------------------------------------------------------
+
+GLenum gl_comparison(pass::Comparison comparison) {
+  switch (comparison) {
+    case pass::Comparison::never: return GL_NEVER;
+    case pass::Comparison::less: return GL_LESS;
+    case pass::Comparison::less_equal: return GL_LEQUAL;
+    case pass::Comparison::equal: return GL_EQUAL;
+    case pass::Comparison::greater_equal: return GL_GEQUAL;
+    case pass::Comparison::greater: return GL_GREATER;
+    case pass::Comparison::not_equal: return GL_NOTEQUAL;
+    case pass::Comparison::always: return GL_ALWAYS;
+  }
+  MPSHADE_UNREACHABLE("Comparison");
+}
+
+GLenum gl_stencil_operation(pass::StencilOperation operation) {
+  switch (operation) {
+    case pass::StencilOperation::keep: return GL_KEEP;
+    case pass::StencilOperation::zero: return GL_ZERO;
+    case pass::StencilOperation::replace: return GL_REPLACE;
+    case pass::StencilOperation::increment: return GL_INCR;
+    case pass::StencilOperation::decrement: return GL_DECR;
+    case pass::StencilOperation::invert: return GL_INVERT;
+  }
+  MPSHADE_UNREACHABLE("StencilOperation");
+}
+
+GLenum gl_blend_equation(pass::BlendEquation equation) {
+  switch (equation) {
+    case pass::BlendEquation::add: return GL_FUNC_ADD;
+    case pass::BlendEquation::subtract: return GL_FUNC_SUBTRACT;
+    case pass::BlendEquation::reverse_subtract: return GL_FUNC_REVERSE_SUBTRACT;
+    case pass::BlendEquation::min: return GL_MIN;
+    case pass::BlendEquation::max: return GL_MAX;
+  }
+  MPSHADE_UNREACHABLE("BlendEquation");
+}
+
+GLenum gl_blend_factor(pass::BlendFactor factor) {
+  switch (factor) {
+    case pass::BlendFactor::zero: return GL_ZERO;
+    case pass::BlendFactor::one: return GL_ONE;
+    case pass::BlendFactor::source_colour: return GL_SRC_COLOR;
+    case pass::BlendFactor::one_minus_source_colour: return GL_ONE_MINUS_SRC_COLOR;
+    case pass::BlendFactor::destination_colour: return GL_DST_COLOR;
+    case pass::BlendFactor::one_minus_destination_colour: return GL_ONE_MINUS_DST_COLOR;
+    case pass::BlendFactor::source_alpha: return GL_SRC_ALPHA;
+    case pass::BlendFactor::one_minus_source_alpha: return GL_ONE_MINUS_SRC_ALPHA;
+    case pass::BlendFactor::destination_alpha: return GL_DST_ALPHA;
+    case pass::BlendFactor::one_minus_destination_alpha: return GL_ONE_MINUS_DST_ALPHA;
+  }
+  MPSHADE_UNREACHABLE("BlendFactor");
+}
+
+void apply_state(const pass::PassState& state) {
+  if (state.blend.enabled) {
+    glEnable(GL_BLEND);
+    glBlendEquation(gl_blend_equation(state.blend.equation));
+    glBlendFunc(gl_blend_factor(state.blend.source), gl_blend_factor(state.blend.destination));
+  } else {
+    glDisable(GL_BLEND);
+  }
+  glColorMask(state.mask.red, state.mask.green, state.mask.blue, state.mask.alpha);
+  if (state.stencil.enabled) {
+    glEnable(GL_STENCIL_TEST);
+    glStencilFunc(gl_comparison(state.stencil.comparison), static_cast<GLint>(state.stencil.reference),
+                  state.stencil.read_mask);
+    glStencilMask(state.stencil.write_mask);
+    glStencilOp(gl_stencil_operation(state.stencil.on_stencil_fail), gl_stencil_operation(state.stencil.on_depth_fail),
+                gl_stencil_operation(state.stencil.on_pass));
+  } else {
+    glDisable(GL_STENCIL_TEST);
+    glStencilMask(0);
+  }
+  if (state.alpha_test.enabled) {
+    glEnable(GL_ALPHA_TEST);
+    glAlphaFunc(gl_comparison(state.alpha_test.comparison), static_cast<GLfloat>(state.alpha_test.reference));
+  } else {
+    glDisable(GL_ALPHA_TEST);
+  }
+  if (state.depth.enabled) {
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(gl_comparison(state.depth.comparison));
+    glDepthMask(state.depth.write);
+  } else {
+    glDisable(GL_DEPTH_TEST);
+    glDepthMask(GL_FALSE);
+  }
+}
+
+void upload_matrix(const InternalProgram& program, const char* name, const scene::Matrix4& m) {
+  // Row-major, row-vector matrices read column-major are GL's column-vector matrices (vector_math.h).
+  float values[16];
+  for (int i = 0; i < 16; ++i) values[i] = static_cast<float>(m[i / 4][i % 4]);
+  glUniformMatrix4fv(program.uniform(name), 1, GL_FALSE, values);
+}
+
+void upload_colour(const InternalProgram& program, const char* name, const pass::Colour& c) {
+  glUniform4f(program.uniform(name), static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]),
+              static_cast<float>(c[3]));
+}
+
+const char* pass_kind(const pass::Pass& pass) {
+  switch (pass.index()) {
+    case 0: return "geom";
+    case 1: return "copy";
+    case 2: return "copytex";
+    case 3: return "query";
+    default: return "clear";
+  }
+}
+
+unsigned new_texture(Precision precision, int width, int height, GLint filter) {
+  GLuint texture = 0;
+  glGenTextures(1, &texture);
+  glBindTexture(GL_TEXTURE_2D, texture);
+  glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(precision_gl_internal_format(precision)), width, height, 0, GL_RGBA,
+               GL_FLOAT, nullptr);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  return texture;
+}
+
+long long bytes_per_texel(Precision precision) {
+  switch (precision) {
+    case Precision::rgba8: return 4;
+    case Precision::fp16: return 8;
+    case Precision::fp32: return 16;
+  }
+  return 16;
+}
+
+}  // namespace
+
+struct PassExecutor::State {
+  const scene::Scene& scene;
+  scene::TextureResolver resolve_texture;
+  scene::Matrix4 world_to_view;
+  scene::Matrix4 world_to_clip;
+  std::vector<std::unique_ptr<MeshBuffer>> meshes;
+  std::vector<scene::ScreenRectangle> rectangles;
+  std::map<std::string, std::unique_ptr<TextureObject>> textures;
+
+  InternalProgram constant{"constant", mesh_vertex_source, constant_fragment()};
+  InternalProgram constant_rectangle{"constant (bounding box)", rectangle_vertex_source, constant_fragment()};
+  InternalProgram texture{"texture", mesh_vertex_source, texture_fragment()};
+  InternalProgram project{"project", mesh_vertex_source, project_fragment()};
+  InternalProgram environment{"environment", mesh_vertex_source, environment_fragment()};
+  InternalProgram lighting{"lighting", mesh_vertex_source, lighting_fragment()};
+  InternalProgram restore{"restore", mesh_vertex_source, restore_fragment()};
+  InternalProgram restore_rectangle{"restore (bounding box)", rectangle_vertex_source, restore_fragment()};
+  InternalProgram colour_matrix{"colour matrix", rectangle_vertex_source, colour_matrix_fragment()};
+  InternalProgram lookup{"lookup table", rectangle_vertex_source, lookup_fragment()};
+  InternalProgram dependent_read{"dependent read", rectangle_vertex_source, dependent_read_fragment()};
+  InternalProgram scale_bias{"scale and bias", rectangle_vertex_source, scale_bias_fragment()};
+  GLuint empty_vertex_array = 0;
+
+  State(const scene::Scene& scene_in, scene::TextureResolver resolver)
+      : scene(scene_in), resolve_texture(std::move(resolver)) {
+    double aspect = static_cast<double>(scene.width) / scene.height;
+    world_to_view = scene::view_matrix(scene.camera);
+    world_to_clip = world_to_view * scene::projection_matrix(scene.camera, aspect);
+    for (const scene::SceneObject& object : scene.objects) {
+      scene::Mesh mesh =
+          scene::transform_mesh(scene::tessellate(object.geometry, object.tessellation), object.object_to_world);
+      rectangles.push_back(scene::screen_bounds(mesh, world_to_clip, scene.width, scene.height));
+      meshes.push_back(std::make_unique<MeshBuffer>(mesh));
+    }
+    glGenVertexArrays(1, &empty_vertex_array);
+  }
+  ~State() { glDeleteVertexArrays(1, &empty_vertex_array); }
+
+  const TextureObject& texture_named(const std::string& name, int pass_index) {
+    auto found = textures.find(name);
+    if (found != textures.end()) return *found->second;
+    std::optional<scene::TextureImage> image = resolve_texture(name);
+    if (!image)
+      throw std::runtime_error("pass " + std::to_string(pass_index) + ": unknown texture \"" + name +
+                               "\" (neither a built-in texture nor a file in the texture directory)");
+    return *textures.emplace(name, std::make_unique<TextureObject>(*image)).first->second;
+  }
+
+  void draw_rectangle(const InternalProgram& program, const scene::ScreenRectangle& r) const {
+    double w = scene.width, h = scene.height;
+    glUniform4f(program.uniform("rectangle"), static_cast<float>(2 * r.x0 / w - 1),
+                static_cast<float>(2 * r.y0 / h - 1), static_cast<float>(2 * r.x1 / w - 1),
+                static_cast<float>(2 * r.y1 / h - 1));
+    glBindVertexArray(empty_vertex_array);
+    glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    glBindVertexArray(0);
+  }
+
+  void use_mesh_program(const InternalProgram& program) const {
+    program.use();
+    upload_matrix(program, "world_to_clip", world_to_clip);
+  }
+
+  void upload_lights(const InternalProgram& program, const pass::Lighting& term) const {
+    float colours[max_lights * 3] = {};
+    float vectors[max_lights * 4] = {};
+    int count = 0;
+    for (const scene::Light& light : scene.lights) {
+      if (light.kind == scene::LightKind::ambient) continue;
+      MPSHADE_ASSERT(count < max_lights, "more than 8 direct lights reached the executor");
+      colours[count * 3 + 0] = static_cast<float>(light.colour.x * light.intensity);
+      colours[count * 3 + 1] = static_cast<float>(light.colour.y * light.intensity);
+      colours[count * 3 + 2] = static_cast<float>(light.colour.z * light.intensity);
+      const auto& row = light.shadermatrix[light.kind == scene::LightKind::distant ? 2 : 3];
+      vectors[count * 4 + 0] = static_cast<float>(row[0]);
+      vectors[count * 4 + 1] = static_cast<float>(row[1]);
+      vectors[count * 4 + 2] = static_cast<float>(row[2]);
+      vectors[count * 4 + 3] = light.kind == scene::LightKind::distant ? 0.0f : 1.0f;
+      ++count;
+    }
+    glUniform1i(program.uniform("light_count"), count);
+    glUniform3fv(program.uniform("light_colour"), max_lights, colours);
+    glUniform4fv(program.uniform("light_vector"), max_lights, vectors);
+    const scene::Camera& camera = scene.camera;
+    glUniform3f(program.uniform("eye"), static_cast<float>(camera.eye.x), static_cast<float>(camera.eye.y),
+                static_cast<float>(camera.eye.z));
+    scene::Vec3 to_viewer = scene::normalize(camera.eye - camera.target);
+    glUniform3f(program.uniform("to_viewer_orthographic"), static_cast<float>(to_viewer.x),
+                static_cast<float>(to_viewer.y), static_cast<float>(to_viewer.z));
+    glUniform1i(program.uniform("orthographic"), camera.projection == scene::Projection::orthographic);
+    glUniform1i(program.uniform("specular_term"), term.term == pass::LightingTerm::specular);
+    glUniform1f(program.uniform("exponent"), static_cast<float>(term.specular_exponent));
+  }
+
+  pass::Colour ambient_sum() const {
+    pass::Colour sum{0, 0, 0, 1};
+    for (const scene::Light& light : scene.lights) {
+      if (light.kind != scene::LightKind::ambient) continue;
+      sum[0] += light.colour.x * light.intensity;
+      sum[1] += light.colour.y * light.intensity;
+      sum[2] += light.colour.z * light.intensity;
+    }
+    return sum;
+  }
+};
+
+PassExecutor::PassExecutor(const scene::Scene& scene, scene::TextureResolver resolve_texture)
+    : state_(std::make_unique<State>(scene, std::move(resolve_texture))) {
+  check_gl_errors("PassExecutor: creating internal programs and meshes");
+}
+
+PassExecutor::~PassExecutor() = default;
+
+FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, const ExecutionOptions& options) {
+  State& s = *state_;
+  const int width = s.scene.width, height = s.scene.height;
+  RenderTarget target(options.precision, width, height);
+  target.bind();
+  FrameResult result;
+
+  // Texture variables and lookup tables live at the framebuffer's precision (DESIGN.md).
+  GLuint scratch = new_texture(options.precision, width, height, GL_NEAREST);
+  result.statistics.texture_bytes += bytes_per_texel(options.precision) * width * height;
+
+  glDisable(GL_SCISSOR_TEST);
+  glClearColor(static_cast<float>(options.background[0]), static_cast<float>(options.background[1]),
+               static_cast<float>(options.background[2]), static_cast<float>(options.background[3]));
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glDepthMask(GL_TRUE);
+  glStencilMask(0xff);
+  glClearDepth(1.0);
+  glClearStencil(0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+
+  GLuint queries[2];
+  glGenQueries(2, queries);
+  auto frame_start = std::chrono::steady_clock::now();
+
+  for (const pass::ObjectProgram& object : objects) {
+    MPSHADE_ASSERT(object.program != nullptr, "object without a pass program");
+    MPSHADE_ASSERT(object.object_index >= 0 && static_cast<size_t>(object.object_index) < s.meshes.size(),
+                   "object index out of range");
+    const pass::PassProgram& program = *object.program;
+    const MeshBuffer& mesh = *s.meshes[static_cast<size_t>(object.object_index)];
+    const scene::ScreenRectangle& box = s.rectangles[static_cast<size_t>(object.object_index)];
+
+    std::vector<GLuint> variables;
+    for (int v = 0; v < program.texture_variable_count; ++v)
+      variables.push_back(new_texture(options.precision, width, height, GL_NEAREST));
+    std::vector<GLuint> tables;
+    for (const pass::LookupTable& table : program.lookup_tables) {
+      MPSHADE_ASSERT(table.size >= 2, "lookup table '" + table.function + "' has fewer than two entries");
+      std::vector<float> texels;
+      for (int i = 0; i < table.size; ++i)
+        for (size_t c = 0; c < 4; ++c) texels.push_back(static_cast<float>(table.entries[c][static_cast<size_t>(i)]));
+      GLuint texture = new_texture(options.precision, table.size, 1, GL_LINEAR);
+      glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, table.size, 1, GL_RGBA, GL_FLOAT, texels.data());
+      tables.push_back(texture);
+    }
+    result.statistics.texture_bytes +=
+        bytes_per_texel(options.precision) * (static_cast<long long>(variables.size()) * width * height);
+    for (const pass::LookupTable& table : program.lookup_tables)
+      result.statistics.texture_bytes += bytes_per_texel(options.precision) * table.size;
+
+    // Pre-pass: nearest depth of this object, and its visible pixels marked in the coverage bit.
+    glStencilMask(coverage_stencil_bit);
+    glClear(GL_STENCIL_BUFFER_BIT);
+    pass::PassState prepass;
+    prepass.mask = {false, false, false, false};
+    prepass.depth = {true, pass::Comparison::less, true};
+    prepass.stencil = {true,
+                       pass::Comparison::always,
+                       coverage_stencil_bit,
+                       0xff,
+                       coverage_stencil_bit,
+                       pass::StencilOperation::keep,
+                       pass::StencilOperation::keep,
+                       pass::StencilOperation::replace};
+    apply_state(prepass);
+    s.use_mesh_program(s.constant);
+    mesh.draw();
+
+    int iterations_left = 0;
+    int loop_start = -1;
+    for (int index = 0; index < static_cast<int>(program.passes.size()); ++index) {
+      const pass::Pass& current = program.passes[static_cast<size_t>(index)];
+      auto pass_start = std::chrono::steady_clock::now();
+      glBeginQuery(GL_SAMPLES_PASSED, queries[0]);
+      glBeginQuery(GL_TIME_ELAPSED, queries[1]);
+      int next = index + 1;
+      pass::SourceOrigin origin;
+
+      if (const auto* geom = std::get_if<pass::GeomPass>(&current)) {
+        origin = geom->origin;
+        apply_state(geom->state);
+        bool rectangle = geom->coverage == pass::Coverage::bounding_box_under_stencil;
+        if (const auto* constant = std::get_if<pass::ConstantColour>(&geom->source)) {
+          const InternalProgram& p = rectangle ? s.constant_rectangle : s.constant;
+          rectangle ? p.use() : s.use_mesh_program(p);
+          pass::Colour value = constant->value;
+          if (constant->parameter_slot >= 0) {
+            MPSHADE_ASSERT(static_cast<size_t>(constant->parameter_slot) < object.hidden_parameters.size(),
+                           "hidden parameter slot without a value");
+            value = object.hidden_parameters[static_cast<size_t>(constant->parameter_slot)];
+          }
+          upload_colour(p, "value", value);
+          rectangle ? s.draw_rectangle(p, box) : mesh.draw();
+        } else if (const auto* restore = std::get_if<pass::RestoreVariable>(&geom->source)) {
+          MPSHADE_ASSERT(
+              restore->texture_variable >= 0 && static_cast<size_t>(restore->texture_variable) < variables.size(),
+              "restore of an unallocated texture variable");
+          const InternalProgram& p = rectangle ? s.restore_rectangle : s.restore;
+          rectangle ? p.use() : s.use_mesh_program(p);
+          glActiveTexture(GL_TEXTURE0);
+          glBindTexture(GL_TEXTURE_2D, variables[static_cast<size_t>(restore->texture_variable)]);
+          glUniform1i(p.uniform("variable"), 0);
+          rectangle ? s.draw_rectangle(p, box) : mesh.draw();
+        } else {
+          MPSHADE_ASSERT(!rectangle, "a bounding-box pass needs a source without geometric attributes");
+          if (const auto* lookup = std::get_if<pass::TextureLookup>(&geom->source)) {
+            s.use_mesh_program(s.texture);
+            s.texture_named(lookup->texture, index).bind(0);
+            glUniform1i(s.texture.uniform("image"), 0);
+            upload_matrix(s.texture, "coordinate_matrix", lookup->coordinate_matrix);
+            mesh.draw();
+          } else if (const auto* projective = std::get_if<pass::ProjectiveLookup>(&geom->source)) {
+            s.use_mesh_program(s.project);
+            s.texture_named(projective->texture, index).bind(0);
+            glUniform1i(s.project.uniform("image"), 0);
+            upload_matrix(s.project, "projection_matrix", projective->projection_matrix);
+            mesh.draw();
+          } else if (const auto* environment = std::get_if<pass::EnvironmentLookup>(&geom->source)) {
+            s.use_mesh_program(s.environment);
+            s.texture_named(environment->texture, index).bind(0);
+            glUniform1i(s.environment.uniform("image"), 0);
+            upload_matrix(s.environment, "world_to_view", s.world_to_view);
+            glUniform1i(s.environment.uniform("orthographic"),
+                        s.scene.camera.projection == scene::Projection::orthographic);
+            mesh.draw();
+          } else if (const auto* lighting = std::get_if<pass::Lighting>(&geom->source)) {
+            if (lighting->term == pass::LightingTerm::ambient) {
+              // Ambient light does not vary over the surface: its sum is a constant colour.
+              s.use_mesh_program(s.constant);
+              upload_colour(s.constant, "value", s.ambient_sum());
+            } else {
+              s.use_mesh_program(s.lighting);
+              s.upload_lights(s.lighting, *lighting);
+            }
+            mesh.draw();
+          }
+        }
+      } else if (const auto* copy = std::get_if<pass::CopyPass>(&current)) {
+        origin = copy->origin;
+        if (box.width() > 0) {
+          glActiveTexture(GL_TEXTURE0);
+          glBindTexture(GL_TEXTURE_2D, scratch);
+          glCopyTexSubImage2D(GL_TEXTURE_2D, 0, box.x0, box.y0, box.x0, box.y0, box.width(), box.height());
+        }
+        apply_state(copy->state);
+        const InternalProgram* p = nullptr;
+        if (const auto* m = std::get_if<pass::ColourMatrix>(&copy->operation)) {
+          p = &s.colour_matrix;
+          p->use();
+          upload_matrix(*p, "matrix", m->matrix);
+          upload_colour(*p, "bias", m->bias);
+        } else if (const auto* l = std::get_if<pass::ChannelLookup>(&copy->operation)) {
+          MPSHADE_ASSERT(l->table >= 0 && static_cast<size_t>(l->table) < tables.size(), "lookup of an unknown table");
+          p = &s.lookup;
+          p->use();
+          glActiveTexture(GL_TEXTURE1);
+          glBindTexture(GL_TEXTURE_2D, tables[static_cast<size_t>(l->table)]);
+          glUniform1i(p->uniform("table"), 1);
+          glUniform1f(p->uniform("table_size"),
+                      static_cast<float>(program.lookup_tables[static_cast<size_t>(l->table)].size));
+        } else if (const auto* d = std::get_if<pass::DependentRead>(&copy->operation)) {
+          p = &s.dependent_read;
+          p->use();
+          s.texture_named(d->texture, index).bind(1);
+          glUniform1i(p->uniform("image"), 1);
+        } else if (const auto* sb = std::get_if<pass::ScaleBias>(&copy->operation)) {
+          p = &s.scale_bias;
+          p->use();
+          upload_colour(*p, "scale", sb->scale);
+          upload_colour(*p, "bias", sb->bias);
+        }
+        glActiveTexture(GL_TEXTURE0);
+        glBindTexture(GL_TEXTURE_2D, scratch);
+        glUniform1i(p->uniform("framebuffer_copy"), 0);
+        s.draw_rectangle(*p, box);
+      } else if (const auto* save = std::get_if<pass::CopyTexturePass>(&current)) {
+        origin = save->origin;
+        MPSHADE_ASSERT(save->texture_variable >= 0 && static_cast<size_t>(save->texture_variable) < variables.size(),
+                       "save into an unallocated texture variable");
+        if (box.width() > 0) {
+          glBindTexture(GL_TEXTURE_2D, variables[static_cast<size_t>(save->texture_variable)]);
+          glCopyTexSubImage2D(GL_TEXTURE_2D, 0, box.x0, box.y0, box.x0, box.y0, box.width(), box.height());
+        }
+      } else if (const auto* query = std::get_if<pass::QueryPass>(&current)) {
+        origin = query->origin;
+        // Only the stencil decides what a query counts: no colour is written, no alpha test applies.
+        pass::PassState counting = query->state;
+        counting.mask = {false, false, false, false};
+        counting.blend.enabled = false;
+        counting.alpha_test.enabled = false;
+        counting.depth.enabled = false;
+        apply_state(counting);
+        s.constant_rectangle.use();
+        s.draw_rectangle(s.constant_rectangle, box);
+      } else if (const auto* clear = std::get_if<pass::ClearPass>(&current)) {
+        origin = clear->origin;
+        glEnable(GL_SCISSOR_TEST);
+        glScissor(box.x0, box.y0, box.width(), box.height());
+        glStencilMask(clear->stencil_bits);
+        glClearStencil(0);
+        glClear(GL_STENCIL_BUFFER_BIT);
+        glDisable(GL_SCISSOR_TEST);
+      }
+
+      glEndQuery(GL_TIME_ELAPSED);
+      glEndQuery(GL_SAMPLES_PASSED);
+      std::uint64_t samples = query_result(queries[0]);
+      std::uint64_t nanoseconds = query_result(queries[1]);
+      auto pass_end = std::chrono::steady_clock::now();
+      PassStatistics statistics{index,
+                                pass_kind(current),
+                                origin,
+                                static_cast<long long>(samples),
+                                static_cast<double>(nanoseconds) * 1e-6,
+                                std::chrono::duration<double, std::milli>(pass_end - pass_start).count()};
+      result.statistics.pixels_touched += statistics.pixels_touched;
+      result.statistics.gpu_milliseconds += statistics.gpu_milliseconds;
+      result.statistics.passes.push_back(statistics);
+
+      if (const auto* query = std::get_if<pass::QueryPass>(&current)) {
+        if (loop_start != query->jump_to) {
+          loop_start = query->jump_to;
+          iterations_left = query->max_iterations;
+        }
+        if (samples > 0) {
+          if (--iterations_left < 0)
+            throw std::runtime_error("pass " + std::to_string(index) + " (" + pass::format_pass(current) +
+                                     "): varying loop still running after " + std::to_string(query->max_iterations) +
+                                     " iterations");
+          MPSHADE_ASSERT(query->jump_to >= 0 && query->jump_to <= index, "query jumps forward");
+          next = query->jump_to;
+        } else {
+          loop_start = -1;
+        }
+      }
+      if (options.check_gl_after_every_pass)
+        check_gl_errors("pass " + std::to_string(index) + " (" + pass::format_pass(current) + ")");
+      if (options.after_pass) options.after_pass(index, origin, target);
+      index = next - 1;
+    }
+    glDeleteTextures(static_cast<GLsizei>(variables.size()), variables.data());
+    glDeleteTextures(static_cast<GLsizei>(tables.size()), tables.data());
+  }
+
+  glDeleteQueries(2, queries);
+  glDeleteTextures(1, &scratch);
+  apply_state({});
+  glUseProgram(0);
+  result.statistics.wall_milliseconds =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frame_start).count();
+  result.pixels = target.read_pixels();
+  check_gl_errors("PassExecutor::run");
+  return result;
+}
+
+}  // namespace mpshade::gl

@@ -1,0 +1,330 @@
+// CPU replay of pass lists: the fixed-function per-fragment pipeline of OpenGL, written out per pixel.
+#include "refrender/pass_simulator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "core/gl/pass_executor.h"
+#include "core/pass/pass_text.h"
+#include "core/scene/screen_bounds.h"
+#include "core/support/internal_error.h"
+#include "refrender/format_emulation.h"
+#include "refrender/lighting.h"
+#include "refrender/texture_sampling.h"
+
+namespace mpshade::reference {
+
+namespace {
+
+using Pixel = std::array<double, 4>;
+
+struct Machine {
+  const SimulationOptions& options;
+  int width, height;
+  std::vector<Pixel> framebuffer;
+  std::vector<unsigned> stencil;
+
+  bool emulating() const { return options.mode == SimulationMode::emulate; }
+  // GPU arithmetic is binary32: in emulate mode every computed value is rounded to it.
+  double gpu(double value) const { return emulating() ? static_cast<double>(static_cast<float>(value)) : value; }
+  Pixel gpu(const Pixel& p) const { return {gpu(p[0]), gpu(p[1]), gpu(p[2]), gpu(p[3])}; }
+  // What a colour buffer of the precision holds after a write.
+  double store(double value) const {
+    return emulating() ? emulate_framebuffer_store(options.precision, static_cast<float>(value)) : value;
+  }
+  Pixel store(const Pixel& p) const { return {store(p[0]), store(p[1]), store(p[2]), store(p[3])}; }
+};
+
+bool compare(pass::Comparison comparison, double a, double b) {
+  switch (comparison) {
+    case pass::Comparison::never: return false;
+    case pass::Comparison::less: return a < b;
+    case pass::Comparison::less_equal: return a <= b;
+    case pass::Comparison::equal: return a == b;
+    case pass::Comparison::greater_equal: return a >= b;
+    case pass::Comparison::greater: return a > b;
+    case pass::Comparison::not_equal: return a != b;
+    case pass::Comparison::always: return true;
+  }
+  MPSHADE_UNREACHABLE("Comparison");
+}
+
+unsigned stencil_result(pass::StencilOperation operation, unsigned value, unsigned reference) {
+  switch (operation) {
+    case pass::StencilOperation::keep: return value;
+    case pass::StencilOperation::zero: return 0;
+    case pass::StencilOperation::replace: return reference & 0xff;
+    case pass::StencilOperation::increment: return value < 0xff ? value + 1 : 0xff;
+    case pass::StencilOperation::decrement: return value > 0 ? value - 1 : 0;
+    case pass::StencilOperation::invert: return ~value & 0xff;
+  }
+  MPSHADE_UNREACHABLE("StencilOperation");
+}
+
+double factor(pass::BlendFactor f, const Pixel& source, const Pixel& destination, size_t channel) {
+  switch (f) {
+    case pass::BlendFactor::zero: return 0;
+    case pass::BlendFactor::one: return 1;
+    case pass::BlendFactor::source_colour: return source[channel];
+    case pass::BlendFactor::one_minus_source_colour: return 1 - source[channel];
+    case pass::BlendFactor::destination_colour: return destination[channel];
+    case pass::BlendFactor::one_minus_destination_colour: return 1 - destination[channel];
+    case pass::BlendFactor::source_alpha: return source[3];
+    case pass::BlendFactor::one_minus_source_alpha: return 1 - source[3];
+    case pass::BlendFactor::destination_alpha: return destination[3];
+    case pass::BlendFactor::one_minus_destination_alpha: return 1 - destination[3];
+  }
+  MPSHADE_UNREACHABLE("BlendFactor");
+}
+
+// The per-fragment operations after shading, in OpenGL's order: alpha test, stencil test and operations,
+// blending, colour mask, store. The depth test has already passed: only visible pixels get here.
+void write_fragment(Machine& m, const pass::PassState& state, size_t p, Pixel source) {
+  if (state.alpha_test.enabled) {
+    // glAlphaFunc clamps its reference to [0, 1]; the fragment's alpha is compared unclamped (the
+    // executor switches fragment colour clamping off).
+    double reference = m.gpu(std::clamp(state.alpha_test.reference, 0.0, 1.0));
+    if (!compare(state.alpha_test.comparison, source[3], reference)) return;
+  }
+  if (m.emulating() && m.options.precision == Precision::rgba8) {
+    // Fixed-point colour buffers clamp the source colour before blending (GL 4.5 §17.3.6.1).
+    for (double& c : source) c = std::clamp(c, 0.0, 1.0);
+  }
+  if (state.stencil.enabled) {
+    const pass::Stencil& s = state.stencil;
+    unsigned value = m.stencil[p];
+    bool passed = compare(s.comparison, s.reference & s.read_mask, value & s.read_mask);
+    unsigned updated = stencil_result(passed ? s.on_pass : s.on_stencil_fail, value, s.reference);
+    m.stencil[p] = (value & ~s.write_mask) | (updated & s.write_mask);
+    if (!passed) return;
+  }
+  const Pixel& destination = m.framebuffer[p];
+  Pixel result = source;
+  if (state.blend.enabled) {
+    for (size_t c = 0; c < 4; ++c) {
+      double s = source[c] * factor(state.blend.source, source, destination, c);
+      double d = destination[c] * factor(state.blend.destination, source, destination, c);
+      switch (state.blend.equation) {
+        case pass::BlendEquation::add: result[c] = s + d; break;
+        case pass::BlendEquation::subtract: result[c] = s - d; break;
+        case pass::BlendEquation::reverse_subtract: result[c] = d - s; break;
+        case pass::BlendEquation::min: result[c] = std::fmin(source[c], destination[c]); break;
+        case pass::BlendEquation::max: result[c] = std::fmax(source[c], destination[c]); break;
+      }
+    }
+    result = m.gpu(result);
+  }
+  Pixel stored = m.store(result);
+  const bool mask[4] = {state.mask.red, state.mask.green, state.mask.blue, state.mask.alpha};
+  for (size_t c = 0; c < 4; ++c)
+    if (mask[c]) m.framebuffer[p][c] = stored[c];
+}
+
+Pixel as_pixel(const Colour& c) { return {c[0], c[1], c[2], c[3]}; }
+
+}  // namespace
+
+SimulatedImage simulate_passes(const scene::Scene& scene, const std::vector<gl::GBuffer>& object_gbuffers,
+                               const std::vector<pass::ObjectProgram>& objects,
+                               const scene::TextureResolver& resolve_texture, const SimulationOptions& options) {
+  MPSHADE_ASSERT(object_gbuffers.size() == objects.size(), "one G-buffer per object is needed");
+  const int width = scene.width, height = scene.height;
+  const size_t pixel_count = static_cast<size_t>(width) * static_cast<size_t>(height);
+  Machine m{options, width, height, std::vector<Pixel>(pixel_count), std::vector<unsigned>(pixel_count, 0)};
+  Pixel background = m.store(m.gpu(as_pixel(options.background)));
+  std::fill(m.framebuffer.begin(), m.framebuffer.end(), background);
+  std::vector<float> nearest_depth(pixel_count, 1.0f);
+
+  std::map<std::string, scene::TextureImage> textures;
+  auto texture = [&](const std::string& name, int pass_index) -> const scene::TextureImage& {
+    auto found = textures.find(name);
+    if (found != textures.end()) return found->second;
+    std::optional<scene::TextureImage> image = resolve_texture(name);
+    if (!image)
+      throw std::runtime_error("pass " + std::to_string(pass_index) + ": unknown texture \"" + name +
+                               "\" (neither a built-in texture nor a file in the texture directory)");
+    return textures.emplace(name, std::move(*image)).first->second;
+  };
+
+  double aspect = static_cast<double>(width) / height;
+  scene::Matrix4 world_to_view = scene::view_matrix(scene.camera);
+  scene::Matrix4 world_to_clip = world_to_view * scene::projection_matrix(scene.camera, aspect);
+
+  for (size_t object_number = 0; object_number < objects.size(); ++object_number) {
+    const pass::ObjectProgram& object = objects[object_number];
+    const pass::PassProgram& program = *object.program;
+    const gl::GBuffer& g = object_gbuffers[object_number];
+    MPSHADE_ASSERT(g.width == width && g.height == height, "G-buffer size differs from the scene's");
+    MPSHADE_ASSERT(!g.depth.empty() && !g.position.empty() && !g.normal.empty() && !g.texcoord.empty(),
+                   "the simulator needs position, normal, texcoord and depth in every object's G-buffer");
+    const scene::SceneObject& scene_object = scene.objects[static_cast<size_t>(object.object_index)];
+    scene::ScreenRectangle box =
+        scene::screen_bounds(scene::transform_mesh(scene::tessellate(scene_object.geometry, scene_object.tessellation),
+                                                   scene_object.object_to_world),
+                             world_to_clip, width, height);
+
+    // The pre-pass: depth LESS against the objects drawn before; visible pixels get the coverage bit.
+    std::vector<bool> visible(pixel_count, false);
+    for (size_t p = 0; p < pixel_count; ++p) {
+      m.stencil[p] &= ~gl::coverage_stencil_bit;
+      if (g.object_index[p] == object.object_index && g.depth[p] < nearest_depth[p]) {
+        visible[p] = true;
+        nearest_depth[p] = g.depth[p];
+        m.stencil[p] |= gl::coverage_stencil_bit;
+      }
+    }
+
+    std::vector<std::vector<Pixel>> variables(static_cast<size_t>(program.texture_variable_count),
+                                              std::vector<Pixel>(pixel_count, Pixel{0, 0, 0, 0}));
+    // Lookup tables hold their entries at the framebuffer's precision, as the executor's table textures.
+    std::vector<scene::TextureImage> tables;
+    for (const pass::LookupTable& table : program.lookup_tables) {
+      scene::TextureImage image{
+          table.function, table.size, 1, {}, scene::TextureWrap::clamp_to_edge, scene::TextureFilter::linear};
+      for (int i = 0; i < table.size; ++i) {
+        scene::Texel texel;
+        for (size_t c = 0; c < 4; ++c) {
+          double entry = table.entries[c][static_cast<size_t>(i)];
+          texel[c] = static_cast<float>(m.store(entry));
+        }
+        image.texels.push_back(texel);
+      }
+      tables.push_back(std::move(image));
+    }
+
+    int loop_start = -1, iterations_left = 0;
+    for (int index = 0; index < static_cast<int>(program.passes.size()); ++index) {
+      const pass::Pass& current = program.passes[static_cast<size_t>(index)];
+      int next = index + 1;
+      if (const auto* geom = std::get_if<pass::GeomPass>(&current)) {
+        bool rectangle = geom->coverage == pass::Coverage::bounding_box_under_stencil;
+        if (rectangle) {
+          MPSHADE_ASSERT(!geom->state.depth.enabled, "bounding-box pass with a depth test");
+        } else {
+          MPSHADE_ASSERT(geom->state.depth.enabled && geom->state.depth.comparison == pass::Comparison::equal &&
+                             !geom->state.depth.write,
+                         "geometry pass without depth EQUAL (no write): " + pass::format_pass(current));
+          MPSHADE_ASSERT(
+              !geom->state.stencil.enabled || geom->state.stencil.on_depth_fail == pass::StencilOperation::keep,
+              "geometry pass that changes the stencil on depth failure");
+        }
+        for (int y = 0; y < height; ++y)
+          for (int x = 0; x < width; ++x) {
+            size_t p = static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x);
+            if (rectangle ? !box.contains(x, y) : !visible[p]) continue;
+            Pixel source{0, 0, 0, 1};
+            scene::Vec3 position{g.position[p][0], g.position[p][1], g.position[p][2]};
+            scene::Vec3 normal = scene::normalize({g.normal[p][0], g.normal[p][1], g.normal[p][2]});
+            if (const auto* c = std::get_if<pass::ConstantColour>(&geom->source)) {
+              source =
+                  as_pixel(c->parameter_slot >= 0 ? object.hidden_parameters.at(static_cast<size_t>(c->parameter_slot))
+                                                  : c->value);
+            } else if (const auto* r = std::get_if<pass::RestoreVariable>(&geom->source)) {
+              source = variables.at(static_cast<size_t>(r->texture_variable))[p];
+            } else if (const auto* t = std::get_if<pass::TextureLookup>(&geom->source)) {
+              scene::Vec4 c = scene::Vec4{g.texcoord[p][0], g.texcoord[p][1], 0, 1} * t->coordinate_matrix;
+              source = as_pixel(sample_texture(texture(t->texture, index), m.gpu(c.x / c.w), m.gpu(c.y / c.w)));
+            } else if (const auto* pr = std::get_if<pass::ProjectiveLookup>(&geom->source)) {
+              scene::Vec4 c = scene::Vec4{position.x, position.y, position.z, 1} * pr->projection_matrix;
+              source = as_pixel(sample_texture(texture(pr->texture, index), m.gpu(c.x / c.w), m.gpu(c.y / c.w)));
+            } else if (const auto* e = std::get_if<pass::EnvironmentLookup>(&geom->source)) {
+              // GL's sphere map on the eye-space reflection vector (as the executor's program).
+              scene::Vec3 eye_position = scene::transform_point(position, world_to_view);
+              scene::Vec3 u = scene.camera.projection == scene::Projection::orthographic
+                                  ? scene::Vec3{0, 0, -1}
+                                  : scene::normalize(eye_position);
+              scene::Vec3 n = scene::normalize(scene::transform_direction(normal, world_to_view));
+              scene::Vec3 r = u - n * (2 * scene::dot(n, u));
+              double mm = 2 * std::sqrt(r.x * r.x + r.y * r.y + (r.z + 1) * (r.z + 1));
+              source =
+                  as_pixel(sample_texture(texture(e->texture, index), m.gpu(r.x / mm + 0.5), m.gpu(r.y / mm + 0.5)));
+            } else if (const auto* l = std::get_if<pass::Lighting>(&geom->source)) {
+              LightingResult light;
+              switch (l->term) {
+                case pass::LightingTerm::ambient: light = ambient_light(scene.lights); break;
+                case pass::LightingTerm::diffuse: light = diffuse_light(scene.lights, position, normal); break;
+                case pass::LightingTerm::specular:
+                  light = specular_light(scene.lights, scene.camera, position, normal, l->specular_exponent);
+                  break;
+              }
+              source = {light.r, light.g, light.b, light.a};
+            }
+            write_fragment(m, geom->state, p, m.gpu(source));
+          }
+      } else if (const auto* copy = std::get_if<pass::CopyPass>(&current)) {
+        MPSHADE_ASSERT(!copy->state.depth.enabled, "copy pass with a depth test");
+        std::vector<Pixel> snapshot = m.framebuffer;
+        for (int y = box.y0; y < box.y1; ++y)
+          for (int x = box.x0; x < box.x1; ++x) {
+            size_t p = static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x);
+            const Pixel& in = snapshot[p];
+            Pixel out = in;
+            if (const auto* cm = std::get_if<pass::ColourMatrix>(&copy->operation)) {
+              scene::Vec4 v = scene::Vec4{in[0], in[1], in[2], in[3]} * cm->matrix;
+              out = {v.x + cm->bias[0], v.y + cm->bias[1], v.z + cm->bias[2], v.w + cm->bias[3]};
+            } else if (const auto* lk = std::get_if<pass::ChannelLookup>(&copy->operation)) {
+              const scene::TextureImage& table = tables.at(static_cast<size_t>(lk->table));
+              for (size_t c = 0; c < 4; ++c) {
+                double index_value = m.gpu(std::clamp(in[c], 0.0, 1.0) * (table.width - 1));
+                out[c] = sample_texture(table, m.gpu((index_value + 0.5) / table.width), 0.5)[c];
+              }
+            } else if (const auto* d = std::get_if<pass::DependentRead>(&copy->operation)) {
+              out = as_pixel(sample_texture(texture(d->texture, index), in[0], in[1]));
+            } else if (const auto* sb = std::get_if<pass::ScaleBias>(&copy->operation)) {
+              for (size_t c = 0; c < 4; ++c) out[c] = in[c] * sb->scale[c] + sb->bias[c];
+            }
+            write_fragment(m, copy->state, p, m.gpu(out));
+          }
+      } else if (const auto* save = std::get_if<pass::CopyTexturePass>(&current)) {
+        std::vector<Pixel>& variable = variables.at(static_cast<size_t>(save->texture_variable));
+        for (int y = box.y0; y < box.y1; ++y)
+          for (int x = box.x0; x < box.x1; ++x) {
+            size_t p = static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x);
+            variable[p] = m.framebuffer[p];  // same format as the framebuffer: an exact copy
+          }
+      } else if (const auto* query = std::get_if<pass::QueryPass>(&current)) {
+        long long counted = 0;
+        const pass::Stencil& s = query->state.stencil;
+        for (int y = box.y0; y < box.y1; ++y)
+          for (int x = box.x0; x < box.x1; ++x) {
+            size_t p = static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x);
+            if (!s.enabled) {
+              ++counted;
+              continue;
+            }
+            unsigned value = m.stencil[p];
+            bool passed = compare(s.comparison, s.reference & s.read_mask, value & s.read_mask);
+            unsigned updated = stencil_result(passed ? s.on_pass : s.on_stencil_fail, value, s.reference);
+            m.stencil[p] = (value & ~s.write_mask) | (updated & s.write_mask);
+            if (passed) ++counted;
+          }
+        if (loop_start != query->jump_to) {
+          loop_start = query->jump_to;
+          iterations_left = query->max_iterations;
+        }
+        if (counted > 0) {
+          if (--iterations_left < 0)
+            throw std::runtime_error("pass " + std::to_string(index) + " (" + pass::format_pass(current) +
+                                     "): varying loop still running after " + std::to_string(query->max_iterations) +
+                                     " iterations");
+          next = query->jump_to;
+        } else {
+          loop_start = -1;
+        }
+      } else if (const auto* clear = std::get_if<pass::ClearPass>(&current)) {
+        for (int y = box.y0; y < box.y1; ++y)
+          for (int x = box.x0; x < box.x1; ++x)
+            m.stencil[static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)] &=
+                ~clear->stencil_bits;
+      }
+      index = next - 1;
+    }
+  }
+  return {width, height, std::move(m.framebuffer)};
+}
+
+}  // namespace mpshade::reference
