@@ -1,0 +1,31 @@
+// The CPU ray caster: per-pixel geometric inputs computed from the analytic shapes, not from meshes.
+//
+// The GL G-buffer (core/gl/gbuffer.h) rasterises tessellated meshes; whole-scene checks against an
+// independent renderer (POV-Ray, which also ray-traces analytic shapes) need the shapes themselves.
+// One primary ray per pixel centre, no anti-aliasing; the result has the same layout as the GL G-buffer
+// so the reference interpreter can shade either.
+#pragma once
+
+#include <optional>
+
+#include "core/gl/gbuffer.h"
+#include "core/scene/scene.h"
+
+namespace mpshade::reference {
+
+struct RayHit {
+  double distance = 0;  // along the (unit) world-space ray
+  scene::Vec3 position;
+  scene::Vec3 normal;   // outward, unit
+  scene::Vec3 tangent;  // ∂P/∂s, unit
+  double s = 0, t = 0;
+};
+
+// The nearest hit of the ray origin + λ·direction (λ > 0, direction of unit length) with one object.
+std::optional<RayHit> intersect_object(const scene::SceneObject& object, scene::Vec3 origin, scene::Vec3 direction);
+
+// Every pixel's nearest hit over all objects, with all attributes filled (position, normal, tangent,
+// texcoord, window depth as OpenGL would compute it for that point).
+gl::GBuffer ray_cast_gbuffer(const scene::Scene& scene);
+
+}  // namespace mpshade::reference
