@@ -2,4 +2,5 @@
 add_subdirectory(support)
 add_subdirectory(scene)
 add_subdirectory(pass)
+add_subdirectory(select)
 add_subdirectory(gl)

@@ -1,0 +1,1 @@
+mpshade_add_library(mpshade_select SOURCES tree_matcher.cpp DEPENDS mpshade_support)
