@@ -24,6 +24,7 @@ using Pixel = std::array<double, 4>;
 
 struct Machine {
   const SimulationOptions& options;
+  bool clamp_fragment_colours = false;  // of the program being replayed
   int width, height;
   std::vector<Pixel> framebuffer;
   std::vector<unsigned> stencil;
@@ -84,6 +85,8 @@ double factor(pass::BlendFactor f, const Pixel& source, const Pixel& destination
 // The per-fragment operations after shading, in OpenGL's order: alpha test, stencil test and operations,
 // blending, colour mask, store. The depth test has already passed: only visible pixels get here.
 void write_fragment(Machine& m, const pass::PassState& state, size_t p, Pixel source) {
+  if (m.clamp_fragment_colours)
+    for (double& c : source) c = std::clamp(c, 0.0, 1.0);
   if (state.alpha_test.enabled) {
     // glAlphaFunc clamps its reference to [0, 1]; the fragment's alpha is compared unclamped (the
     // executor switches fragment colour clamping off).
@@ -134,7 +137,7 @@ SimulatedImage simulate_passes(const scene::Scene& scene, const std::vector<gl::
   MPSHADE_ASSERT(object_gbuffers.size() == objects.size(), "one G-buffer per object is needed");
   const int width = scene.width, height = scene.height;
   const size_t pixel_count = static_cast<size_t>(width) * static_cast<size_t>(height);
-  Machine m{options, width, height, std::vector<Pixel>(pixel_count), std::vector<unsigned>(pixel_count, 0)};
+  Machine m{options, false, width, height, std::vector<Pixel>(pixel_count), std::vector<unsigned>(pixel_count, 0)};
   Pixel background = m.store(m.gpu(as_pixel(options.background)));
   std::fill(m.framebuffer.begin(), m.framebuffer.end(), background);
   std::vector<float> nearest_depth(pixel_count, 1.0f);
@@ -157,6 +160,7 @@ SimulatedImage simulate_passes(const scene::Scene& scene, const std::vector<gl::
   for (size_t object_number = 0; object_number < objects.size(); ++object_number) {
     const pass::ObjectProgram& object = objects[object_number];
     const pass::PassProgram& program = *object.program;
+    m.clamp_fragment_colours = program.clamp_fragment_colours;
     const gl::GBuffer& g = object_gbuffers[object_number];
     MPSHADE_ASSERT(g.width == width && g.height == height, "G-buffer size differs from the scene's");
     MPSHADE_ASSERT(!g.depth.empty() && !g.position.empty() && !g.normal.empty() && !g.texcoord.empty(),

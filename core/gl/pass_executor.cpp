@@ -441,6 +441,7 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
     MPSHADE_ASSERT(object.object_index >= 0 && static_cast<size_t>(object.object_index) < s.meshes.size(),
                    "object index out of range");
     const pass::PassProgram& program = *object.program;
+    glClampColor(GL_CLAMP_FRAGMENT_COLOR, program.clamp_fragment_colours ? GL_TRUE : GL_FALSE);
     const MeshBuffer& mesh = *s.meshes[static_cast<size_t>(object.object_index)];
     const scene::ScreenRectangle& box = s.rectangles[static_cast<size_t>(object.object_index)];
 
@@ -656,6 +657,7 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
     glDeleteTextures(static_cast<GLsizei>(tables.size()), tables.data());
   }
 
+  glClampColor(GL_CLAMP_FRAGMENT_COLOR, GL_FALSE);
   glDeleteQueries(2, queries);
   glDeleteTextures(1, &scratch);
   apply_state({});

@@ -232,6 +232,10 @@ struct PassProgram {
   std::vector<LookupTable> lookup_tables;
   int texture_variable_count = 0;  // texture variables the allocator handed out (reused by live range)
   unsigned stencil_bits_used = 0;  // mask of the stencil bits any pass reads or writes
+  // isl: every fragment colour is clamped to [0, 1] as it leaves its program (glClampColor
+  // GL_CLAMP_FRAGMENT_COLOR), before the alpha test and blending; the compiler adds clamp passes after
+  // blends that can leave the range. isl+ leaves values unclamped wherever the format allows.
+  bool clamp_fragment_colours = false;
 };
 
 // One object's compiled shader with the values its hidden parameters have this frame: what the

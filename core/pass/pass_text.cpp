@@ -195,7 +195,7 @@ std::string format_pass_program(const PassProgram& program) {
   std::string text = "# mpshade passes: " + std::to_string(program.passes.size()) + " passes, " +
                      std::to_string(program.texture_variable_count) + " texture variables, " +
                      std::to_string(program.lookup_tables.size()) + " lookup tables, stencil bits " +
-                     hex(program.stencil_bits_used) + "\n";
+                     hex(program.stencil_bits_used) + (program.clamp_fragment_colours ? ", clamped" : "") + "\n";
   for (size_t index = 0; index < program.lookup_tables.size(); ++index) {
     const LookupTable& table = program.lookup_tables[index];
     text += "table " + std::to_string(index) + " size=" + std::to_string(table.size) + " " + table.function + "\n";

@@ -138,6 +138,13 @@ PassProgram range_program() {
   return program;
 }
 
+// The range program with isl's fragment clamping: every pass's output is clamped before blending.
+PassProgram clamped_range_program() {
+  PassProgram program = range_program();
+  program.clamp_fragment_colours = true;
+  return program;
+}
+
 gl::GBuffer object_gbuffer(const scene::Scene& scene, int object) {
   gl::AttributeSet all;
   all.position = all.normal = all.texcoord = all.depth = true;
@@ -180,6 +187,20 @@ TEST(PassSimulatorExact, RelationSplitsTheRampAtTheThresholdColumn) {
     bool below = (x + 0.5) / width < 0.4;  // columns 0…5 (s = 0.03 … 0.34); column 6 has s = 0.41
     EXPECT_EQ(image.pixels[static_cast<size_t>(x)][0] == 1.0, below) << "column " << x;
   }
+}
+
+TEST(PassSimulatorExact, FragmentClampingKeepsIslValuesInRangeExceptAfterAdditiveBlends) {
+  testing::gl_context();
+  scene::Scene scene = quad_scene();
+  reference::SimulatedImage unclamped = simulate(scene, range_program(), {});
+  reference::SimulatedImage clamped = simulate(scene, clamped_range_program(), {});
+  // Pixel 0 sees checker texel 0 (black): 3·0 − 1 = −1 unclamped; clamped, the scale/bias output is 0.
+  // The colour matrix then gives green = −1 + 0.5·(−1 + 0.25)… unclamped, and 0 + 0.5·0.25… clamped.
+  // Finally ramp → sqrt table → + saved: red = sqrt(s) + (−1 + 0.25) unclamped; clamped the saved red
+  // is 0.25 and the additive blend's result is not clamped (GL clamps sources, not blend results).
+  double s = 0.5 / width;
+  EXPECT_NEAR(unclamped.pixels[0][0], std::sqrt(s) - 0.75, 0.01);
+  EXPECT_NEAR(clamped.pixels[0][0], std::sqrt(s) + 0.25, 0.01);
 }
 
 TEST(PassSimulatorExact, LightingProgramMatchesTheFormulasAtTheSphereCentre) {
@@ -306,6 +327,7 @@ const OracleCase oracle_cases[] = {
     {"ramp_loop", quad_scene, ramp_loop_program},
     {"lighting", lit_sphere_scene, lighting_program},
     {"range", quad_scene, range_program},
+    {"clamped_range", quad_scene, clamped_range_program},
 };
 
 INSTANTIATE_TEST_SUITE_P(Programs, ExecutorAgreesWithEmulation,
