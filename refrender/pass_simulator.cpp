@@ -232,6 +232,7 @@ SimulatedImage simulate_passes(const scene::Scene& scene, const std::vector<gl::
             } else if (const auto* t = std::get_if<pass::TextureLookup>(&geom->source)) {
               scene::Vec4 c = scene::Vec4{g.texcoord[p][0], g.texcoord[p][1], 0, 1} * t->coordinate_matrix;
               source = as_pixel(sample_texture(texture(t->texture, index), m.gpu(c.x / c.w), m.gpu(c.y / c.w)));
+              for (size_t k = 0; k < 4; ++k) source[k] = m.gpu(source[k]) * t->modulate[k];
             } else if (const auto* pr = std::get_if<pass::ProjectiveLookup>(&geom->source)) {
               scene::Vec4 c = scene::Vec4{position.x, position.y, position.z, 1} * pr->projection_matrix;
               source = as_pixel(sample_texture(texture(pr->texture, index), m.gpu(c.x / c.w), m.gpu(c.y / c.w)));

@@ -63,9 +63,9 @@ std::string constant_fragment() {
 
 std::string texture_fragment() {
   return std::string(fragment_header) +
-         "uniform sampler2D image;\nuniform mat4 coordinate_matrix;\n"
-         "void main() { vec4 c = coordinate_matrix * vec4(v_texcoord, 0.0, 1.0); colour = texture(image, c.xy / c.w); "
-         "}\n";
+         "uniform sampler2D image;\nuniform mat4 coordinate_matrix;\nuniform vec4 modulate;\n"
+         "void main() { vec4 c = coordinate_matrix * vec4(v_texcoord, 0.0, 1.0);\n"
+         "  colour = texture(image, c.xy / c.w) * modulate; }\n";
 }
 
 std::string project_fragment() {
@@ -523,6 +523,7 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
             s.texture_named(lookup->texture, index).bind(0);
             glUniform1i(s.texture.uniform("image"), 0);
             upload_matrix(s.texture, "coordinate_matrix", lookup->coordinate_matrix);
+            upload_colour(s.texture, "modulate", lookup->modulate);
             mesh.draw();
           } else if (const auto* projective = std::get_if<pass::ProjectiveLookup>(&geom->source)) {
             s.use_mesh_program(s.project);

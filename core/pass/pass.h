@@ -106,10 +106,13 @@ struct ConstantColour {
   friend bool operator==(const ConstantColour&, const ConstantColour&) = default;
 };
 
-// texture(name, matrix): the texture at (s, t, 0, 1) · matrix (row vector, ISL convention).
+// texture(name, matrix): the texture at (s, t, 0, 1) · matrix (row vector, ISL convention), divided by
+// its q, times a constant `modulate` colour (GL_MODULATE with the vertex colour: the seed paper's
+// example of a texture lookup times a constant in one pass).
 struct TextureLookup {
   std::string texture;
   scene::Matrix4 coordinate_matrix = scene::Matrix4::identity();
+  Colour modulate{1, 1, 1, 1};
   friend bool operator==(const TextureLookup&, const TextureLookup&) = default;
 };
 

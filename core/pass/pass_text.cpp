@@ -99,7 +99,9 @@ struct SourceText {
     return "constant" + colour(c.value);
   }
   std::string operator()(const TextureLookup& t) const {
-    return "texture(\"" + t.texture + "\" " + matrix(t.coordinate_matrix) + ")";
+    std::string text = "texture(\"" + t.texture + "\" " + matrix(t.coordinate_matrix);
+    if (t.modulate != Colour{1, 1, 1, 1}) text += " modulate" + colour(t.modulate);
+    return text + ")";
   }
   std::string operator()(const ProjectiveLookup& p) const {
     return "project(\"" + p.texture + "\" " + matrix(p.projection_matrix) + ")";

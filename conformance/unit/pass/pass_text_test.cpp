@@ -76,6 +76,9 @@ TEST(PassText, SourcesAndOperations) {
             std::string::npos);
   EXPECT_NE(format_pass(GeomPass{ConstantColour{{}, 3}, {}, {}, {}}).find("source=constant(parameter 3)"),
             std::string::npos);
+  EXPECT_NE(format_pass(GeomPass{TextureLookup{"t", scene::Matrix4::identity(), {0.5, 0.5, 0.5, 1}}, {}, {}, {}})
+                .find("source=texture(\"t\" identity modulate(0.5 0.5 0.5 1))"),
+            std::string::npos);
   EXPECT_NE(format_pass(CopyPass{ColourMatrix{scene::Matrix4::identity(), {0.1, 0, 0, 0}}, {}, {}})
                 .find("op=matrix(identity bias(0.1 0 0 0))"),
             std::string::npos);

@@ -107,7 +107,7 @@ PassProgram lighting_program() {
   program.passes.emplace_back(GeomPass{RestoreVariable{0}, Coverage::object_geometry, additive(geometry_state()), {}});
   program.passes.emplace_back(
       GeomPass{Lighting{LightingTerm::ambient, 0}, Coverage::object_geometry, additive(geometry_state()), {}});
-  program.passes.emplace_back(GeomPass{TextureLookup{"noise", scene::Matrix4::scale(2, 2, 1)},
+  program.passes.emplace_back(GeomPass{TextureLookup{"noise", scene::Matrix4::scale(2, 2, 1), {1.5, 1, 0.5, 1}},
                                        Coverage::object_geometry,
                                        multiplicative(geometry_state()),
                                        {}});
