@@ -2,5 +2,6 @@
 add_subdirectory(support)
 add_subdirectory(scene)
 add_subdirectory(pass)
+add_subdirectory(ir)
 add_subdirectory(select)
 add_subdirectory(gl)

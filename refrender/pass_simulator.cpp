@@ -270,7 +270,10 @@ SimulatedImage simulate_passes(const scene::Scene& scene, const std::vector<gl::
             Pixel out = in;
             if (const auto* cm = std::get_if<pass::ColourMatrix>(&copy->operation)) {
               scene::Vec4 v = scene::Vec4{in[0], in[1], in[2], in[3]} * cm->matrix;
-              out = {v.x + cm->bias[0], v.y + cm->bias[1], v.z + cm->bias[2], v.w + cm->bias[3]};
+              const Colour& bias = cm->bias_parameter_slot >= 0
+                                       ? object.hidden_parameters.at(static_cast<size_t>(cm->bias_parameter_slot))
+                                       : cm->bias;
+              out = {v.x + bias[0], v.y + bias[1], v.z + bias[2], v.w + bias[3]};
             } else if (const auto* lk = std::get_if<pass::ChannelLookup>(&copy->operation)) {
               const scene::TextureImage& table = tables.at(static_cast<size_t>(lk->table));
               for (size_t c = 0; c < 4; ++c) {

@@ -564,7 +564,13 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
           p = &s.colour_matrix;
           p->use();
           upload_matrix(*p, "matrix", m->matrix);
-          upload_colour(*p, "bias", m->bias);
+          if (m->bias_parameter_slot >= 0) {
+            MPSHADE_ASSERT(static_cast<size_t>(m->bias_parameter_slot) < object.hidden_parameters.size(),
+                           "hidden parameter slot without a value");
+            upload_colour(*p, "bias", object.hidden_parameters[static_cast<size_t>(m->bias_parameter_slot)]);
+          } else {
+            upload_colour(*p, "bias", m->bias);
+          }
         } else if (const auto* l = std::get_if<pass::ChannelLookup>(&copy->operation)) {
           MPSHADE_ASSERT(l->table >= 0 && static_cast<size_t>(l->table) < tables.size(), "lookup of an unknown table");
           p = &s.lookup;

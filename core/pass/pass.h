@@ -161,10 +161,13 @@ struct GeomPass {
 
 // ---- Copy passes: framebuffer → framebuffer through one pixel operation ------------------------------
 
-// out = in · matrix + bias, with the pixel as the row vector (r, g, b, a) (ISL's transform()).
+// out = in · matrix + bias, with the pixel as the row vector (r, g, b, a) (ISL's transform()). With
+// `bias_parameter_slot` ≥ 0 the bias is that hidden parameter's current value (a relation against a
+// shader parameter: the host recomputes the bias when the parameter changes).
 struct ColourMatrix {
   scene::Matrix4 matrix = scene::Matrix4::identity();
   Colour bias{0, 0, 0, 0};
+  int bias_parameter_slot = -1;
   friend bool operator==(const ColourMatrix&, const ColourMatrix&) = default;
 };
 

@@ -1,1 +1,3 @@
-mpshade_add_library(mpshade_select SOURCES tree_matcher.cpp DEPENDS mpshade_support)
+mpshade_add_library(mpshade_select
+  SOURCES tree_matcher.cpp gl12_rules.cpp gl12.cpp
+  DEPENDS mpshade_ir mpshade_pass mpshade_support)

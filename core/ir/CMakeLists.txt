@@ -1,0 +1,1 @@
+mpshade_add_library(mpshade_ir SOURCES ir_printer.cpp shader_builder.cpp DEPENDS mpshade_pass mpshade_scene mpshade_support)

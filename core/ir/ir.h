@@ -1,0 +1,111 @@
+// The IR: a shader as straight-line framebuffer computations (expression trees over the pass ISA's
+// operators) and the varying control flow between them, after uniform folding and unrolling.
+//
+// Trees live in one arena (`Expressions`) and refer to their operands by index; every node is used
+// once (trees, not DAGs: a value needed twice is either drawn again or saved in a variable, which is
+// the compiler's choice, not the IR's). Statements are FB = tree, variable = FB, varying if/else on a
+// relation FB[channel] op value, and varying while loops. core/select covers the trees with passes.
+#pragma once
+
+#include <array>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "core/pass/pass.h"
+#include "core/scene/vector_math.h"
+
+namespace mpshade::ir {
+
+enum class Kind : unsigned char {
+#define MPSHADE_IR_NODE(Name, operands, meaning) Name,
+#include "core/ir/ir_nodes.def"
+};
+inline constexpr int kind_count = 0
+#define MPSHADE_IR_NODE(Name, operands, meaning) +1
+#include "core/ir/ir_nodes.def"
+    ;
+
+const char* kind_name(Kind kind);
+int operand_count(Kind kind);
+const char* kind_meaning(Kind kind);
+
+using Colour = pass::Colour;
+using NodeId = int;
+
+struct Node {
+  Kind kind = Kind::Constant;
+  std::vector<NodeId> operands;
+  // Payload, by kind: Constant and Texture (modulation) use `colour`; Parameter, Variable and Lookup
+  // use `index` (slot, variable, table); Texture, Project, Environment and DependentRead use `texture`;
+  // Texture, Project and Transform use `matrix`; Transform and ScaleBias use `bias`, ScaleBias `colour`
+  // as its scale; Specular uses `exponent`; Masked uses `mask` (bit 0 red … bit 3 alpha).
+  Colour colour{1, 1, 1, 1};
+  Colour bias{0, 0, 0, 0};
+  scene::Matrix4 matrix = scene::Matrix4::identity();
+  std::string texture;
+  double exponent = 0;
+  int index = 0;
+  unsigned mask = 0xf;
+  pass::SourceOrigin origin;  // the statement that introduced this node (ShaderBuilder stamps it)
+};
+
+struct Expressions {
+  std::vector<Node> nodes;
+  NodeId add(Node node) {
+    nodes.push_back(std::move(node));
+    return static_cast<NodeId>(nodes.size() - 1);
+  }
+  const Node& operator[](NodeId id) const { return nodes[static_cast<size_t>(id)]; }
+  Node& operator[](NodeId id) { return nodes[static_cast<size_t>(id)]; }
+};
+
+// FB[channel] op value, with value a constant or (parameter_slot ≥ 0) a hidden parameter's alpha.
+struct Relation {
+  int channel = 0;
+  pass::Comparison comparison = pass::Comparison::greater;
+  double value = 0;
+  int parameter_slot = -1;
+};
+
+struct FramebufferWrite {
+  NodeId tree = 0;
+  pass::SourceOrigin origin;
+};
+struct SaveVariable {
+  int variable = 0;
+  pass::SourceOrigin origin;
+};
+struct Conditional;
+struct Loop;
+using Statement = std::variant<FramebufferWrite, SaveVariable, Conditional, Loop>;
+
+struct Conditional {
+  Relation relation;
+  std::vector<Statement> then_branch;
+  std::vector<Statement> else_branch;
+  pass::SourceOrigin origin;
+};
+
+struct Loop {
+  Relation relation;  // the body runs at a pixel while the relation holds there
+  std::vector<Statement> body;
+  int max_iterations = 1000;
+  pass::SourceOrigin origin;
+};
+
+struct Shader {
+  Expressions expressions;
+  std::vector<Statement> body;
+  std::vector<pass::LookupTable> lookup_tables;
+  std::vector<std::string> variable_names;  // index = Variable / SaveVariable number
+  int hidden_parameter_count = 0;
+  bool clamp_to_unit_range = false;  // isl (not isl+): varying values stay in [0, 1]
+};
+
+// The tree rooted at `root` as one line, e.g. "Add(Framebuffer, Texture(\"noise\" identity))".
+std::string format_tree(const Expressions& expressions, NodeId root);
+// The whole shader, one statement a line, nested blocks indented.
+std::string format_shader(const Shader& shader);
+
+}  // namespace mpshade::ir

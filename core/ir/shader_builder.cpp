@@ -1,0 +1,293 @@
+// Composition of framebuffer statements into trees, and the block structure of varying control flow.
+#include "core/ir/shader_builder.h"
+
+#include "core/support/internal_error.h"
+
+namespace mpshade::ir {
+
+ShaderBuilder::ShaderBuilder(bool clamp_to_unit_range) {
+  shader_.clamp_to_unit_range = clamp_to_unit_range;
+  blocks_.emplace_back();
+}
+
+NodeId ShaderBuilder::leaf(Kind kind) {
+  Node node;
+  node.kind = kind;
+  return shader_.expressions.add(std::move(node));
+}
+
+NodeId ShaderBuilder::constant(Colour value) {
+  NodeId id = leaf(Kind::Constant);
+  shader_.expressions[id].colour = value;
+  return id;
+}
+
+NodeId ShaderBuilder::parameter(int slot) {
+  NodeId id = leaf(Kind::Parameter);
+  shader_.expressions[id].index = slot;
+  return id;
+}
+
+NodeId ShaderBuilder::texture(const std::string& name, const scene::Matrix4& matrix) {
+  NodeId id = leaf(Kind::Texture);
+  shader_.expressions[id].texture = name;
+  shader_.expressions[id].matrix = matrix;
+  return id;
+}
+
+NodeId ShaderBuilder::project(const std::string& name, const scene::Matrix4& matrix) {
+  NodeId id = leaf(Kind::Project);
+  shader_.expressions[id].texture = name;
+  shader_.expressions[id].matrix = matrix;
+  return id;
+}
+
+NodeId ShaderBuilder::environment(const std::string& name) {
+  NodeId id = leaf(Kind::Environment);
+  shader_.expressions[id].texture = name;
+  return id;
+}
+
+NodeId ShaderBuilder::ambient() { return leaf(Kind::Ambient); }
+NodeId ShaderBuilder::diffuse() { return leaf(Kind::Diffuse); }
+
+NodeId ShaderBuilder::specular(double exponent) {
+  NodeId id = leaf(Kind::Specular);
+  shader_.expressions[id].exponent = exponent;
+  return id;
+}
+
+NodeId ShaderBuilder::framebuffer() { return leaf(Kind::Framebuffer); }
+
+NodeId ShaderBuilder::variable(const std::string& name) {
+  if (auto found = redrawn_.find(name); found != redrawn_.end()) return copy_tree(found->second);
+  auto found = saved_.find(name);
+  MPSHADE_ASSERT(found != saved_.end(), "use of varying variable '" + name + "' before it was set");
+  NodeId id = leaf(Kind::Variable);
+  shader_.expressions[id].index = found->second;
+  return id;
+}
+
+NodeId ShaderBuilder::binary(Kind kind, NodeId a, NodeId b) {
+  Node node;
+  node.kind = kind;
+  node.operands = {a, b};
+  return shader_.expressions.add(std::move(node));
+}
+
+NodeId ShaderBuilder::add(NodeId a, NodeId b) {
+  NodeId sum = binary(Kind::Add, a, b);
+  if (!shader_.clamp_to_unit_range) return sum;
+  Node clamp;
+  clamp.kind = Kind::Clamp;
+  clamp.operands = {sum};
+  return shader_.expressions.add(std::move(clamp));
+}
+
+NodeId ShaderBuilder::subtract(NodeId a, NodeId b) {
+  NodeId difference = binary(Kind::Subtract, a, b);
+  if (!shader_.clamp_to_unit_range) return difference;
+  Node clamp;
+  clamp.kind = Kind::Clamp;
+  clamp.operands = {difference};
+  return shader_.expressions.add(std::move(clamp));
+}
+
+NodeId ShaderBuilder::multiply(NodeId a, NodeId b) { return binary(Kind::Multiply, a, b); }
+NodeId ShaderBuilder::minimum(NodeId a, NodeId b) { return binary(Kind::Minimum, a, b); }
+NodeId ShaderBuilder::maximum(NodeId a, NodeId b) { return binary(Kind::Maximum, a, b); }
+NodeId ShaderBuilder::blend(NodeId a, NodeId v) { return binary(Kind::Blend, a, v); }
+NodeId ShaderBuilder::over(NodeId a, NodeId v) { return binary(Kind::Over, a, v); }
+NodeId ShaderBuilder::under(NodeId a, NodeId v) { return binary(Kind::Under, a, v); }
+
+NodeId ShaderBuilder::masked(NodeId old_value, NodeId new_value, unsigned mask) {
+  NodeId id = binary(Kind::Masked, old_value, new_value);
+  shader_.expressions[id].mask = mask;
+  return id;
+}
+
+NodeId ShaderBuilder::lookup(NodeId a, int table) {
+  Node node;
+  node.kind = Kind::Lookup;
+  node.operands = {a};
+  node.index = table;
+  return shader_.expressions.add(std::move(node));
+}
+
+NodeId ShaderBuilder::transform(NodeId a, const scene::Matrix4& matrix, Colour bias) {
+  Node node;
+  node.kind = Kind::Transform;
+  node.operands = {a};
+  node.matrix = matrix;
+  node.bias = bias;
+  return shader_.expressions.add(std::move(node));
+}
+
+NodeId ShaderBuilder::scale_bias(NodeId a, Colour scale, Colour bias) {
+  Node node;
+  node.kind = Kind::ScaleBias;
+  node.operands = {a};
+  node.colour = scale;
+  node.bias = bias;
+  return shader_.expressions.add(std::move(node));
+}
+
+NodeId ShaderBuilder::dependent_read(NodeId a, const std::string& name) {
+  Node node;
+  node.kind = Kind::DependentRead;
+  node.operands = {a};
+  node.texture = name;
+  return shader_.expressions.add(std::move(node));
+}
+
+int ShaderBuilder::add_lookup_table(pass::LookupTable table) {
+  for (size_t i = 0; i < shader_.lookup_tables.size(); ++i)
+    if (shader_.lookup_tables[i].function == table.function && shader_.lookup_tables[i].size == table.size)
+      return static_cast<int>(i);
+  shader_.lookup_tables.push_back(std::move(table));
+  return static_cast<int>(shader_.lookup_tables.size() - 1);
+}
+
+int ShaderBuilder::add_hidden_parameter() { return shader_.hidden_parameter_count++; }
+
+NodeId ShaderBuilder::copy_tree(NodeId root) {
+  Node copy = shader_.expressions[root];
+  for (NodeId& operand : copy.operands) operand = copy_tree(operand);
+  return shader_.expressions.add(std::move(copy));
+}
+
+int ShaderBuilder::count_framebuffer_leaves(NodeId root) const {
+  const Node& node = shader_.expressions[root];
+  if (node.kind == Kind::Framebuffer) return 1;
+  int count = 0;
+  for (NodeId operand : node.operands) count += count_framebuffer_leaves(operand);
+  return count;
+}
+
+void ShaderBuilder::replace_framebuffer_leaf(NodeId root, NodeId replacement) {
+  Node& node = shader_.expressions[root];
+  for (NodeId& operand : node.operands) {
+    if (shader_.expressions[operand].kind == Kind::Framebuffer)
+      operand = replacement;
+    else
+      replace_framebuffer_leaf(operand, replacement);
+  }
+}
+
+bool ShaderBuilder::drawable_in_one_pass(NodeId root) const {
+  const Node& node = shader_.expressions[root];
+  switch (node.kind) {
+    case Kind::Constant:
+    case Kind::Parameter:
+    case Kind::Texture:
+    case Kind::Project:
+    case Kind::Environment:
+    case Kind::Ambient:
+    case Kind::Diffuse:
+    case Kind::Specular:
+    case Kind::Variable: return true;
+    default: return false;
+  }
+}
+
+std::vector<Statement>& ShaderBuilder::current_block() { return blocks_.back().statements; }
+
+void ShaderBuilder::flush() {
+  if (!pending_) return;
+  current_block().emplace_back(FramebufferWrite{*pending_, pending_origin_});
+  pending_.reset();
+}
+
+void ShaderBuilder::stamp_origin(NodeId root, const pass::SourceOrigin& origin) {
+  Node& node = shader_.expressions[root];
+  if (!node.origin.file.empty() || node.origin.line != 0) return;  // composed from an earlier statement
+  node.origin = origin;
+  for (NodeId operand : node.operands) stamp_origin(operand, origin);
+}
+
+void ShaderBuilder::assign_framebuffer(NodeId tree, const pass::SourceOrigin& origin) {
+  // Each pass will name the statement that introduced its operator, even after composition.
+  stamp_origin(tree, origin);
+  int reads = count_framebuffer_leaves(tree);
+  if (pending_ && reads == 1) {
+    // Compose: the one read of FB is the pending tree itself.
+    if (shader_.expressions[tree].kind == Kind::Framebuffer)
+      tree = *pending_;
+    else
+      replace_framebuffer_leaf(tree, *pending_);
+  } else if (pending_ && reads > 1) {
+    flush();  // reading FB twice: draw it once, then read the framebuffer
+  }
+  // With no read of FB, the pending value is dead and simply replaced.
+  if (shader_.expressions[tree].kind == Kind::Framebuffer) {
+    if (!pending_) return;  // FB = FB
+  }
+  pending_ = tree;
+  pending_origin_ = origin;
+}
+
+void ShaderBuilder::save_framebuffer(const std::string& name, const pass::SourceOrigin& origin) {
+  saved_.erase(name);
+  redrawn_.erase(name);
+  if (pending_ && drawable_in_one_pass(*pending_)) {
+    redrawn_[name] = copy_tree(*pending_);
+    return;
+  }
+  flush();
+  int index = static_cast<int>(shader_.variable_names.size());
+  shader_.variable_names.push_back(name);
+  saved_[name] = index;
+  current_block().emplace_back(SaveVariable{index, origin});
+}
+
+void ShaderBuilder::begin_if(const Relation& relation, const pass::SourceOrigin& origin) {
+  flush();
+  OpenBlock block;
+  block.conditional = Conditional{relation, {}, {}, origin};
+  blocks_.push_back(std::move(block));
+}
+
+void ShaderBuilder::begin_else() {
+  flush();
+  OpenBlock& block = blocks_.back();
+  MPSHADE_ASSERT(block.conditional && !block.in_else, "else without an open if");
+  block.conditional->then_branch = std::move(block.statements);
+  block.statements.clear();
+  block.in_else = true;
+}
+
+void ShaderBuilder::end_if() {
+  flush();
+  OpenBlock block = std::move(blocks_.back());
+  blocks_.pop_back();
+  MPSHADE_ASSERT(block.conditional.has_value(), "end of an if that was not begun");
+  Conditional conditional = std::move(*block.conditional);
+  (block.in_else ? conditional.else_branch : conditional.then_branch) = std::move(block.statements);
+  current_block().emplace_back(std::move(conditional));
+}
+
+void ShaderBuilder::begin_while(const Relation& relation, int max_iterations, const pass::SourceOrigin& origin) {
+  flush();
+  OpenBlock block;
+  block.loop = Loop{relation, {}, max_iterations, origin};
+  blocks_.push_back(std::move(block));
+}
+
+void ShaderBuilder::end_while() {
+  flush();
+  OpenBlock block = std::move(blocks_.back());
+  blocks_.pop_back();
+  MPSHADE_ASSERT(block.loop.has_value(), "end of a while that was not begun");
+  Loop loop = std::move(*block.loop);
+  loop.body = std::move(block.statements);
+  current_block().emplace_back(std::move(loop));
+}
+
+Shader ShaderBuilder::finish() {
+  flush();
+  MPSHADE_ASSERT(blocks_.size() == 1, "finish with an if or while still open");
+  shader_.body = std::move(blocks_.back().statements);
+  return std::move(shader_);
+}
+
+}  // namespace mpshade::ir

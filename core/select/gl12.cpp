@@ -1,0 +1,404 @@
+// Covers each framebuffer statement's tree with gl12 rules and emits the passes, with stencil-bit
+// allocation for varying control flow and live-range allocation of texture variables.
+#include "core/select/gl12.h"
+
+#include <algorithm>
+#include <functional>
+#include <map>
+#include <set>
+
+#include "core/ir/ir.h"
+#include "core/select/gl12_rules.h"
+#include "core/support/internal_error.h"
+
+namespace mpshade::select {
+
+RuleTable gl12_rule_table(Precision precision, CostModel cost_model) {
+  return gl12::gl12_machine(precision, cost_model).table;
+}
+
+namespace {
+
+using gl12::Action;
+
+constexpr unsigned coverage_bit = 0x80;  // core/gl/pass_executor.h: set by the pre-pass
+
+// The stencil condition under which the current statements run: EQUAL reference under read mask.
+struct Condition {
+  unsigned reference = coverage_bit;
+  unsigned mask = coverage_bit;
+  int depth = 0;  // nesting level of varying conditionals and loops
+};
+
+pass::Stencil test_only(const Condition& condition) {
+  return {true, pass::Comparison::equal,      condition.reference,          condition.mask,
+          0,    pass::StencilOperation::keep, pass::StencilOperation::keep, pass::StencilOperation::keep};
+}
+
+// Texture variables by live range: user variables from their save to their last use, temporaries
+// from their save to the pass that restores them; a released variable is handed out again.
+class TextureVariables {
+ public:
+  int acquire() {
+    if (!free_.empty()) {
+      int v = *free_.begin();
+      free_.erase(free_.begin());
+      return v;
+    }
+    return count_++;
+  }
+  void release(int v) { free_.insert(v); }
+  int count() const { return count_; }
+
+ private:
+  std::set<int> free_;
+  int count_ = 0;
+};
+
+// The last statement position that reads each user variable. Positions number statements in emission
+// order; anything read or written inside a loop lives until the loop's end, because the body repeats.
+class LastUse {
+ public:
+  explicit LastUse(const ir::Shader& shader) : shader_(shader) { walk(shader.body, -1); }
+  int of(int variable) const {
+    auto found = last_.find(variable);
+    return found == last_.end() ? -1 : found->second;
+  }
+
+ private:
+  void note_reads(ir::NodeId root, int position) {
+    const ir::Node& node = shader_.expressions[root];
+    if (node.kind == ir::Kind::Variable) last_[node.index] = std::max(last_[node.index], position);
+    for (ir::NodeId operand : node.operands) note_reads(operand, position);
+  }
+  // loop_end ≥ 0: inside a loop ending at that position.
+  void walk(const std::vector<ir::Statement>& block, int loop_end) {
+    for (const ir::Statement& statement : block) {
+      int position = next_++;
+      if (const auto* write = std::get_if<ir::FramebufferWrite>(&statement)) {
+        note_reads(write->tree, loop_end >= 0 ? loop_end : position);
+      } else if (const auto* save = std::get_if<ir::SaveVariable>(&statement)) {
+        if (loop_end >= 0) last_[save->variable] = std::max(last_[save->variable], loop_end);
+      } else if (const auto* conditional = std::get_if<ir::Conditional>(&statement)) {
+        walk(conditional->then_branch, loop_end);
+        walk(conditional->else_branch, loop_end);
+      } else if (const auto* loop = std::get_if<ir::Loop>(&statement)) {
+        int end = next_ + count(loop->body);
+        walk(loop->body, loop_end >= 0 ? std::max(loop_end, end) : end);
+      }
+    }
+  }
+  int count(const std::vector<ir::Statement>& block) const {
+    int n = 0;
+    for (const ir::Statement& statement : block) {
+      ++n;
+      if (const auto* conditional = std::get_if<ir::Conditional>(&statement))
+        n += count(conditional->then_branch) + count(conditional->else_branch);
+      if (const auto* loop = std::get_if<ir::Loop>(&statement)) n += count(loop->body);
+    }
+    return n;
+  }
+  const ir::Shader& shader_;
+  std::map<int, int> last_;
+  int next_ = 0;
+};
+
+class Emitter {
+ public:
+  Emitter(const ir::Shader& shader, const SelectionOptions& options)
+      : shader_(shader), machine_(gl12::gl12_machine(options.precision, options.cost_model)), last_use_(shader) {}
+
+  SelectionResult run() {
+    result_.program.lookup_tables = shader_.lookup_tables;
+    result_.program.clamp_fragment_colours = shader_.clamp_to_unit_range;
+    emit_block(shader_.body, Condition{});
+    result_.program.texture_variable_count = variables_.count();
+    return std::move(result_);
+  }
+
+ private:
+  // ---- statements ----
+  void emit_block(const std::vector<ir::Statement>& block, const Condition& condition) {
+    for (const ir::Statement& statement : block) {
+      int position = position_++;
+      if (const auto* write = std::get_if<ir::FramebufferWrite>(&statement)) {
+        emit_region(*write, condition);
+      } else if (const auto* save = std::get_if<ir::SaveVariable>(&statement)) {
+        int texture_variable = variables_.acquire();
+        user_variables_[save->variable] = texture_variable;
+        passes().emplace_back(pass::CopyTexturePass{texture_variable, save->origin});
+        if (last_use_.of(save->variable) < 0) release_user_variable(save->variable);  // never read
+      } else if (const auto* conditional = std::get_if<ir::Conditional>(&statement)) {
+        unsigned bit = nesting_bit(condition, conditional->origin);
+        evaluate_relation(conditional->relation, condition, bit, conditional->origin);
+        Condition inside{condition.reference | bit, condition.mask | bit, condition.depth + 1};
+        emit_block(conditional->then_branch, inside);
+        if (!conditional->else_branch.empty()) {
+          Condition otherwise{condition.reference, condition.mask | bit, condition.depth + 1};
+          emit_block(conditional->else_branch, otherwise);
+        }
+      } else if (const auto* loop = std::get_if<ir::Loop>(&statement)) {
+        unsigned bit = nesting_bit(condition, loop->origin);
+        int start = static_cast<int>(passes().size());
+        evaluate_relation(loop->relation, condition, bit, loop->origin);
+        Condition inside{condition.reference | bit, condition.mask | bit, condition.depth + 1};
+        emit_block(loop->body, inside);
+        pass::PassState counting;
+        counting.stencil = test_only(inside);
+        passes().emplace_back(pass::QueryPass{counting, start, loop->max_iterations, loop->origin});
+      }
+      release_dead_variables(position);
+    }
+  }
+
+  unsigned nesting_bit(const Condition& condition, const pass::SourceOrigin& origin) {
+    if (condition.depth >= gl12_max_varying_nesting)
+      throw SelectionError(origin, "varying conditionals and loops nested " + std::to_string(condition.depth + 1) +
+                                       " deep need " + std::to_string(condition.depth + 1) +
+                                       " stencil bits; gl12 has " + std::to_string(gl12_max_varying_nesting) +
+                                       " (8 stencil bits, one marks the object): nest at most " +
+                                       std::to_string(gl12_max_varying_nesting) + " deep");
+    unsigned bit = 1u << condition.depth;
+    result_.program.stencil_bits_used |= bit | coverage_bit;
+    return bit;
+  }
+
+  // Sets `bit` where the relation holds (and `condition` does), clears it elsewhere: a clear, then one
+  // copy pass that moves FB[channel] − value + ½ into alpha, alpha-tests it against ½ and inverts the
+  // (cleared) bit where the test passes. The shift keeps the alpha test's reference inside [0, 1],
+  // where glAlphaFunc clamps it, for any value.
+  void evaluate_relation(const ir::Relation& relation, const Condition& condition, unsigned bit,
+                         const pass::SourceOrigin& origin) {
+    passes().emplace_back(pass::ClearPass{bit, origin});
+    pass::ColourMatrix shift;
+    shift.matrix = scene::Matrix4::identity();
+    for (int row = 0; row < 4; ++row) shift.matrix[row][3] = row == relation.channel ? 1 : 0;
+    if (relation.parameter_slot >= 0)
+      shift.bias_parameter_slot = relation.parameter_slot;
+    else
+      shift.bias = {0, 0, 0, 0.5 - relation.value};
+    pass::PassState state;
+    state.mask = {false, false, false, false};
+    state.alpha_test = {true, relation.comparison, 0.5};
+    state.stencil = {true, pass::Comparison::equal,      condition.reference,          condition.mask,
+                     bit,  pass::StencilOperation::keep, pass::StencilOperation::keep, pass::StencilOperation::invert};
+    passes().emplace_back(pass::CopyPass{shift, state, origin});
+  }
+
+  void release_user_variable(int variable) {
+    auto found = user_variables_.find(variable);
+    if (found == user_variables_.end()) return;
+    variables_.release(found->second);
+    user_variables_.erase(found);
+  }
+
+  void release_dead_variables(int position) {
+    std::vector<int> dead;
+    for (const auto& [variable, texture] : user_variables_)
+      if (last_use_.of(variable) <= position) dead.push_back(variable);
+    for (int variable : dead) release_user_variable(variable);
+  }
+
+  // ---- one framebuffer statement ----
+  void emit_region(const ir::FramebufferWrite& write, const Condition& condition) {
+    SubjectTree tree;
+    std::map<int, ir::NodeId> node_of;  // subject index → IR node
+    flatten(write.tree, tree, node_of);
+    tree.root = 0;
+    Labels labels = label_tree(machine_.table, tree);
+    std::optional<Cover> cover = reduce_tree(machine_.table, tree, labels, gl12::fb);
+    if (!cover) {
+      throw SelectionError(write.origin, "this framebuffer expression has no gl12 passes: " +
+                                             ir::format_tree(shader_.expressions, write.tree) +
+                                             " (an operator gl12 cannot compute; isl+ may need another target)");
+    }
+    result_.explanation +=
+        (write.origin.file.empty() ? std::string("?") : write.origin.file) + ":" + std::to_string(write.origin.line) +
+        ": FB = " + ir::format_tree(shader_.expressions, write.tree) + "\n" + format_cover(machine_.table, *cover);
+    region_ = {&tree, &node_of, &write.origin, &condition};
+    // A dry run finds out whether the incoming framebuffer is read after the region has overwritten
+    // it; if so, it is saved first and such reads restore it.
+    incoming_saved_ = -1;
+    size_t before = passes().size();
+    holds_incoming_ = true;
+    needs_saved_incoming_ = false;
+    emit_fb(*cover);
+    if (needs_saved_incoming_) {
+      passes().resize(before);
+      incoming_saved_ = variables_.acquire();
+      passes().emplace_back(pass::CopyTexturePass{incoming_saved_, write.origin});
+      holds_incoming_ = true;
+      emit_fb(*cover);
+      variables_.release(incoming_saved_);
+      incoming_saved_ = -1;
+    }
+  }
+
+  int flatten(ir::NodeId id, SubjectTree& tree, std::map<int, ir::NodeId>& node_of) {
+    int index = static_cast<int>(tree.nodes.size());
+    tree.nodes.push_back({static_cast<int>(shader_.expressions[id].kind), {}});
+    node_of[index] = id;
+    std::vector<int> children;
+    for (ir::NodeId operand : shader_.expressions[id].operands) children.push_back(flatten(operand, tree, node_of));
+    tree.nodes[static_cast<size_t>(index)].children = std::move(children);
+    return index;
+  }
+
+  const ir::Node& node(const Cover& cover) const { return shader_.expressions[region_.node_of->at(cover.node)]; }
+  const ir::Node& child(const Cover& cover, size_t i) const { return shader_.expressions[node(cover).operands.at(i)]; }
+
+  const pass::SourceOrigin& origin_of(const ir::Node& n) const {
+    return n.origin.line != 0 ? n.origin : *region_.origin;
+  }
+
+  pass::PassState geometry_state() const {
+    pass::PassState state;
+    state.depth = {true, pass::Comparison::equal, false};
+    state.stencil = test_only(*region_.condition);
+    return state;
+  }
+
+  pass::PassState copy_state() const {
+    pass::PassState state;
+    state.stencil = test_only(*region_.condition);
+    return state;
+  }
+
+  void wrote_framebuffer() { holds_incoming_ = false; }
+
+  // A geom cover → the fragment source that draws it, emitting first whatever its temporaries need.
+  // `temporary` receives the texture variable to release after the consuming pass, or −1.
+  pass::FragmentSource prepare_source(const Cover& cover, int& temporary) {
+    const gl12::RuleAction& action = machine_.actions[static_cast<size_t>(cover.rule)];
+    const ir::Node& n = node(cover);
+    switch (action.action) {
+      case Action::source_constant: return pass::ConstantColour{n.colour, -1};
+      case Action::source_parameter: return pass::ConstantColour{{0, 0, 0, 1}, n.index};
+      case Action::source_texture: return pass::TextureLookup{n.texture, n.matrix, n.colour};
+      case Action::source_modulated_texture: {
+        const ir::Node& first = child(cover, 0);
+        const ir::Node& texture = first.kind == ir::Kind::Texture ? first : child(cover, 1);
+        const ir::Node& constant = first.kind == ir::Kind::Texture ? child(cover, 1) : first;
+        pass::Colour modulate;
+        for (size_t c = 0; c < 4; ++c) modulate[c] = texture.colour[c] * constant.colour[c];
+        return pass::TextureLookup{texture.texture, texture.matrix, modulate};
+      }
+      case Action::source_project: return pass::ProjectiveLookup{n.texture, n.matrix};
+      case Action::source_environment: return pass::EnvironmentLookup{n.texture};
+      case Action::source_ambient: return pass::Lighting{pass::LightingTerm::ambient, 0};
+      case Action::source_diffuse: return pass::Lighting{pass::LightingTerm::diffuse, 0};
+      case Action::source_specular: return pass::Lighting{pass::LightingTerm::specular, n.exponent};
+      case Action::source_variable: {
+        auto found = user_variables_.find(n.index);
+        MPSHADE_ASSERT(found != user_variables_.end(), "restore of a variable that holds no texture");
+        return pass::RestoreVariable{found->second};
+      }
+      case Action::source_temporary: {
+        // geom ← tex ← fb: compute the value in the framebuffer, save it, draw it back later.
+        const Cover& saved = cover.operands.at(0);
+        MPSHADE_ASSERT(machine_.actions[static_cast<size_t>(saved.rule)].action == Action::save_temporary,
+                       "a temporary that is not a save");
+        emit_fb(saved.operands.at(0));
+        temporary = variables_.acquire();
+        passes().emplace_back(pass::CopyTexturePass{temporary, origin_of(n)});
+        return pass::RestoreVariable{temporary};
+      }
+      default:
+        MPSHADE_UNREACHABLE("not a geometry-source rule: " +
+                            machine_.table.rules[static_cast<size_t>(cover.rule)].name);
+    }
+  }
+
+  // An fb cover → passes that leave its value in the framebuffer.
+  void emit_fb(const Cover& cover) {
+    const gl12::RuleAction& action = machine_.actions[static_cast<size_t>(cover.rule)];
+    const ir::Node& n = node(cover);
+    const pass::SourceOrigin& origin = origin_of(n);
+    switch (action.action) {
+      case Action::incoming:
+        if (holds_incoming_) return;
+        if (incoming_saved_ < 0) {
+          needs_saved_incoming_ = true;
+          return;
+        }
+        passes().emplace_back(pass::GeomPass{pass::RestoreVariable{incoming_saved_}, pass::Coverage::object_geometry,
+                                             geometry_state(), origin});
+        return;
+      case Action::draw_replace: {
+        int temporary = -1;
+        pass::FragmentSource source = prepare_source(cover.operands.at(0), temporary);
+        passes().emplace_back(pass::GeomPass{source, pass::Coverage::object_geometry, geometry_state(), origin});
+        wrote_framebuffer();
+        if (temporary >= 0) variables_.release(temporary);
+        return;
+      }
+      case Action::draw_blend:
+      case Action::draw_masked: {
+        // Operands in pattern order: one fb and one geom. The geom's temporaries are computed first
+        // (they use the framebuffer), then the fb operand, then the blended draw.
+        size_t geom_index =
+            machine_.table.rules[static_cast<size_t>(cover.operands.at(0).rule)].result == gl12::geom ? 0 : 1;
+        int temporary = -1;
+        pass::FragmentSource source = prepare_source(cover.operands.at(geom_index), temporary);
+        emit_fb(cover.operands.at(1 - geom_index));
+        pass::PassState state = geometry_state();
+        if (action.action == Action::draw_blend) {
+          state.blend = action.blend;
+        } else {
+          state.mask = {(n.mask & 1u) != 0, (n.mask & 2u) != 0, (n.mask & 4u) != 0, (n.mask & 8u) != 0};
+        }
+        passes().emplace_back(pass::GeomPass{source, pass::Coverage::object_geometry, state, origin});
+        wrote_framebuffer();
+        if (temporary >= 0) variables_.release(temporary);
+        return;
+      }
+      case Action::copy_lookup:
+      case Action::copy_transform:
+      case Action::copy_scale_bias:
+      case Action::copy_clamp:
+      case Action::copy_dependent_read: {
+        emit_fb(cover.operands.at(0));
+        pass::PixelOperation operation;
+        if (action.action == Action::copy_lookup) operation = pass::ChannelLookup{n.index};
+        if (action.action == Action::copy_transform) operation = pass::ColourMatrix{n.matrix, n.bias, -1};
+        if (action.action == Action::copy_scale_bias) operation = pass::ScaleBias{n.colour, n.bias};
+        if (action.action == Action::copy_clamp) operation = pass::ScaleBias{{1, 1, 1, 1}, {0, 0, 0, 0}};
+        if (action.action == Action::copy_dependent_read) operation = pass::DependentRead{n.texture};
+        passes().emplace_back(pass::CopyPass{operation, copy_state(), origin});
+        wrote_framebuffer();
+        return;
+      }
+      case Action::nothing: emit_fb(cover.operands.at(0)); return;
+      default:
+        MPSHADE_UNREACHABLE("not a framebuffer rule: " + machine_.table.rules[static_cast<size_t>(cover.rule)].name);
+    }
+  }
+
+  std::vector<pass::Pass>& passes() { return result_.program.passes; }
+
+  const ir::Shader& shader_;
+  gl12::Gl12Machine machine_;
+  LastUse last_use_;
+  SelectionResult result_;
+  TextureVariables variables_;
+  std::map<int, int> user_variables_;  // IR variable → texture variable
+  int position_ = 0;
+
+  struct Region {
+    const SubjectTree* tree = nullptr;
+    const std::map<int, ir::NodeId>* node_of = nullptr;
+    const pass::SourceOrigin* origin = nullptr;
+    const Condition* condition = nullptr;
+  } region_;
+  bool holds_incoming_ = true;
+  bool needs_saved_incoming_ = false;
+  int incoming_saved_ = -1;
+};
+
+}  // namespace
+
+SelectionResult select_gl12(const ir::Shader& shader, const SelectionOptions& options) {
+  return Emitter(shader, options).run();
+}
+
+}  // namespace mpshade::select

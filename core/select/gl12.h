@@ -1,0 +1,50 @@
+// Instruction selection for target gl12: IR shaders → pass programs, one OpenGL operation per pass
+// (the seed paper's model), by the tree matcher over the rule table in gl12_rules.cpp.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include "core/ir/ir.h"
+#include "core/pass/pass.h"
+#include "core/select/tree_matcher.h"
+#include "core/support/precision.h"
+
+namespace mpshade::select {
+
+// What a rule's cost counts. passes: every pass costs 1 (the paper's measure). A second model, the
+// estimated time of each pass kind measured on this machine, is planned (core/select/README.md).
+enum class CostModel { passes };
+
+struct SelectionOptions {
+  Precision precision = Precision::fp32;
+  CostModel cost_model = CostModel::passes;
+};
+
+// A shader the target cannot run, with the source line responsible (a user error, not a bug).
+class SelectionError : public std::runtime_error {
+ public:
+  SelectionError(pass::SourceOrigin origin, const std::string& message)
+      : std::runtime_error(message), origin_(std::move(origin)) {}
+  const pass::SourceOrigin& origin() const { return origin_; }
+
+ private:
+  pass::SourceOrigin origin_;
+};
+
+struct SelectionResult {
+  pass::PassProgram program;
+  std::string explanation;  // per framebuffer statement: the IR tree and the chosen cover with costs
+};
+
+// The gl12 rule table for a precision and cost model (a precision changes what a clamp costs).
+RuleTable gl12_rule_table(Precision precision, CostModel cost_model);
+
+// Selects and emits the passes of a shader. Throws SelectionError for shaders gl12 cannot express
+// (varying conditionals nested deeper than the stencil bits allow, operators with no rule).
+SelectionResult select_gl12(const ir::Shader& shader, const SelectionOptions& options);
+
+// Stencil bits available to varying conditionals and loops: 8 minus the executor's coverage bit.
+inline constexpr int gl12_max_varying_nesting = 7;
+
+}  // namespace mpshade::select

@@ -1,0 +1,117 @@
+// The gl12 rule table: one rule per way of computing a value with one OpenGL pass, written as a
+// machine description (pattern ← cost, action). Patterns are over IR kinds (core/ir/ir_nodes.def).
+#include "core/select/gl12_rules.h"
+
+#include "core/ir/ir.h"
+
+namespace mpshade::select::gl12 {
+
+namespace {
+
+using ir::Kind;
+
+Pattern op(Kind kind, std::vector<Pattern> children = {}) {
+  return Pattern::op(static_cast<int>(kind), std::move(children));
+}
+Pattern nt(Nonterminal symbol) { return Pattern::nonterminal(symbol); }
+
+pass::Blend blending(pass::BlendEquation equation, pass::BlendFactor source, pass::BlendFactor destination) {
+  return {true, equation, source, destination};
+}
+
+// What one pass of each kind costs under a cost model.
+struct PassCosts {
+  double draw, copy, save;
+};
+
+PassCosts pass_costs(CostModel model) {
+  switch (model) {
+    case CostModel::passes: return {1, 1, 1};
+  }
+  return {1, 1, 1};
+}
+
+}  // namespace
+
+Gl12Machine gl12_machine(Precision precision, CostModel cost_model) {
+  using pass::BlendEquation;
+  using pass::BlendFactor;
+  const PassCosts cost = pass_costs(cost_model);
+  // isl's clamp after an add or subtract: an identity copy clamped by fragment clamping, or nothing at
+  // rgba8, whose stores clamp anyway.
+  const double clamp_cost = precision == Precision::rgba8 ? 0 : cost.copy;
+  const Action clamp_action = precision == Precision::rgba8 ? Action::nothing : Action::copy_clamp;
+
+  struct Entry {
+    const char* name;
+    Nonterminal result;
+    Pattern pattern;
+    double cost;
+    RuleAction action;
+  };
+  auto draw = [](pass::Blend b) { return RuleAction{Action::draw_blend, b}; };
+  const pass::Blend modulate = blending(BlendEquation::add, BlendFactor::destination_colour, BlendFactor::zero);
+  const pass::Blend add = blending(BlendEquation::add, BlendFactor::one, BlendFactor::one);
+  const pass::Blend subtract_drawn = blending(BlendEquation::reverse_subtract, BlendFactor::one, BlendFactor::one);
+  const pass::Blend subtract_from_drawn = blending(BlendEquation::subtract, BlendFactor::one, BlendFactor::one);
+  const pass::Blend minimum = blending(BlendEquation::min, BlendFactor::one, BlendFactor::one);
+  const pass::Blend maximum = blending(BlendEquation::max, BlendFactor::one, BlendFactor::one);
+
+  // clang-format off
+  const std::vector<Entry> entries = {
+    // ---- what one geometry pass can draw (the pass that draws it pays) ----
+    {"geom: Constant",                       geom, op(Kind::Constant),    0, {Action::source_constant, {}}},
+    {"geom: Parameter",                      geom, op(Kind::Parameter),   0, {Action::source_parameter, {}}},
+    {"geom: Texture",                        geom, op(Kind::Texture),     0, {Action::source_texture, {}}},
+    {"geom: Multiply(Texture, Constant) — GL_MODULATE", geom, op(Kind::Multiply, {op(Kind::Texture), op(Kind::Constant)}), 0, {Action::source_modulated_texture, {}}},
+    {"geom: Multiply(Constant, Texture) — GL_MODULATE", geom, op(Kind::Multiply, {op(Kind::Constant), op(Kind::Texture)}), 0, {Action::source_modulated_texture, {}}},
+    {"geom: Project",                        geom, op(Kind::Project),     0, {Action::source_project, {}}},
+    {"geom: Environment",                    geom, op(Kind::Environment), 0, {Action::source_environment, {}}},
+    {"geom: Ambient",                        geom, op(Kind::Ambient),     0, {Action::source_ambient, {}}},
+    {"geom: Diffuse",                        geom, op(Kind::Diffuse),     0, {Action::source_diffuse, {}}},
+    {"geom: Specular",                       geom, op(Kind::Specular),    0, {Action::source_specular, {}}},
+    {"geom: Variable — restore a saved variable", geom, op(Kind::Variable), 0, {Action::source_variable, {}}},
+    {"geom: tex — restore a temporary",      geom, nt(tex),               0, {Action::source_temporary, {}}},
+    // ---- saving ----
+    {"tex: fb — copy the framebuffer to a texture", tex, nt(fb),          cost.save, {Action::save_temporary, {}}},
+    // ---- the framebuffer ----
+    {"fb: Framebuffer",                      fb, op(Kind::Framebuffer),   0, {Action::incoming, {}}},
+    {"fb: geom — draw",                      fb, nt(geom),                cost.draw, {Action::draw_replace, {}}},
+    {"fb: Multiply(fb, geom) — blend dst·src", fb, op(Kind::Multiply, {nt(fb), nt(geom)}), cost.draw, draw(modulate)},
+    {"fb: Multiply(geom, fb) — blend dst·src", fb, op(Kind::Multiply, {nt(geom), nt(fb)}), cost.draw, draw(modulate)},
+    {"fb: Add(fb, geom) — blend src + dst",  fb, op(Kind::Add, {nt(fb), nt(geom)}),      cost.draw, draw(add)},
+    {"fb: Add(geom, fb) — blend src + dst",  fb, op(Kind::Add, {nt(geom), nt(fb)}),      cost.draw, draw(add)},
+    {"fb: Subtract(fb, geom) — blend dst − src", fb, op(Kind::Subtract, {nt(fb), nt(geom)}), cost.draw, draw(subtract_drawn)},
+    {"fb: Subtract(geom, fb) — blend src − dst", fb, op(Kind::Subtract, {nt(geom), nt(fb)}), cost.draw, draw(subtract_from_drawn)},
+    {"fb: Minimum(fb, geom) — blend min",    fb, op(Kind::Minimum, {nt(fb), nt(geom)}),  cost.draw, draw(minimum)},
+    {"fb: Minimum(geom, fb) — blend min",    fb, op(Kind::Minimum, {nt(geom), nt(fb)}),  cost.draw, draw(minimum)},
+    {"fb: Maximum(fb, geom) — blend max",    fb, op(Kind::Maximum, {nt(fb), nt(geom)}),  cost.draw, draw(maximum)},
+    {"fb: Maximum(geom, fb) — blend max",    fb, op(Kind::Maximum, {nt(geom), nt(fb)}),  cost.draw, draw(maximum)},
+    {"fb: Blend(fb, geom) — src + dst·(1 − src)", fb, op(Kind::Blend, {nt(fb), nt(geom)}), cost.draw,
+     draw(blending(BlendEquation::add, BlendFactor::one, BlendFactor::one_minus_source_colour))},
+    {"fb: Over(fb, geom) — src·(1 − dst.a) + dst·dst.a", fb, op(Kind::Over, {nt(fb), nt(geom)}), cost.draw,
+     draw(blending(BlendEquation::add, BlendFactor::one_minus_destination_alpha, BlendFactor::destination_alpha))},
+    {"fb: Under(fb, geom) — src·src.a + dst·(1 − src.a)", fb, op(Kind::Under, {nt(fb), nt(geom)}), cost.draw,
+     draw(blending(BlendEquation::add, BlendFactor::source_alpha, BlendFactor::one_minus_source_alpha))},
+    {"fb: Masked(fb, geom) — draw under a colour mask", fb, op(Kind::Masked, {nt(fb), nt(geom)}), cost.draw, {Action::draw_masked, {}}},
+    // ---- pixel operations: one copy pass each ----
+    {"fb: Lookup(fb) — copy through a lookup table", fb, op(Kind::Lookup, {nt(fb)}),    cost.copy, {Action::copy_lookup, {}}},
+    {"fb: Transform(fb) — copy through the colour matrix", fb, op(Kind::Transform, {nt(fb)}), cost.copy, {Action::copy_transform, {}}},
+    {"fb: ScaleBias(fb) — copy with scale and bias", fb, op(Kind::ScaleBias, {nt(fb)}), cost.copy, {Action::copy_scale_bias, {}}},
+    {"fb: Clamp(fb) — clamp to [0, 1]",     fb, op(Kind::Clamp, {nt(fb)}),              clamp_cost, {clamp_action, {}}},
+    {"fb: DependentRead(fb) — pixel texture", fb, op(Kind::DependentRead, {nt(fb)}),    cost.copy, {Action::copy_dependent_read, {}}},
+  };
+  // clang-format on
+
+  Gl12Machine machine;
+  for (int k = 0; k < ir::kind_count; ++k)
+    machine.table.operator_names.emplace_back(ir::kind_name(static_cast<Kind>(k)));
+  machine.table.nonterminal_names = {"fb", "geom", "tex"};
+  for (const Entry& entry : entries) {
+    machine.table.rules.push_back({entry.name, entry.result, entry.pattern, entry.cost, {}});
+    machine.actions.push_back(entry.action);
+  }
+  return machine;
+}
+
+}  // namespace mpshade::select::gl12
