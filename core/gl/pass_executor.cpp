@@ -296,6 +296,33 @@ long long bytes_per_texel(Precision precision) {
   return 16;
 }
 
+// Refuses a program whose texture variables and tables would exceed the budget, naming the first save
+// into a variable beyond it.
+void check_texture_budget(const pass::PassProgram& program, const ExecutionOptions& options, int width, int height) {
+  const long long texel = bytes_per_texel(options.precision);
+  long long fixed = texel * width * height;  // the copy scratch
+  for (const pass::LookupTable& table : program.lookup_tables) fixed += texel * table.size;
+  const long long per_variable = texel * width * height;
+  long long total = fixed + per_variable * program.texture_variable_count;
+  if (total <= options.max_texture_bytes) return;
+  auto megabytes = [](long long bytes) { return std::to_string((bytes + (1 << 20) - 1) >> 20); };
+  long long affordable = (options.max_texture_bytes - fixed) / per_variable;
+  pass::SourceOrigin where;
+  for (const pass::Pass& p : program.passes)
+    if (const auto* save = std::get_if<pass::CopyTexturePass>(&p); save && save->texture_variable >= affordable) {
+      where = save->origin;
+      break;
+    }
+  std::string location = where.file.empty() ? "" : where.file + ":" + std::to_string(where.line) + ": ";
+  throw std::runtime_error(location + "the shader needs " + std::to_string(program.texture_variable_count) +
+                           " texture variables of " + std::to_string(width) + "x" + std::to_string(height) + " at " +
+                           std::string(precision_name(options.precision)) + " (" + megabytes(total) +
+                           " MB with tables and the copy buffer), over the limit of " +
+                           megabytes(options.max_texture_bytes) +
+                           " MB (--max-texture-mb); raise the limit, lower "
+                           "the image size or the precision, or save fewer varying variables at once");
+}
+
 }  // namespace
 
 struct PassExecutor::State {
@@ -435,6 +462,10 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
   GLuint queries[2];
   glGenQueries(2, queries);
   auto frame_start = std::chrono::steady_clock::now();
+
+  if (options.max_texture_bytes > 0) {
+    for (const pass::ObjectProgram& object : objects) check_texture_budget(*object.program, options, width, height);
+  }
 
   for (const pass::ObjectProgram& object : objects) {
     MPSHADE_ASSERT(object.program != nullptr, "object without a pass program");

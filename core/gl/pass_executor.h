@@ -44,6 +44,9 @@ struct ExecutionOptions {
   Precision precision = Precision::fp32;
   pass::Colour background{0, 0, 0, 0};
   bool check_gl_after_every_pass = false;
+  // Texture variables, lookup tables and the copy scratch may use at most this many bytes (0: no
+  // limit); a program over it is refused before any pass runs, naming the save that crosses it.
+  long long max_texture_bytes = 0;
   // Called after every pass with its index and the framebuffer (for --dump-passes).
   std::function<void(int pass_index, const pass::SourceOrigin&, const RenderTarget&)> after_pass;
 };

@@ -256,6 +256,28 @@ TEST(PassExecutor, RunawayLoopIsStoppedWithAClearError) {
   }
 }
 
+TEST(PassExecutor, TextureMemoryOverTheLimitNamesTheSaveAndTheLimit) {
+  testing::gl_context();
+  scene::Scene scene = quad_scene();
+  scene.width = scene.height = 512;  // one fp32 texture variable: 512·512·16 bytes = 4 MB
+  PassProgram program = range_program();
+  program.passes.emplace_back(CopyTexturePass{1, {"big.islp", 12}});
+  program.texture_variable_count = 2;
+  gl::PassExecutor executor(scene, scene::builtin_texture);
+  gl::ExecutionOptions options;
+  options.max_texture_bytes = 9ll << 20;  // scratch + one variable fit (8 MB), the second does not
+  try {
+    executor.run({ObjectProgram{0, &program, {}}}, options);
+    FAIL() << "the texture budget was not enforced";
+  } catch (const std::runtime_error& error) {
+    std::string message = error.what();
+    EXPECT_EQ(message.rfind("big.islp:12: ", 0), 0u) << message;
+    EXPECT_NE(message.find("limit of 9 MB (--max-texture-mb)"), std::string::npos) << message;
+  }
+  options.max_texture_bytes = 13ll << 20;
+  EXPECT_NO_THROW(executor.run({ObjectProgram{0, &program, {}}}, options));
+}
+
 TEST(PassExecutor, UnknownTextureNamesThePass) {
   testing::gl_context();
   scene::Scene scene = quad_scene();
