@@ -1,1 +1,7 @@
-# perf/: see README.md
+# perf/: Google Benchmark suites (see README.md). Benchmarks land in build/bin and are not run by ./ci/test;
+# each has a short "nightly"-labelled ctest so that the nightly run keeps them working.
+add_executable(pass_kind_benchmark pass_kind_benchmark.cpp)
+mpshade_target_defaults(pass_kind_benchmark)
+target_link_libraries(pass_kind_benchmark PRIVATE mpshade_gl benchmark::benchmark)
+add_test(NAME perf.pass_kind_benchmark COMMAND pass_kind_benchmark --benchmark_min_time=0.01)
+set_tests_properties(perf.pass_kind_benchmark PROPERTIES LABELS "nightly;perf")
