@@ -21,6 +21,11 @@ endmacro()
 
 mpshade_require_pkgconfig(OSMESA osmesa libosmesa6-dev)
 mpshade_require_package(OpenImageIO libopenimageio-dev CONFIG)
+# Debian 12's OpenImageIO config names /usr/include/opencv4, which exists only with libopencv-dev (OIIO's
+# OpenCV interop headers, unused here); CMake refuses a target with a missing include directory.
+get_target_property(_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+list(FILTER _oiio_includes EXCLUDE REGEX "opencv4$")
+set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_includes}")
 # Debian 12 ships a broken CMake config for OpenColorIO (it refers to a missing path); pkg-config works.
 mpshade_require_pkgconfig(OPENCOLORIO OpenColorIO libopencolorio-dev)
 mpshade_require_package(GTest libgtest-dev)

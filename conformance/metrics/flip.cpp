@@ -1,0 +1,297 @@
+// LDR-FLIP and HDR-FLIP (definitions in flip.h and README.md).
+#include "conformance/metrics/flip.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
+
+#include "conformance/metrics/flip_color.h"
+#include "conformance/metrics/separable_filter.h"
+#include "core/image/display_transform.h"
+#include "core/image/srgb.h"
+#include "core/support/internal_error.h"
+
+namespace mpshade::metrics {
+
+namespace {
+
+using flip_color::Triple;
+
+// Divides positive weights by their sum and negative weights by the magnitude of theirs.
+void normalise_signed_weights(std::vector<double>& weights) {
+  double positive = 0, negative = 0;
+  for (double weight : weights) (weight > 0 ? positive : negative) += std::abs(weight);
+  for (double& weight : weights) weight /= weight > 0 ? positive : negative;
+}
+
+// The per-image half of LDR-FLIP: everything that does not need the other image.
+struct PreparedImage {
+  Plane hunt_l, hunt_a, hunt_b;  // Hunt-adjusted CIELAB of the CSF-filtered image
+  Plane edge, point;             // feature magnitudes of the unfiltered luminance
+};
+
+float sanitise_display_value(float value) { return std::isnan(value) ? 0.0f : std::clamp(value, 0.0f, 1.0f); }
+
+Plane filter_channel(const Plane& channel, const std::vector<CsfTerm>& terms) {
+  Plane sum(channel.width, channel.height);
+  for (const CsfTerm& term : terms) {
+    Plane filtered = filter_separable(channel, term.kernel, term.kernel);
+    for (std::size_t index = 0; index < sum.values.size(); ++index) sum.values[index] += filtered.values[index];
+  }
+  return sum;
+}
+
+Plane magnitude(const Plane& x, const Plane& y) {
+  Plane result(x.width, x.height);
+  for (std::size_t index = 0; index < result.values.size(); ++index) {
+    result.values[index] = std::hypot(x.values[index], y.values[index]);
+  }
+  return result;
+}
+
+PreparedImage prepare(const image::Image& display_linear_image, const CsfFilters& csf, const FeatureKernels& features) {
+  const int width = display_linear_image.width(), height = display_linear_image.height();
+  Plane opponent[3] = {Plane(width, height), Plane(width, height), Plane(width, height)};
+  Plane luminance(width, height);  // the normalised Y of YCxCz, (Y + 16) / 116 = Y_xyz / Y_white
+  std::span<const image::Rgba> pixels = display_linear_image.pixels();
+  for (std::size_t index = 0; index < pixels.size(); ++index) {
+    const Triple rgb = {sanitise_display_value(pixels[index].r), sanitise_display_value(pixels[index].g),
+                        sanitise_display_value(pixels[index].b)};
+    const Triple ycxcz = flip_color::xyz_to_ycxcz(flip_color::linear_rgb_to_xyz(rgb));
+    for (int channel = 0; channel < 3; ++channel) opponent[channel].values[index] = ycxcz[channel];
+    luminance.values[index] = (ycxcz[0] + 16.0) / 116.0;
+  }
+
+  PreparedImage prepared{Plane(width, height), Plane(width, height), Plane(width, height), {}, {}};
+  Plane filtered[3];
+  for (int channel = 0; channel < 3; ++channel)
+    filtered[channel] = filter_channel(opponent[channel], csf.channel_terms[channel]);
+  for (std::size_t index = 0; index < luminance.values.size(); ++index) {
+    Triple rgb = flip_color::xyz_to_linear_rgb(
+        flip_color::ycxcz_to_xyz({filtered[0].values[index], filtered[1].values[index], filtered[2].values[index]}));
+    for (double& component : rgb) component = std::clamp(component, 0.0, 1.0);
+    const Triple hunt_lab = flip_color::linear_rgb_to_hunt_lab(rgb);
+    prepared.hunt_l.values[index] = hunt_lab[0];
+    prepared.hunt_a.values[index] = hunt_lab[1];
+    prepared.hunt_b.values[index] = hunt_lab[2];
+  }
+
+  prepared.edge = magnitude(filter_separable(luminance, features.first_derivative, features.gaussian),
+                            filter_separable(luminance, features.gaussian, features.first_derivative));
+  prepared.point = magnitude(filter_separable(luminance, features.second_derivative, features.gaussian),
+                             filter_separable(luminance, features.gaussian, features.second_derivative));
+  return prepared;
+}
+
+Plane combine(const PreparedImage& reference, const PreparedImage& test) {
+  Plane result(reference.edge.width, reference.edge.height);
+  for (std::size_t index = 0; index < result.values.size(); ++index) {
+    const double distance = flip_color::hyab(
+        {reference.hunt_l.values[index], reference.hunt_a.values[index], reference.hunt_b.values[index]},
+        {test.hunt_l.values[index], test.hunt_a.values[index], test.hunt_b.values[index]});
+    const double colour = flip_colour_term(distance);
+    const double feature = flip_feature_term(reference.edge.values[index], test.edge.values[index],
+                                             reference.point.values[index], test.point.values[index]);
+    result.values[index] = std::pow(colour, 1.0 - feature);
+  }
+  return result;
+}
+
+void check_same_size(const image::Image& reference, const image::Image& test) {
+  MPSHADE_ASSERT(reference.width() == test.width() && reference.height() == test.height(),
+                 "FLIP of images of different sizes: " + std::to_string(reference.width()) + "x" +
+                     std::to_string(reference.height()) + " and " + std::to_string(test.width()) + "x" +
+                     std::to_string(test.height()));
+}
+
+double luminance_of(const image::Rgba& pixel) {
+  const auto& row = flip_color::linear_rgb_to_xyz_matrix[1];
+  return row[0] * pixel.r + row[1] * pixel.g + row[2] * pixel.b;
+}
+
+bool is_finite(const image::Rgba& pixel) {
+  return std::isfinite(pixel.r) && std::isfinite(pixel.g) && std::isfinite(pixel.b);
+}
+
+// The median as the 50th percentile with linear interpolation between the two middle values.
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const double position = 0.5 * static_cast<double>(values.size() - 1);
+  const std::size_t below = static_cast<std::size_t>(std::floor(position));
+  const std::size_t above = std::min(below + 1, values.size() - 1);
+  return values[below] + (position - static_cast<double>(below)) * (values[above] - values[below]);
+}
+
+// The exposed value x at which the tone mapper reaches t: the positive root of
+// (k0 − t·k3)·x² + (k1 − t·k4)·x + (k2 − t·k5) = 0.
+double tone_mapper_inverse(double t) {
+  const double* k = flip_constants::aces;
+  const double c0 = (k[1] - k[4] * t) / (k[0] - k[3] * t);
+  const double c1 = (k[2] - k[5] * t) / (k[0] - k[3] * t);
+  return -0.5 * c0 + std::sqrt(0.25 * c0 * c0 - c1);
+}
+
+}  // namespace
+
+CsfFilters csf_filters(double pixels_per_degree) {
+  using namespace flip_constants;
+  const double pi = std::numbers::pi;
+  const double widest = std::max({b1[0], b1[1], b1[2], b2[0], b2[1], b2[2]});
+  CsfFilters filters;
+  filters.radius = static_cast<int>(std::ceil(3.0 * std::sqrt(widest / (2.0 * pi * pi)) * pixels_per_degree));
+  const double degrees_per_pixel = 1.0 / pixels_per_degree;
+  for (int channel = 0; channel < 3; ++channel) {
+    // Term k of the 2-D kernel: a_k·√(π/b_k)·g_k(x)·g_k(y) with g_k(i) = exp(−π²(i/ppd)²/b_k), which is
+    // a_k·√(π/b_k)·exp(−π²r²/b_k) as published; the sum of all terms over the square is normalised to 1.
+    struct Term {
+      double scale;
+      std::vector<double> samples;
+    };
+    std::vector<Term> terms;
+    for (auto [a, b] : {std::pair{a1[channel], b1[channel]}, std::pair{a2[channel], b2[channel]}}) {
+      if (a == 0.0) continue;
+      Term term{a * std::sqrt(pi / b), {}};
+      for (int offset = -filters.radius; offset <= filters.radius; ++offset) {
+        const double distance = offset * degrees_per_pixel;
+        term.samples.push_back(std::exp(-pi * pi * distance * distance / b));
+      }
+      terms.push_back(std::move(term));
+    }
+    double total = 0;
+    for (const Term& term : terms) {
+      double sum = 0;
+      for (double sample : term.samples) sum += sample;
+      total += term.scale * sum * sum;
+    }
+    for (const Term& term : terms) {
+      // scale·g⊗g / total = (√(scale/total)·g) ⊗ (√(scale/total)·g)
+      const double factor = std::sqrt(term.scale / total);
+      std::vector<double> kernel = term.samples;
+      for (double& value : kernel) value *= factor;
+      filters.channel_terms[channel].push_back({std::move(kernel)});
+    }
+  }
+  return filters;
+}
+
+FeatureKernels feature_kernels(double pixels_per_degree) {
+  const double sigma = 0.5 * flip_constants::w * pixels_per_degree;
+  FeatureKernels kernels;
+  kernels.radius = static_cast<int>(std::ceil(3.0 * sigma));
+  std::vector<double> gaussian, first, second;
+  for (int x = -kernels.radius; x <= kernels.radius; ++x) {
+    const double g = std::exp(-(x * x) / (2.0 * sigma * sigma));
+    gaussian.push_back(g);
+    first.push_back(-x * g);
+    second.push_back((x * x / (sigma * sigma) - 1.0) * g);
+  }
+  double gaussian_sum = 0;
+  for (double g : gaussian) gaussian_sum += g;
+  for (double& g : gaussian) g /= gaussian_sum;
+  normalise_signed_weights(first);
+  normalise_signed_weights(second);
+  kernels.gaussian = std::move(gaussian);
+  kernels.first_derivative = std::move(first);
+  kernels.second_derivative = std::move(second);
+  return kernels;
+}
+
+double flip_colour_term(double hyab_distance) {
+  using namespace flip_constants;
+  static const double cmax = flip_color::maximum_colour_difference(qc);
+  const double powered = std::pow(hyab_distance, qc);
+  const double knee = pc * cmax;
+  if (powered < knee) return pt / knee * powered;
+  return pt + (powered - knee) / (cmax - knee) * (1.0 - pt);
+}
+
+double flip_feature_term(double reference_edge, double test_edge, double reference_point, double test_point) {
+  const double difference = std::max(std::abs(reference_edge - test_edge), std::abs(reference_point - test_point));
+  return std::pow(difference / std::numbers::sqrt2, flip_constants::qf);
+}
+
+Plane ldr_flip(const image::Image& reference, const image::Image& test, double pixels_per_degree) {
+  check_same_size(reference, test);
+  const CsfFilters csf = csf_filters(pixels_per_degree);
+  const FeatureKernels features = feature_kernels(pixels_per_degree);
+  return combine(prepare(reference, csf, features), prepare(test, csf, features));
+}
+
+image::Image display_linear(const image::Image& scene_linear) {
+  image::Image result = image::DisplayTransform::instance().apply(scene_linear);
+  for (image::Rgba& pixel : result.pixels()) {
+    for (float* channel : {&pixel.r, &pixel.g, &pixel.b}) *channel = static_cast<float>(image::srgb_decode(*channel));
+  }
+  return result;
+}
+
+double aces_tone_map(double exposed) {
+  if (std::isinf(exposed)) return exposed > 0 ? 1.0 : 0.0;
+  const double* k = flip_constants::aces;
+  const double mapped =
+      (k[0] * exposed * exposed + k[1] * exposed + k[2]) / (k[3] * exposed * exposed + k[4] * exposed + k[5]);
+  return std::clamp(mapped, 0.0, 1.0);
+}
+
+ExposureRange hdr_exposure_range(const image::Image& reference, const HdrFlipOptions& options) {
+  std::vector<double> luminances;
+  luminances.reserve(reference.pixel_count());
+  for (const image::Rgba& pixel : reference.pixels()) {
+    if (!is_finite(pixel)) continue;  // the census reports these; they must not set the exposures
+    luminances.push_back(luminance_of({std::max(pixel.r, 0.0f), std::max(pixel.g, 0.0f), std::max(pixel.b, 0.0f)}));
+  }
+  ExposureRange range;
+  const double brightest = luminances.empty() ? 0.0 : *std::max_element(luminances.begin(), luminances.end());
+  if (brightest > 0) {
+    const double x_target = tone_mapper_inverse(flip_constants::exposure_target);
+    double middle = median(luminances);
+    if (middle <= 0) {
+      // Deviation from the reference implementation, whose stop exposure is then infinite: with more than
+      // half of the pixels black (an object on a black background), use the median of the lit pixels.
+      std::erase_if(luminances, [](double luminance) { return luminance <= 0; });
+      middle = median(luminances);
+    }
+    range.start = std::log2(x_target / brightest);
+    range.stop = std::log2(x_target / middle);
+  }
+  if (options.start_exposure) range.start = *options.start_exposure;
+  if (options.stop_exposure) range.stop = *options.stop_exposure;
+  range.count = options.exposure_count.value_or(std::max(2, static_cast<int>(std::ceil(range.stop - range.start))));
+  MPSHADE_ASSERT(range.count >= 1, "HDR-FLIP needs at least one exposure, got " + std::to_string(range.count));
+  return range;
+}
+
+HdrFlipResult hdr_flip(const image::Image& reference, const image::Image& test, const HdrFlipOptions& options) {
+  check_same_size(reference, test);
+  HdrFlipResult result{Plane(reference.width(), reference.height()), hdr_exposure_range(reference, options)};
+  const CsfFilters csf = csf_filters(options.pixels_per_degree);
+  const FeatureKernels features = feature_kernels(options.pixels_per_degree);
+  const ExposureRange& range = result.exposures;
+  const double step = range.count > 1 ? (range.stop - range.start) / (range.count - 1) : 0.0;
+
+  auto tone_mapped = [](const image::Image& hdr, double scale) {
+    image::Image ldr = hdr;
+    for (image::Rgba& pixel : ldr.pixels()) {
+      for (float* channel : {&pixel.r, &pixel.g, &pixel.b}) {
+        const double value = std::isnan(*channel) ? 0.0 : std::max(static_cast<double>(*channel), 0.0);
+        *channel = static_cast<float>(aces_tone_map(scale * value));
+      }
+    }
+    return ldr;
+  };
+  for (int exposure = 0; exposure < range.count; ++exposure) {
+    const double scale = std::exp2(range.start + exposure * step);
+    // The tone-mapped values are display-linear; the reference implementation's sRGB encode before its
+    // LDR-FLIP (which decodes again) is the identity and is left out.
+    const Plane map = combine(prepare(tone_mapped(reference, scale), csf, features),
+                              prepare(tone_mapped(test, scale), csf, features));
+    for (std::size_t index = 0; index < map.values.size(); ++index) {
+      result.map.values[index] = std::max(result.map.values[index], map.values[index]);
+    }
+  }
+  return result;
+}
+
+}  // namespace mpshade::metrics

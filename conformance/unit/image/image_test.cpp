@@ -1,0 +1,195 @@
+// core/image: the image type, the sRGB functions, reading and atomic writing, and the OCIO display transform.
+#include "core/image/image.h"
+
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "core/image/display_transform.h"
+#include "core/image/image_io.h"
+#include "core/image/srgb.h"
+#include "core/support/internal_error.h"
+
+namespace mpshade::image {
+namespace {
+
+namespace fs = std::filesystem;
+
+class ImageFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    folder_ = fs::temp_directory_path() / ("mpshade-image-test-" + std::to_string(::getpid()) + "-" +
+                                           ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(folder_);
+  }
+  void TearDown() override { fs::remove_all(folder_); }
+  fs::path path(const std::string& name) const { return folder_ / name; }
+  // Writes raw samples with OpenImageIO directly, as another program would.
+  void write_raw(const fs::path& file, int width, int height, int channels, OIIO::TypeDesc type,
+                 const std::vector<float>& samples) const {
+    auto output = OIIO::ImageOutput::create(file.string());
+    ASSERT_TRUE(output);
+    ASSERT_TRUE(output->open(file.string(), OIIO::ImageSpec(width, height, channels, type)));
+    ASSERT_TRUE(output->write_image(OIIO::TypeDesc::FLOAT, samples.data()));
+    ASSERT_TRUE(output->close());
+  }
+  std::size_t files_in_folder() const {
+    return static_cast<std::size_t>(std::distance(fs::directory_iterator(folder_), fs::directory_iterator()));
+  }
+
+  fs::path folder_;
+};
+
+TEST(Image, TopRowFirstAndCheckedAccess) {
+  Image picture(3, 2, {0.1f, 0.2f, 0.3f, 1});
+  picture.at(2, 1) = {1, 2, 3, 4};
+  EXPECT_EQ(picture.pixels()[5], (Rgba{1, 2, 3, 4}));  // (x, y) = (2, 1) is index y·width + x
+  EXPECT_EQ(picture.channel_data()[5 * 4 + 2], 3.0f);
+  EXPECT_THROW(picture.at(3, 0), InternalError);
+  EXPECT_THROW(Image(0, 4), InternalError);
+}
+
+TEST(Srgb, TransferFunctionsOfIec61966) {
+  EXPECT_NEAR(srgb_encode(0.5), 0.7353569831, 1e-10);  // 1.055·0.5^(1/2.4) − 0.055
+  EXPECT_NEAR(srgb_decode(0.5), 0.2140411405, 1e-10);  // ((0.5 + 0.055)/1.055)^2.4
+  EXPECT_DOUBLE_EQ(srgb_decode(0.04), 0.04 / 12.92);   // linear segment
+  EXPECT_DOUBLE_EQ(srgb_encode(0.002), 12.92 * 0.002);
+  EXPECT_NEAR(srgb_decode(srgb_encode(0.3)), 0.3, 1e-12);
+  EXPECT_DOUBLE_EQ(srgb_decode(1.0), 1.0);
+}
+
+TEST(DisplayTransform, ShippedConfigClampsThenEncodesSrgb) {
+  unsetenv("OCIO");
+  const DisplayTransform transform;
+  EXPECT_NE(transform.description().find("built-in"), std::string::npos);
+  Image scene(4, 1);
+  scene.at(0, 0) = {0.5f, 0.0031308f, 0.18f, 0.25f};
+  scene.at(1, 0) = {2.0f, -1.0f, 1.0f, 7.0f};
+  scene.at(2, 0) = {0.001f, 0.9f, 0.04f, 1};
+  const Image display = transform.apply(scene);
+  EXPECT_NEAR(display.at(0, 0).r, srgb_encode(0.5), 1e-5);
+  EXPECT_NEAR(display.at(0, 0).g, srgb_encode(0.0031308), 1e-5);
+  EXPECT_NEAR(display.at(0, 0).b, srgb_encode(0.18), 1e-5);
+  EXPECT_EQ(display.at(0, 0).a, 0.25f);  // alpha untouched
+  EXPECT_NEAR(display.at(1, 0).r, 1.0, 1e-6);
+  EXPECT_NEAR(display.at(1, 0).g, 0.0, 1e-6);
+  EXPECT_EQ(display.at(1, 0).a, 7.0f);
+  EXPECT_NEAR(display.at(2, 0).r, srgb_encode(0.001), 1e-5);
+  EXPECT_NEAR(display.at(2, 0).g, srgb_encode(0.9), 1e-5);
+}
+
+TEST_F(ImageFiles, OcioEnvironmentVariableOverridesTheConfig) {
+  // A config whose default view is the identity: $OCIO must win over the shipped one.
+  std::ofstream(path("identity.ocio")) << "ocio_profile_version: 2\n"
+                                          "roles: {default: linear, scene_linear: linear}\n"
+                                          "displays:\n  Plain:\n    - !<View> {name: Same, colorspace: linear}\n"
+                                          "colorspaces:\n  - !<ColorSpace> {name: linear, isdata: false}\n";
+  setenv("OCIO", path("identity.ocio").c_str(), 1);
+  const DisplayTransform transform;
+  const Image display = transform.apply(Image(1, 1, {0.5f, 2.0f, -1.0f, 1}));
+  EXPECT_EQ(display.at(0, 0), (Rgba{0.5f, 2.0f, -1.0f, 1}));
+  EXPECT_NE(transform.description().find("$OCIO="), std::string::npos);
+  setenv("OCIO", path("missing.ocio").c_str(), 1);
+  EXPECT_THROW(DisplayTransform(), ImageFileError);
+  unsetenv("OCIO");
+}
+
+TEST_F(ImageFiles, ExrRoundTripKeepsEveryFloat) {
+  Image picture(3, 2);
+  const float values[] = {0.0f,
+                          -0.0f,
+                          1e-40f,
+                          -2.5f,
+                          65504.0f,
+                          1e30f,
+                          std::numeric_limits<float>::quiet_NaN(),
+                          std::numeric_limits<float>::infinity()};
+  for (std::size_t i = 0; i < 3 * 2 * 4; ++i)
+    picture.channel_data()[i] = values[i % 8] * (1 + static_cast<float>(i / 8));
+  write_exr(picture, path("round.exr"));
+  const ImageFile file = read_image(path("round.exr"));
+  EXPECT_EQ(file.storage, SampleStorage::binary32);
+  EXPECT_TRUE(file.scene_linear);
+  EXPECT_EQ(file.channel_count, 4);
+  ASSERT_EQ(file.image.width(), 3);
+  ASSERT_EQ(file.image.height(), 2);
+  for (std::size_t i = 0; i < 3 * 2 * 4; ++i) {
+    EXPECT_EQ(std::bit_cast<std::uint32_t>(file.image.channel_data()[i]),
+              std::bit_cast<std::uint32_t>(picture.channel_data()[i]))
+        << i;
+  }
+}
+
+TEST_F(ImageFiles, PngIsWrittenThroughTheDisplayTransformAndReadBackDecoded) {
+  Image picture(2, 1, {0.5f, 0.0f, 1.0f, 1.0f});
+  picture.at(1, 0) = {4.0f, -1.0f, 0.2f, 0.5f};
+  write_png(picture, path("out.png"));
+  const ImageFile file = read_image(path("out.png"));
+  EXPECT_EQ(file.storage, SampleStorage::unorm8);
+  EXPECT_FALSE(file.scene_linear);
+  // 0.5 → sRGB 0.735357 → code round(187.52) = 188 → decoded ((188/255 + 0.055)/1.055)^2.4 = 0.502886.
+  EXPECT_NEAR(file.image.at(0, 0).r, 0.502886, 1e-5);
+  EXPECT_EQ(file.image.at(0, 0).g, 0.0f);
+  EXPECT_EQ(file.image.at(0, 0).b, 1.0f);
+  EXPECT_EQ(file.image.at(1, 0).r, 1.0f);  // clamped
+  // 0.2 → sRGB 0.484525 → code round(123.55) = 124 → decoded 0.201556.
+  EXPECT_NEAR(file.image.at(1, 0).b, srgb_decode(124 / 255.0), 1e-6);
+  EXPECT_NEAR(file.image.at(1, 0).b, 0.201556, 1e-6);
+  EXPECT_FLOAT_EQ(file.image.at(1, 0).a, 128 / 255.0f);  // alpha 0.5 stored linearly: round(127.5) = 128
+}
+
+TEST_F(ImageFiles, WritesLeaveNoTemporaryFilesAndFailuresNameTheFile) {
+  write_exr(Image(2, 2), path("a.exr"));
+  write_png(Image(2, 2), path("b.png"));
+  EXPECT_EQ(files_in_folder(), 2u);
+  try {
+    write_exr(Image(2, 2), path("no/such/folder/c.exr"));
+    FAIL() << "writing into a missing folder succeeded";
+  } catch (const ImageFileError& error) {
+    EXPECT_NE(std::string(error.what()).find("c.exr"), std::string::npos) << error.what();
+  }
+  EXPECT_EQ(files_in_folder(), 2u);
+}
+
+TEST_F(ImageFiles, ChannelCountsOneToFourAndNoMore) {
+  write_raw(path("grey.exr"), 1, 1, 1, OIIO::TypeDesc::HALF, {0.25f});
+  const ImageFile grey = read_image(path("grey.exr"));
+  EXPECT_EQ(grey.storage, SampleStorage::binary16);
+  EXPECT_EQ(grey.image.at(0, 0), (Rgba{0.25f, 0.25f, 0.25f, 1}));
+  write_raw(path("grey_alpha.tif"), 1, 1, 2, OIIO::TypeDesc::FLOAT, {0.5f, 0.75f});
+  EXPECT_EQ(read_image(path("grey_alpha.tif")).image.at(0, 0), (Rgba{0.5f, 0.5f, 0.5f, 0.75f}));
+  write_raw(path("rgb.png"), 1, 1, 3, OIIO::TypeDesc::UINT16, {1.0f, 0.0f, 1.0f});
+  const ImageFile rgb = read_image(path("rgb.png"));
+  EXPECT_EQ(rgb.storage, SampleStorage::unorm16);
+  EXPECT_EQ(rgb.image.at(0, 0), (Rgba{1, 0, 1, 1}));
+  write_raw(path("five.exr"), 1, 1, 5, OIIO::TypeDesc::FLOAT, {1, 2, 3, 4, 5});
+  try {
+    read_image(path("five.exr"));
+    FAIL() << "a five-channel image was accepted";
+  } catch (const ImageFileError& error) {
+    EXPECT_NE(std::string(error.what()).find("five.exr"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("5 channels"), std::string::npos) << error.what();
+  }
+}
+
+TEST_F(ImageFiles, UnreadableFilesAreNamed) {
+  std::ofstream(path("text.png")) << "not an image";
+  for (const char* name : {"missing.exr", "text.png"}) {
+    try {
+      read_image(path(name));
+      FAIL() << name << " was read";
+    } catch (const ImageFileError& error) {
+      EXPECT_NE(std::string(error.what()).find(name), std::string::npos) << error.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mpshade::image

@@ -1,0 +1,48 @@
+// Reading and writing image files through OpenImageIO.
+//
+// Reading: PNG, EXR, TIFF and anything else OpenImageIO reads. Files stored as integers (8- or 16-bit)
+// are sRGB-encoded unless they say they are linear (OpenImageIO's "oiio:ColorSpace" = "Linear"), and are
+// decoded to linear; files stored as floats (half or float EXR, float TIFF) are scene-linear already.
+// One channel is grey (copied to R, G, B), two are grey + alpha, three are RGB (alpha 1), four RGBA;
+// any other count is refused.
+//
+// Writing is atomic: the file is written under a temporary name in the destination folder and renamed
+// over the destination only when complete, so a reader never sees a half-written image.
+#pragma once
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "core/image/image.h"
+
+namespace mpshade::image {
+
+// A problem with an image file the user gave or asked for (unreadable, unsupported, unwritable).
+// The message names the file; callers report it as a user error (exit 1), never as an internal error.
+class ImageFileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// How the samples of a file were stored: decides whether it is scene-linear and which ULP applies.
+enum class SampleStorage { unorm8, unorm16, binary16, binary32, other };
+
+struct ImageFile {
+  Image image;  // linear RGBA, top row first
+  SampleStorage storage = SampleStorage::other;
+  int channel_count = 0;      // as stored in the file (1 to 4)
+  bool scene_linear = false;  // float samples: scene-linear; integer samples: display-referred (sRGB-decoded)
+};
+
+// Reads any image OpenImageIO can read. Throws ImageFileError naming the file on any failure.
+ImageFile read_image(const std::filesystem::path& path);
+
+// Writes RGBA binary32 OpenEXR, values exactly as given (NaN and infinity included).
+void write_exr(const Image& image, const std::filesystem::path& path);
+
+// Writes an 8-bit RGBA PNG of a scene-linear image through the OpenColorIO display transform
+// (display_transform.h); alpha is clamped to [0,1] and written linearly. Every PNG mpshade writes goes here.
+void write_png(const Image& image, const std::filesystem::path& path);
+
+}  // namespace mpshade::image
