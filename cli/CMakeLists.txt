@@ -12,4 +12,5 @@ add_executable(mpshade
   command_perf.cpp
   command_info.cpp)
 mpshade_target_defaults(mpshade)
-target_link_libraries(mpshade PRIVATE mpshade_support mpshade_gl CLI11::CLI11)
+target_link_libraries(mpshade PRIVATE mpshade_support mpshade_gl mpshade_image mpshade_metrics CLI11::CLI11
+                                      nlohmann_json::nlohmann_json)

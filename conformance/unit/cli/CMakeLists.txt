@@ -4,3 +4,11 @@ foreach(case help-lists-subcommands version-names-commit subcommand-help unknown
   add_test(NAME cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:mpshade> ${case})
   set_tests_properties(cli.${case} PROPERTIES LABELS "unit;cli")
 endforeach()
+
+# mpshade diff (issue 6): images are made by the script itself with oiiotool.
+foreach(case diff-identical-images-give-zero diff-constant-greys-hand-derived diff-png-is-srgb-decoded
+             diff-fail-above-gates-on-the-mean diff-nan-in-test-always-fails diff-bad-inputs-exit-1
+             diff-bad-options-are-usage-errors diff-heatmap-is-a-magma-png diff-swapping-changes-only-hdr-exposures)
+  add_test(NAME cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/diff_test.sh $<TARGET_FILE:mpshade> ${case})
+  set_tests_properties(cli.${case} PROPERTIES LABELS "unit;cli;metrics")
+endforeach()
