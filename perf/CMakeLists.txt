@@ -1,1 +1,7 @@
-# perf/: see README.md
+# perf/: Google Benchmark suites (see README.md). Benchmarks land in build/bin and are not run by ./ci/test;
+# each has a short "nightly"-labelled ctest so that the nightly run keeps them working.
+add_executable(flip_benchmark flip_benchmark.cpp)
+mpshade_target_defaults(flip_benchmark)
+target_link_libraries(flip_benchmark PRIVATE mpshade_metrics benchmark::benchmark)
+add_test(NAME perf.flip_benchmark COMMAND flip_benchmark --benchmark_min_time=0.01)
+set_tests_properties(perf.flip_benchmark PROPERTIES LABELS "nightly;perf")

@@ -35,20 +35,19 @@ struct PreparedImage {
 float sanitise_display_value(float value) { return std::isnan(value) ? 0.0f : std::clamp(value, 0.0f, 1.0f); }
 
 Plane filter_channel(const Plane& channel, const std::vector<CsfTerm>& terms) {
-  Plane sum(channel.width, channel.height);
-  for (const CsfTerm& term : terms) {
-    Plane filtered = filter_separable(channel, term.kernel, term.kernel);
+  Plane sum = filter_separable(channel, terms.front().kernel, terms.front().kernel);
+  for (std::size_t term = 1; term < terms.size(); ++term) {
+    const Plane filtered = filter_separable(channel, terms[term].kernel, terms[term].kernel);
     for (std::size_t index = 0; index < sum.values.size(); ++index) sum.values[index] += filtered.values[index];
   }
   return sum;
 }
 
-Plane magnitude(const Plane& x, const Plane& y) {
-  Plane result(x.width, x.height);
-  for (std::size_t index = 0; index < result.values.size(); ++index) {
-    result.values[index] = std::hypot(x.values[index], y.values[index]);
-  }
-  return result;
+// √(x² + y²) per pixel, in place of x.
+Plane magnitude(Plane x, const Plane& y) {
+  for (std::size_t index = 0; index < x.values.size(); ++index)
+    x.values[index] = std::hypot(x.values[index], y.values[index]);
+  return x;
 }
 
 PreparedImage prepare(const image::Image& display_linear_image, const CsfFilters& csf, const FeatureKernels& features) {
