@@ -50,7 +50,7 @@ std::filesystem::path temporary_name_for(const std::filesystem::path& destinatio
 }
 
 // Writes `channels` (width × height × 4 floats) as `stored_type` under a temporary name, then renames.
-void write_atomically(const float* channels, int width, int height, OIIO::TypeDesc stored_type,
+void write_atomically(const float* channels, int width, int height, const OIIO::TypeDesc& stored_type,
                       const std::string& colour_space, const std::filesystem::path& destination) {
   std::filesystem::path temporary = temporary_name_for(destination);
   auto fail = [&](const std::string& why) {

@@ -32,7 +32,7 @@ class ImageFiles : public ::testing::Test {
   void TearDown() override { fs::remove_all(folder_); }
   fs::path path(const std::string& name) const { return folder_ / name; }
   // Writes raw samples with OpenImageIO directly, as another program would.
-  void write_raw(const fs::path& file, int width, int height, int channels, OIIO::TypeDesc type,
+  void write_raw(const fs::path& file, int width, int height, int channels, const OIIO::TypeDesc& type,
                  const std::vector<float>& samples) const {
     auto output = OIIO::ImageOutput::create(file.string());
     ASSERT_TRUE(output);
@@ -111,8 +111,11 @@ TEST_F(ImageFiles, ExrRoundTripKeepsEveryFloat) {
                           1e30f,
                           std::numeric_limits<float>::quiet_NaN(),
                           std::numeric_limits<float>::infinity()};
-  for (std::size_t i = 0; i < 3 * 2 * 4; ++i)
-    picture.channel_data()[i] = values[i % 8] * (1 + static_cast<float>(i / 8));
+  constexpr std::size_t channel_count = std::size_t{3} * 2 * 4;
+  for (std::size_t i = 0; i < channel_count; ++i) {
+    const std::size_t repeat = i / 8;  // 0, 1, 2: each value three times, scaled differently
+    picture.channel_data()[i] = values[i % 8] * (1.0f + static_cast<float>(repeat));
+  }
   write_exr(picture, path("round.exr"));
   const ImageFile file = read_image(path("round.exr"));
   EXPECT_EQ(file.storage, SampleStorage::binary32);
@@ -120,7 +123,7 @@ TEST_F(ImageFiles, ExrRoundTripKeepsEveryFloat) {
   EXPECT_EQ(file.channel_count, 4);
   ASSERT_EQ(file.image.width(), 3);
   ASSERT_EQ(file.image.height(), 2);
-  for (std::size_t i = 0; i < 3 * 2 * 4; ++i) {
+  for (std::size_t i = 0; i < channel_count; ++i) {
     EXPECT_EQ(std::bit_cast<std::uint32_t>(file.image.channel_data()[i]),
               std::bit_cast<std::uint32_t>(picture.channel_data()[i]))
         << i;

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -68,10 +69,10 @@ TEST(LdrFlip, ConstantGreysGiveTheRemappedColourTerm) {
   //   HyAB = 18.993840; HyAB^0.7 = 7.852880; cmax = 41.276098 (flip_color_test), pc·cmax = 16.510439;
   //   7.852880 < 16.510439, so ΔE_c = 0.95 · 7.852880 / 16.510439 = 0.451850.
   const Plane map = ldr_flip(constant_image(24, 16, 0.5f, 0.5f, 0.5f), constant_image(24, 16, 0.25f, 0.25f, 0.25f));
-  for (float value : map.values) ASSERT_NEAR(value, 0.451850, 2e-5);
+  for (double value : map.values) ASSERT_NEAR(value, 0.4518496, 1e-6);
   const ErrorStatistics statistics = summarize(map);
-  EXPECT_NEAR(statistics.mean, 0.451850, 2e-5);
-  EXPECT_NEAR(statistics.weighted_median, 0.451850, 2e-5);
+  EXPECT_NEAR(statistics.mean, 0.4518496, 1e-6);
+  EXPECT_NEAR(statistics.weighted_median, 0.4518496, 1e-6);
   EXPECT_NEAR(statistics.min, statistics.max, 1e-6);
 }
 
@@ -80,13 +81,13 @@ TEST(LdrFlip, ConstantRedAgainstBlueIsAboveTheKnee) {
   // −34.8356); HyAB = 20.9438 + √(17.0668² + 70.6151²) = 93.5920; ^0.7 = 23.9810 > 16.5104, so
   // ΔE_c = 0.95 + (23.9810 − 16.5104)/(41.2761 − 16.5104)·0.05 = 0.965083 (the oracle, unrounded: 0.965079).
   const Plane map = ldr_flip(constant_image(16, 16, 1, 0, 0), constant_image(16, 16, 0, 0, 1));
-  for (float value : map.values) ASSERT_NEAR(value, 0.965079, 2e-5);
+  for (double value : map.values) ASSERT_NEAR(value, 0.965079023, 1e-6);
 }
 
 TEST(LdrFlip, ConstantImagesDoNotDependOnPixelsPerDegree) {
   const image::Image a = constant_image(12, 12, 0.5f, 0.5f, 0.5f), b = constant_image(12, 12, 0.25f, 0.25f, 0.25f);
-  EXPECT_NEAR(ldr_flip(a, b, 10.0).values[0], 0.451850, 2e-5);
-  EXPECT_NEAR(ldr_flip(a, b, 200.0).values[0], 0.451850, 2e-5);
+  EXPECT_NEAR(ldr_flip(a, b, 10.0).values[0], 0.4518496, 1e-6);
+  EXPECT_NEAR(ldr_flip(a, b, 200.0).values[0], 0.4518496, 1e-6);
 }
 
 TEST(LdrFlip, OnePixelShiftMatchesTheOracleAndStaysLocal) {
@@ -98,11 +99,11 @@ TEST(LdrFlip, OnePixelShiftMatchesTheOracleAndStaysLocal) {
   const image::Image reference = step_image(32, 6, 16, 0.2f, 0.8f), test = step_image(32, 6, 17, 0.2f, 0.8f);
   const Plane map = ldr_flip(reference, test);
   for (int y = 0; y < 6; ++y) {
-    for (int x = 0; x < 32; ++x) ASSERT_NEAR(map.at(x, y), oracle[x], 2e-5) << x << "," << y;
+    for (int x = 0; x < 32; ++x) ASSERT_NEAR(map.at(x, y), oracle[x], 1e-6) << x << "," << y;
   }
   // Farther than the widest kernel radius (10) from both edges, nothing differs at all.
   for (int x : {0, 5, 28, 31}) EXPECT_EQ(map.at(x, 3), 0.0f) << x;
-  EXPECT_NEAR(summarize(map).mean, 0.056624900, 2e-6);  // oracle
+  EXPECT_NEAR(summarize(map).mean, 0.056624900, 1e-7);  // oracle
 }
 
 TEST(LdrFlip, SingleBrightDotIsSeenThroughThePointTerm) {
@@ -112,11 +113,11 @@ TEST(LdrFlip, SingleBrightDotIsSeenThroughThePointTerm) {
   image::Image dot = black;
   dot.at(10, 10) = {1, 1, 1, 1};
   const Plane map = ldr_flip(black, dot);
-  EXPECT_NEAR(map.at(10, 10), 0.864906476, 2e-5);
-  EXPECT_NEAR(map.at(11, 10), 0.763490710, 2e-5);
-  EXPECT_NEAR(map.at(13, 10), 0.133710977, 2e-5);
+  EXPECT_NEAR(map.at(10, 10), 0.864906476, 1e-7);
+  EXPECT_NEAR(map.at(11, 10), 0.763490710, 1e-7);
+  EXPECT_NEAR(map.at(13, 10), 0.133710977, 1e-7);
   EXPECT_NEAR(map.at(0, 0), 0.0, 1e-6);
-  EXPECT_NEAR(summarize(map).mean, 0.032452553, 2e-6);
+  EXPECT_NEAR(summarize(map).mean, 0.032452553, 1e-8);
   // Rotating the picture by 90° rotates the map (the edge and point detectors are isotropic in x and y).
   EXPECT_NEAR(map.at(10, 13), map.at(13, 10), 1e-6);
   EXPECT_NEAR(map.at(7, 10), map.at(13, 10), 1e-6);
@@ -135,8 +136,10 @@ TEST(LdrFlip, GeneralPairAgreesWithTheOracle) {
     pixel.b = std::clamp(pixel.b + delta.b - 0.1f, 0.0f, 1.0f);
   }
   const Plane map = ldr_flip(reference, test);
-  EXPECT_NEAR(summarize(map).mean, 0.122101278, 1e-4);  // the issue asks for 1e-3 against the reference
-  EXPECT_NEAR(map.at(5, 9), 0.123421317, 1e-4);
+  // The issue asks for 1e-3 in the mean against the reference implementation; the two definitions agree
+  // to about 2e-8 (the published inverse matrix against the oracle's exact one).
+  EXPECT_NEAR(summarize(map).mean, 0.122101278, 1e-7);
+  EXPECT_NEAR(map.at(5, 9), 0.123421317, 1e-7);
 }
 
 TEST(LdrFlip, IsSymmetricInItsInputs) {

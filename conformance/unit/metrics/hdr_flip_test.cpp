@@ -93,7 +93,7 @@ TEST(HdrFlip, AgreesWithTheOracle) {
   EXPECT_NEAR(result.exposures.start, -1.820320413885, 1e-6);
   EXPECT_NEAR(result.exposures.stop, -0.790768631297, 1e-6);
   EXPECT_EQ(result.exposures.count, 2);
-  EXPECT_NEAR(summarize(result.map).mean, 0.093851344, 1e-4);
+  EXPECT_NEAR(summarize(result.map).mean, 0.093851344, 1e-6);
 }
 
 TEST(HdrFlip, SwappingChangesTheExposuresBecauseTheyComeFromReference) {
@@ -103,7 +103,7 @@ TEST(HdrFlip, SwappingChangesTheExposuresBecauseTheyComeFromReference) {
   EXPECT_NEAR(swapped.exposures.start, -3.238631436436, 1e-6);
   EXPECT_NEAR(swapped.exposures.stop, -0.928272155047, 1e-6);
   EXPECT_EQ(swapped.exposures.count, 3);
-  EXPECT_NEAR(summarize(swapped.map).mean, 0.135478918, 1e-4);
+  EXPECT_NEAR(summarize(swapped.map).mean, 0.135478918, 1e-6);
   // With the exposures fixed, HDR-FLIP is as symmetric as LDR-FLIP.
   HdrFlipOptions fixed;
   fixed.start_exposure = -2.0, fixed.stop_exposure = 0.0, fixed.exposure_count = 3;

@@ -60,7 +60,7 @@ TEST(UlpPosition, Binary32PositionIsTheOrderedBitPattern) {
   EXPECT_EQ(ulp_position(std::ldexp(1.0, -149), FloatFormat::binary32), 1.0);  // smallest subnormal
   EXPECT_EQ(ulp_position(std::numeric_limits<float>::max(), FloatFormat::binary32), 2139095039.0);  // 0x7F7FFFFF
   // Every bit pattern of finite floats, sampled with a stride: position = ordered index.
-  for (std::uint64_t bits = 0; bits < 0xFFFFFFFFu; bits += 7919 * 13) {
+  for (std::uint64_t bits = 0; bits < 0xFFFFFFFFu; bits += std::uint64_t{7919} * 13) {
     const float value = std::bit_cast<float>(static_cast<std::uint32_t>(bits));
     if (!std::isfinite(value)) continue;
     ASSERT_EQ(ulp_position(value, FloatFormat::binary32), ordered_index(value)) << std::hex << bits;
