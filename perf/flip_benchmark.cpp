@@ -35,6 +35,15 @@ void BM_LdrFlip512(benchmark::State& state) {
 }
 BENCHMARK(BM_LdrFlip512)->Unit(benchmark::kMillisecond);
 
+// The conformance runner's case: one evaluator compares many pairs of one size, so its planes are reused.
+void BM_LdrFlip512Reused(benchmark::State& state) {
+  const Image reference = benchmark_image(512, 1, 0.02f, 1.0f), test = benchmark_image(512, 2, 0.06f, 1.0f);
+  mpshade::metrics::FlipEvaluator evaluator;
+  for (auto _ : state) benchmark::DoNotOptimize(evaluator.ldr(reference, test).values.data());
+  state.SetItemsProcessed(state.iterations() * 512 * 512);
+}
+BENCHMARK(BM_LdrFlip512Reused)->Unit(benchmark::kMillisecond);
+
 void BM_HdrFlip512(benchmark::State& state) {
   const Image reference = benchmark_image(512, 1, 0.02f, 8.0f), test = benchmark_image(512, 2, 0.06f, 8.0f);
   int exposures = 0;

@@ -32,42 +32,61 @@ struct PreparedImage {
   Plane edge, point;             // feature magnitudes of the unfiltered luminance
 };
 
+// The planes of one FLIP evaluation, reused for both images of the pair and for every HDR exposure, so that
+// an evaluation touches its memory once (on this kind of machine first-touch page faults of fresh planes
+// cost as much as the filtering).
+struct FlipWorkspace {
+  Plane opponent[3];       // YCxCz of the image
+  Plane luminance;         // the normalised Y of YCxCz, (Y + 16) / 116 = Y_xyz / Y_white
+  Plane filtered[3];       // CSF-filtered YCxCz
+  Plane second_term;       // the second Gaussian of a two-term CSF
+  Plane along_x, along_y;  // feature responses
+  PreparedImage reference, test;
+  Plane map;  // one LDR-FLIP map
+};
+
 float sanitise_display_value(float value) { return std::isnan(value) ? 0.0f : std::clamp(value, 0.0f, 1.0f); }
 
-Plane filter_channel(const Plane& channel, const std::vector<CsfTerm>& terms) {
-  Plane sum = filter_separable(channel, terms.front().kernel, terms.front().kernel);
+void filter_channel(const Plane& channel, const std::vector<CsfTerm>& terms, Plane& second_term, Plane& sum) {
+  filter_separable(channel, terms.front().kernel, terms.front().kernel, sum);
   for (std::size_t term = 1; term < terms.size(); ++term) {
-    const Plane filtered = filter_separable(channel, terms[term].kernel, terms[term].kernel);
-    for (std::size_t index = 0; index < sum.values.size(); ++index) sum.values[index] += filtered.values[index];
+    filter_separable(channel, terms[term].kernel, terms[term].kernel, second_term);
+    for (std::size_t index = 0; index < sum.values.size(); ++index) sum.values[index] += second_term.values[index];
   }
-  return sum;
 }
 
-// √(x² + y²) per pixel, in place of x.
-Plane magnitude(Plane x, const Plane& y) {
-  for (std::size_t index = 0; index < x.values.size(); ++index)
-    x.values[index] = std::hypot(x.values[index], y.values[index]);
-  return x;
+// The magnitude √(x² + y²) of a feature detector's responses along x and y.
+void detect_feature(const Plane& luminance, const std::vector<double>& derivative, const std::vector<double>& gaussian,
+                    FlipWorkspace& workspace, Plane& magnitude) {
+  filter_separable(luminance, derivative, gaussian, workspace.along_x);
+  filter_separable(luminance, gaussian, derivative, workspace.along_y);
+  magnitude.reshape(luminance.width, luminance.height);
+  for (std::size_t index = 0; index < magnitude.values.size(); ++index) {
+    magnitude.values[index] = std::hypot(workspace.along_x.values[index], workspace.along_y.values[index]);
+  }
 }
 
-PreparedImage prepare(const image::Image& display_linear_image, const CsfFilters& csf, const FeatureKernels& features) {
+void prepare(const image::Image& display_linear_image, const CsfFilters& csf, const FeatureKernels& features,
+             FlipWorkspace& workspace, PreparedImage& prepared) {
   const int width = display_linear_image.width(), height = display_linear_image.height();
-  Plane opponent[3] = {Plane(width, height), Plane(width, height), Plane(width, height)};
-  Plane luminance(width, height);  // the normalised Y of YCxCz, (Y + 16) / 116 = Y_xyz / Y_white
+  for (Plane& plane : workspace.opponent) plane.reshape(width, height);
+  workspace.luminance.reshape(width, height);
   std::span<const image::Rgba> pixels = display_linear_image.pixels();
   for (std::size_t index = 0; index < pixels.size(); ++index) {
     const Triple rgb = {sanitise_display_value(pixels[index].r), sanitise_display_value(pixels[index].g),
                         sanitise_display_value(pixels[index].b)};
     const Triple ycxcz = flip_color::xyz_to_ycxcz(flip_color::linear_rgb_to_xyz(rgb));
-    for (int channel = 0; channel < 3; ++channel) opponent[channel].values[index] = ycxcz[channel];
-    luminance.values[index] = (ycxcz[0] + 16.0) / 116.0;
+    for (int channel = 0; channel < 3; ++channel) workspace.opponent[channel].values[index] = ycxcz[channel];
+    workspace.luminance.values[index] = (ycxcz[0] + 16.0) / 116.0;
   }
 
-  PreparedImage prepared{Plane(width, height), Plane(width, height), Plane(width, height), {}, {}};
-  Plane filtered[3];
-  for (int channel = 0; channel < 3; ++channel)
-    filtered[channel] = filter_channel(opponent[channel], csf.channel_terms[channel]);
-  for (std::size_t index = 0; index < luminance.values.size(); ++index) {
+  for (int channel = 0; channel < 3; ++channel) {
+    filter_channel(workspace.opponent[channel], csf.channel_terms[channel], workspace.second_term,
+                   workspace.filtered[channel]);
+  }
+  for (Plane* plane : {&prepared.hunt_l, &prepared.hunt_a, &prepared.hunt_b}) plane->reshape(width, height);
+  const Plane* filtered = workspace.filtered;
+  for (std::size_t index = 0; index < pixels.size(); ++index) {
     Triple rgb = flip_color::xyz_to_linear_rgb(
         flip_color::ycxcz_to_xyz({filtered[0].values[index], filtered[1].values[index], filtered[2].values[index]}));
     for (double& component : rgb) component = std::clamp(component, 0.0, 1.0);
@@ -77,15 +96,12 @@ PreparedImage prepare(const image::Image& display_linear_image, const CsfFilters
     prepared.hunt_b.values[index] = hunt_lab[2];
   }
 
-  prepared.edge = magnitude(filter_separable(luminance, features.first_derivative, features.gaussian),
-                            filter_separable(luminance, features.gaussian, features.first_derivative));
-  prepared.point = magnitude(filter_separable(luminance, features.second_derivative, features.gaussian),
-                             filter_separable(luminance, features.gaussian, features.second_derivative));
-  return prepared;
+  detect_feature(workspace.luminance, features.first_derivative, features.gaussian, workspace, prepared.edge);
+  detect_feature(workspace.luminance, features.second_derivative, features.gaussian, workspace, prepared.point);
 }
 
-Plane combine(const PreparedImage& reference, const PreparedImage& test) {
-  Plane result(reference.edge.width, reference.edge.height);
+void combine(const PreparedImage& reference, const PreparedImage& test, Plane& result) {
+  result.reshape(reference.edge.width, reference.edge.height);
   for (std::size_t index = 0; index < result.values.size(); ++index) {
     const double distance = flip_color::hyab(
         {reference.hunt_l.values[index], reference.hunt_a.values[index], reference.hunt_b.values[index]},
@@ -95,7 +111,14 @@ Plane combine(const PreparedImage& reference, const PreparedImage& test) {
                                              reference.point.values[index], test.point.values[index]);
     result.values[index] = std::pow(colour, 1.0 - feature);
   }
-  return result;
+}
+
+// LDR-FLIP of two display-linear images of the same size, in the workspace's map.
+void evaluate_ldr_flip(const image::Image& reference, const image::Image& test, const CsfFilters& csf,
+                       const FeatureKernels& features, FlipWorkspace& workspace) {
+  prepare(reference, csf, features, workspace, workspace.reference);
+  prepare(test, csf, features, workspace, workspace.test);
+  combine(workspace.reference, workspace.test, workspace.map);
 }
 
 void check_same_size(const image::Image& reference, const image::Image& test) {
@@ -212,10 +235,8 @@ double flip_feature_term(double reference_edge, double test_edge, double referen
 }
 
 Plane ldr_flip(const image::Image& reference, const image::Image& test, double pixels_per_degree) {
-  check_same_size(reference, test);
-  const CsfFilters csf = csf_filters(pixels_per_degree);
-  const FeatureKernels features = feature_kernels(pixels_per_degree);
-  return combine(prepare(reference, csf, features), prepare(test, csf, features));
+  FlipEvaluator evaluator(pixels_per_degree);
+  return evaluator.ldr(reference, test);
 }
 
 image::Image display_linear(const image::Image& scene_linear) {
@@ -258,18 +279,41 @@ ExposureRange hdr_exposure_range(const image::Image& reference, const HdrFlipOpt
   if (options.start_exposure) range.start = *options.start_exposure;
   if (options.stop_exposure) range.stop = *options.stop_exposure;
   range.count = options.exposure_count.value_or(std::max(2, static_cast<int>(std::ceil(range.stop - range.start))));
-  MPSHADE_ASSERT(range.count >= 1, "HDR-FLIP needs at least one exposure, got " + std::to_string(range.count));
   return range;
 }
 
 HdrFlipResult hdr_flip(const image::Image& reference, const image::Image& test, const HdrFlipOptions& options) {
-  check_same_size(reference, test);
-  HdrFlipResult result{Plane(reference.width(), reference.height()), hdr_exposure_range(reference, options)};
-  const CsfFilters csf = csf_filters(options.pixels_per_degree);
-  const FeatureKernels features = feature_kernels(options.pixels_per_degree);
-  const ExposureRange& range = result.exposures;
-  const double step = range.count > 1 ? (range.stop - range.start) / (range.count - 1) : 0.0;
+  FlipEvaluator evaluator(options.pixels_per_degree);
+  return evaluator.hdr(reference, test, hdr_exposure_range(reference, options));
+}
 
+struct FlipEvaluator::State {
+  double pixels_per_degree;
+  CsfFilters csf;
+  FeatureKernels features;
+  FlipWorkspace workspace;
+};
+
+FlipEvaluator::FlipEvaluator(double pixels_per_degree)
+    : state_(std::make_unique<State>(
+          State{pixels_per_degree, csf_filters(pixels_per_degree), feature_kernels(pixels_per_degree), {}})) {}
+
+FlipEvaluator::~FlipEvaluator() = default;
+
+double FlipEvaluator::pixels_per_degree() const { return state_->pixels_per_degree; }
+
+const Plane& FlipEvaluator::ldr(const image::Image& reference, const image::Image& test) {
+  check_same_size(reference, test);
+  evaluate_ldr_flip(reference, test, state_->csf, state_->features, state_->workspace);
+  return state_->workspace.map;
+}
+
+HdrFlipResult FlipEvaluator::hdr(const image::Image& reference, const image::Image& test,
+                                 const ExposureRange& exposures) {
+  check_same_size(reference, test);
+  MPSHADE_ASSERT(exposures.count >= 1, "HDR-FLIP needs at least one exposure, got " + std::to_string(exposures.count));
+  HdrFlipResult result{Plane(reference.width(), reference.height()), exposures};
+  const double step = exposures.count > 1 ? (exposures.stop - exposures.start) / (exposures.count - 1) : 0.0;
   auto tone_mapped = [](const image::Image& hdr, double scale) {
     image::Image ldr = hdr;
     for (image::Rgba& pixel : ldr.pixels()) {
@@ -280,12 +324,13 @@ HdrFlipResult hdr_flip(const image::Image& reference, const image::Image& test, 
     }
     return ldr;
   };
-  for (int exposure = 0; exposure < range.count; ++exposure) {
-    const double scale = std::exp2(range.start + exposure * step);
+  const Plane& map = state_->workspace.map;
+  for (int exposure = 0; exposure < exposures.count; ++exposure) {
+    const double scale = std::exp2(exposures.start + exposure * step);
     // The tone-mapped values are display-linear; the reference implementation's sRGB encode before its
     // LDR-FLIP (which decodes again) is the identity and is left out.
-    const Plane map = combine(prepare(tone_mapped(reference, scale), csf, features),
-                              prepare(tone_mapped(test, scale), csf, features));
+    evaluate_ldr_flip(tone_mapped(reference, scale), tone_mapped(test, scale), state_->csf, state_->features,
+                      state_->workspace);
     for (std::size_t index = 0; index < map.values.size(); ++index) {
       result.map.values[index] = std::max(result.map.values[index], map.values[index]);
     }

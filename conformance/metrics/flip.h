@@ -7,6 +7,7 @@
 // Both return a per-pixel map in [0,1] (0 = indistinguishable). Inputs are linear RGB; alpha is ignored.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <span>
 #include <vector>
@@ -93,5 +94,27 @@ struct HdrFlipResult {
 // HDR-FLIP: for each exposure c, LDR-FLIP of tone_map(2^c · max(value, 0)); the per-pixel maximum.
 // Non-finite channel values: NaN counts as 0, +∞ as saturating every exposure (the census reports them).
 HdrFlipResult hdr_flip(const image::Image& reference, const image::Image& test, const HdrFlipOptions& options = {});
+
+// A reusable FLIP evaluation at one number of pixels per degree: it keeps its kernels and working planes
+// between calls, so a caller comparing many images of one size (the conformance runner) touches that memory
+// once; fresh planes cost about as much as the filtering (perf/README.md). ldr_flip and hdr_flip above use a
+// temporary one. One evaluator per thread.
+class FlipEvaluator {
+ public:
+  explicit FlipEvaluator(double pixels_per_degree = default_pixels_per_degree);
+  ~FlipEvaluator();
+  FlipEvaluator(const FlipEvaluator&) = delete;
+  FlipEvaluator& operator=(const FlipEvaluator&) = delete;
+
+  double pixels_per_degree() const;
+  // As ldr_flip(); the map stays valid until the next call.
+  const Plane& ldr(const image::Image& reference, const image::Image& test);
+  // As hdr_flip(), over the given exposures (hdr_exposure_range gives the default ones).
+  HdrFlipResult hdr(const image::Image& reference, const image::Image& test, const ExposureRange& exposures);
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 }  // namespace mpshade::metrics

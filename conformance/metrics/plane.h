@@ -20,6 +20,13 @@ struct Plane {
         height(plane_height),
         values(static_cast<std::size_t>(plane_width) * static_cast<std::size_t>(plane_height), fill) {}
 
+  // Gives the plane this size, keeping its storage when the size is already right (the values are then
+  // stale: callers overwrite every one). Lets a workspace reuse memory across images of one size.
+  void reshape(int plane_width, int plane_height) {
+    if (plane_width == width && plane_height == height) return;
+    *this = Plane(plane_width, plane_height);
+  }
+
   double& at(int x, int y) { return values[static_cast<std::size_t>(y) * width + x]; }
   double at(int x, int y) const { return values[static_cast<std::size_t>(y) * width + x]; }
 };

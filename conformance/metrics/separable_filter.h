@@ -12,7 +12,9 @@
 
 namespace mpshade::metrics {
 
-// Both kernels must have odd sizes.
+// Both kernels must have odd sizes. Writes into `output` (reshaped to the input's size, its storage reused).
+void filter_separable(const Plane& input, std::span<const double> horizontal, std::span<const double> vertical,
+                      Plane& output);
 Plane filter_separable(const Plane& input, std::span<const double> horizontal, std::span<const double> vertical);
 
 }  // namespace mpshade::metrics

@@ -149,6 +149,25 @@ TEST(LdrFlip, IsSymmetricInItsInputs) {
   for (std::size_t i = 0; i < forward.values.size(); ++i) ASSERT_DOUBLE_EQ(forward.values[i], backward.values[i]);
 }
 
+TEST(LdrFlip, ImagesSmallerThanTheKernelsUseClampedBorders) {
+  // 1 × 1 and 1 × 5 images: every tap reads a clamped pixel, so a constant pair still gives ΔE_c exactly.
+  EXPECT_NEAR(ldr_flip(constant_image(1, 1, 0.5f, 0.5f, 0.5f), constant_image(1, 1, 0.25f, 0.25f, 0.25f)).values[0],
+              0.4518496, 1e-6);
+  const Plane column = ldr_flip(constant_image(1, 5, 0.5f, 0.5f, 0.5f), constant_image(1, 5, 0.25f, 0.25f, 0.25f));
+  for (double value : column.values) EXPECT_NEAR(value, 0.4518496, 1e-6);
+}
+
+TEST(FlipEvaluator, ReusedBuffersGiveTheSameMapsAcrossPairsAndSizes) {
+  const image::Image a = lcg_image(20, 12, 1, 1.0), b = lcg_image(20, 12, 2, 1.0);
+  const image::Image c = lcg_image(7, 9, 3, 1.0), d = lcg_image(7, 9, 4, 1.0);
+  const Plane first = ldr_flip(a, b);
+  FlipEvaluator evaluator;
+  EXPECT_EQ(evaluator.ldr(a, b).values, first.values);
+  EXPECT_EQ(evaluator.ldr(c, d).values, ldr_flip(c, d).values);  // a different size in between
+  EXPECT_EQ(evaluator.ldr(a, b).values, first.values);
+  EXPECT_EQ(evaluator.ldr(a, a).values, std::vector<double>(a.pixel_count(), 0.0));
+}
+
 TEST(LdrFlip, DisplayLinearClampsSceneLinearValues) {
   // The shipped display transform clamps to [0,1] before the sRGB encoding; decoding returns the clamped value.
   image::Image scene(2, 2);
