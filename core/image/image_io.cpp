@@ -86,6 +86,11 @@ ImageFile read_image(const std::filesystem::path& path) {
                          " channels; mpshade reads 1 (grey), 2 (grey, alpha), 3 (RGB) or 4 (RGBA)");
   }
   if (spec.width <= 0 || spec.height <= 0) throw ImageFileError(quoted(path) + " has no pixels");
+  // Two channels are only meaningful as grey + alpha; an EXR with, say, R and G would be misread as that.
+  if (spec.nchannels == 2 && spec.alpha_channel != 1) {
+    throw ImageFileError(quoted(path) + " has 2 channels (" + std::string(spec.channel_name(0)) + ", " +
+                         std::string(spec.channel_name(1)) + ") that are not grey and alpha");
+  }
   // EXR may store each channel differently; the widest one decides (a half alpha beside float RGB).
   OIIO::TypeDesc stored = spec.format;
   for (const OIIO::TypeDesc& channel_format : spec.channelformats) {

@@ -3,8 +3,8 @@
 // Reading: PNG, EXR, TIFF and anything else OpenImageIO reads. Files stored as integers (8- or 16-bit)
 // are sRGB-encoded unless they say they are linear (OpenImageIO's "oiio:ColorSpace" = "Linear"), and are
 // decoded to linear; files stored as floats (half or float EXR, float TIFF) are scene-linear already.
-// One channel is grey (copied to R, G, B), two are grey + alpha, three are RGB (alpha 1), four RGBA;
-// any other count is refused.
+// One channel is grey (copied to R, G, B), two are grey + alpha (other pairs are refused), three are RGB
+// (alpha 1), four RGBA; any other count is refused.
 //
 // Writing is atomic: the file is written under a temporary name in the destination folder and renamed
 // over the destination only when complete, so a reader never sees a half-written image.

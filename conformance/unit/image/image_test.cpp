@@ -166,8 +166,10 @@ TEST_F(ImageFiles, ChannelCountsOneToFourAndNoMore) {
   const ImageFile grey = read_image(path("grey.exr"));
   EXPECT_EQ(grey.storage, SampleStorage::binary16);
   EXPECT_EQ(grey.image.at(0, 0), (Rgba{0.25f, 0.25f, 0.25f, 1}));
-  write_raw(path("grey_alpha.tif"), 1, 1, 2, OIIO::TypeDesc::FLOAT, {0.5f, 0.75f});
-  EXPECT_EQ(read_image(path("grey_alpha.tif")).image.at(0, 0), (Rgba{0.5f, 0.5f, 0.5f, 0.75f}));
+  write_raw(path("grey_alpha.png"), 1, 1, 2, OIIO::TypeDesc::UINT8, {1.0f, 0.6f});
+  EXPECT_EQ(read_image(path("grey_alpha.png")).image.at(0, 0), (Rgba{1.0f, 1.0f, 1.0f, 153 / 255.0f}));
+  write_raw(path("red_green.exr"), 1, 1, 2, OIIO::TypeDesc::FLOAT, {0.5f, 0.75f});  // channels R, G
+  EXPECT_THROW(read_image(path("red_green.exr")), ImageFileError);
   write_raw(path("rgb.png"), 1, 1, 3, OIIO::TypeDesc::UINT16, {1.0f, 0.0f, 1.0f});
   const ImageFile rgb = read_image(path("rgb.png"));
   EXPECT_EQ(rgb.storage, SampleStorage::unorm16);
