@@ -72,7 +72,11 @@ case "$case_name" in
     # NaN in REF only is reported, not a failure.
     run diff "$work/nan.exr" "$work/ref.exr" --metric nan --json
     [[ $status -eq 0 ]] || fail "NaN in REF only exited $status"
-    [[ $(json_field nan reference_only) == 16 ]] || fail "reference_only count" ;;
+    [[ $(json_field nan reference_only) == 16 ]] || fail "reference_only count"
+    # The census map: every pixel fails, so every pixel is red.
+    run diff "$work/ref.exr" "$work/nan.exr" --metric nan --heatmap "$work/census.png"
+    oiiotool "$work/census.png" --printstats | grep -q "Constant Color: 255.00 0.00 0.00 255.00 (of 255)" \
+      || fail "the census map of an all-NaN TEST is not all red" ;;
   diff-bad-inputs-exit-1)
     constant 0.5,0.5,0.5 16x16 float a.exr
     constant 0.5,0.5,0.5 8x8 float small.exr
@@ -87,7 +91,10 @@ case "$case_name" in
     [[ $status -eq 1 ]] && grep -q "five.exr' has 5 channels" "$err" || fail "five channels: status $status"
     run diff "$work/a.exr" "$work/a.png" --metric ulp
     [[ $status -eq 1 ]] && grep -q "a.png' stores integers" "$err" || fail "ulp of a PNG: status $status"
-    for file in "$out" "$err"; do [[ $(grep -c "error:" "$file") -le 1 ]] || fail "more than one error line"; done ;;
+    for file in "$out" "$err"; do [[ $(grep -c "error:" "$file") -le 1 ]] || fail "more than one error line"; done
+    OCIO=$work/missing.ocio run diff "$work/a.exr" "$work/a.exr" --metric flip
+    [[ $status -eq 1 ]] && grep -q "OpenColorIO display transform from \$OCIO=.*missing.ocio" "$err" \
+      || fail "a bad \$OCIO: status $status" ;;
   diff-bad-options-are-usage-errors)
     constant 0.5,0.5,0.5 8x8 float a.exr
     for options in "--metric frobnicate" "--ppd -1" "--ppd abc" "--metric psnr --fail-above 20" \
