@@ -35,6 +35,11 @@ function(mpshade_add_gtest name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} GTest::gtest GTest::gmock GTest::gtest_main)
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-    PROPERTIES LABELS "${ARG_LABELS}"
+    TEST_LIST ${name}_TESTS
     DISCOVERY_TIMEOUT 60)
+  # Labels are set by a script that ctest includes after the discovered tests: passing a list of labels
+  # through gtest_discover_tests(PROPERTIES ...) splits it, leaving every case with only the first.
+  set(label_script ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
+  file(WRITE ${label_script} "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${ARG_LABELS}\")\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${label_script})
 endfunction()
