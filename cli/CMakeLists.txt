@@ -12,4 +12,4 @@ add_executable(mpshade
   command_perf.cpp
   command_info.cpp)
 mpshade_target_defaults(mpshade)
-target_link_libraries(mpshade PRIVATE mpshade_support mpshade_gl CLI11::CLI11)
+target_link_libraries(mpshade PRIVATE mpshade_support mpshade_gl mpshade_lang CLI11::CLI11)
