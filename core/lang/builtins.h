@@ -16,13 +16,15 @@
 namespace mpshade::lang {
 
 // Every built-in function, by the semantics it has (one entry may have several signatures).
-#define MPSHADE_BUILTIN_FUNCTIONS(X)                                                                                   \
-  X(abs)                                                                                                               \
-  X(acos) X(asin) X(atan) X(ceil) X(clamp) X(cos) X(exp) X(floor) X(inverse) X(log) X(max) X(min) X(mod)               \
-      X(perspective) X(pow) X(rotate) X(round) X(scale) X(sign) X(sin) X(smoothstep) X(spline) X(sqrt) X(step) X(tan)  \
-          X(translate) X(color) X(matrix) X(texture) X(environment) X(project) X(transform) X(lookup) X(blend) X(over) \
-              X(under) X(setupLight) X(ambient) X(diffuse) X(runDiffuse) X(specular) X(runSpecular) X(mix) X(dot)      \
-                  X(length) X(normalize) X(noise)
+// clang-format off
+#define MPSHADE_BUILTIN_FUNCTIONS(X) \
+  X(abs) X(acos) X(asin) X(atan) X(ceil) X(clamp) X(cos) X(exp) \
+  X(floor) X(inverse) X(log) X(max) X(min) X(mod) X(perspective) X(pow) \
+  X(rotate) X(round) X(scale) X(sign) X(sin) X(smoothstep) X(spline) X(sqrt) \
+  X(step) X(tan) X(translate) X(color) X(matrix) X(texture) X(environment) X(project) \
+  X(transform) X(lookup) X(blend) X(over) X(under) X(setupLight) X(ambient) X(diffuse) \
+  X(runDiffuse) X(specular) X(runSpecular) X(mix) X(dot) X(length) X(normalize) X(noise)
+// clang-format on
 
 enum class BuiltinFunction : unsigned char {
 #define MPSHADE_BUILTIN_ENUM(name) name,

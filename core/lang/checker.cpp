@@ -580,7 +580,8 @@ class Checker {
     }
     // In isl, would an isl+ signature have accepted these arguments?
     if (dialect_ == Dialect::isl && best_overload(builtin_overloads(call.callee, Dialect::isl_plus), call.arguments)) {
-      diagnostics_.error(call.callee_range, "'" + call.callee + "' " + argument_list(call.arguments) + isl_plus_hint);
+      diagnostics_.error(call.callee_range,
+                         "'" + call.callee + "' with arguments " + argument_list(call.arguments) + isl_plus_hint);
       return set_type(call, Type::error());
     }
     std::vector<const BuiltinSignature*> same_count;
@@ -618,13 +619,13 @@ class Checker {
   void check_user_call(Call& call, const Symbol& symbol) {
     const FunctionDef& function = *symbol.function;
     call.function = &function;
+    if (function.shader) {
+      diagnostics_.error(call.callee_range, "'" + call.callee + "' is a shader and cannot be called");
+      return set_type(call, Type::error());
+    }
     if (&function == current_function_) {
       diagnostics_.error(call.callee_range, "recursive call to '" + call.callee +
                                                 "': ISL functions cannot recurse (each call is expanded into passes)");
-      return set_type(call, Type::error());
-    }
-    if (function.shader) {
-      diagnostics_.error(call.callee_range, "'" + call.callee + "' is a shader and cannot be called");
       return set_type(call, Type::error());
     }
     if (call.arguments.size() != function.parameters.size()) {
@@ -917,7 +918,7 @@ class Checker {
       bool by_element = !(root.is_array() && depth == 0);
       if (root.data_class == DataClass::parameter && by_element) {
         diagnostics_.error(index.range, std::string("parameter ") + base_type_name(root.base) +
-                                            "s cannot be set by element (spec VI.B, VI.C)");
+                                            " values cannot be set by element (spec VI.B, VI.C)");
         mark_checked_subtree(*target);
         return result;
       }
@@ -1142,7 +1143,11 @@ class Checker {
         size = 1;
       }
       type = Type{DataClass::uniform, colors ? BaseType::color : BaseType::float_, size};
-      if (list) check_initializer(declaration.initializer, type, "table '" + declaration.name + "'");
+      if (list && !list->elements.empty()) {
+        check_initializer(declaration.initializer, type, "table '" + declaration.name + "'");
+      } else if (declaration.initializer) {
+        check_expr_or_mark(declaration.initializer);
+      }
     } else {
       bool valid_type = !type.is_error();
       if (type.base == BaseType::string && type.data_class != DataClass::uniform) {
@@ -1153,7 +1158,8 @@ class Checker {
         diagnostics_.error(declaration.range, "there are no varying arrays");
         valid_type = false;
       } else if (type.is_varying() && (type.base == BaseType::matrix || type.base == BaseType::string)) {
-        diagnostics_.error(declaration.range, std::string("there are no varying ") + base_type_name(type.base) + "s");
+        diagnostics_.error(declaration.range, type.base == BaseType::matrix ? "there are no varying matrices"
+                                                                            : "there are no varying strings");
         valid_type = false;
       } else if (type.is_varying() && type.base == BaseType::float_ && dialect_ == Dialect::isl) {
         diagnostics_.error(declaration.range, std::string("varying float variables") + isl_plus_hint +

@@ -247,8 +247,10 @@ class Folder {
     MaybeValue at = evaluate(*index.index);
     if (index.base->type.is_varying() && at) {
       // FB[channel] in a varying relation: the compiler must know the channel.
-      if (!element_index(*index.index, at->scalar(), 4, "framebuffer channel")) {
-        diagnostics_.error(index.index->range, "framebuffer channel index must be 0 (red) to 3 (alpha)");
+      double channel = std::floor(at->scalar());
+      if (!(channel >= 0 && channel <= 3) && warned_.insert(index.index.get()).second) {
+        diagnostics_.error(index.index->range,
+                           "framebuffer channel index " + at->to_string() + " is not 0 (red) to 3 (alpha)");
       }
       return std::nullopt;
     }
@@ -447,6 +449,10 @@ class Folder {
       if (!stored) continue;
       std::vector<MaybeValue> indexes;
       for (auto it = path.rbegin(); it != path.rend(); ++it) indexes.push_back(evaluate(*(*it)->index));
+      if (value && indexes.empty() && assign.op == AssignOp::assign) {
+        *stored = convert_value(*value, target->type.base);  // a whole assignment needs no previous value
+        continue;
+      }
       if (!value || !*stored) {
         stored->reset();
         continue;

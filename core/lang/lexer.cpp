@@ -175,6 +175,13 @@ class Lexer {
     SourceLocation begin = here();
     char c = peek();
     if (is_letter(c)) return identifier(begin);
+    if (c == '_' && is_identifier_char(peek(1))) {
+      // Not an ISL identifier (spec IV: they begin with a letter), but lexed as one so that the
+      // parser sees a name and reports nothing more.
+      Token token = identifier(begin);
+      diagnostics_.error(token.range, "identifiers must begin with a letter (spec IV), not '_'");
+      return token;
+    }
     if (is_digit(c) || (c == '.' && is_digit(peek(1)))) return number(begin);
     if (c == '"') return string_literal(begin);
     auto one = [&](TokenKind kind) {
@@ -250,7 +257,6 @@ class Lexer {
   static bool is_stray_byte(unsigned char byte, unsigned char first) {
     if (first == 0) return byte == 0;
     if (first >= 0x80) return byte >= 0x80;
-    if (first == '_') return byte == '_' || is_identifier_char(static_cast<char>(byte));
     return false;
   }
 

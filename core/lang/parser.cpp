@@ -57,11 +57,18 @@ class Parser {
   std::string describe(const Token& token) const {
     switch (token.kind) {
       case TokenKind::end_of_file: return "end of file";
-      case TokenKind::identifier: return "identifier '" + std::string(token.text) + "'";
-      case TokenKind::number: return "number '" + std::string(token.text) + "'";
+      case TokenKind::identifier: return "identifier '" + shortened(token.text) + "'";
+      case TokenKind::number: return "number '" + shortened(token.text) + "'";
       case TokenKind::string_literal: return "string literal";
       default: return token_kind_spelling(token.kind);
     }
+  }
+
+  // A token's text for a message: a 10 MB identifier must not make a 10 MB diagnostic.
+  static std::string shortened(std::string_view text) {
+    constexpr std::size_t limit = 40;
+    if (text.size() <= limit) return std::string(text);
+    return std::string(text.substr(0, limit)) + "...";
   }
 
   bool expect(TokenKind kind, const char* context) {
@@ -214,15 +221,28 @@ class Parser {
       return;
     }
     error(peek().range, "expected a declaration or a shader or function definition, found " + describe(peek()));
-    skip_statement();
-    if (at(TokenKind::r_brace)) advance();
+    advance();
+    skip_to_top_level_item();
+  }
+
+  // Top-level recovery: items begin lines, so skip to the next line that begins with a type, a
+  // shader kind or 'table'.
+  void skip_to_top_level_item() {
+    while (!at(TokenKind::end_of_file)) {
+      TokenKind kind = peek().kind;
+      if (peek().at_line_start &&
+          (is_data_class(kind) || is_base_type(kind) || shader_kind(kind) || kind == TokenKind::kw_table)) {
+        return;
+      }
+      advance();
+    }
   }
 
   std::unique_ptr<FunctionDef> parse_function_rest(SourceRange begin, std::optional<ShaderKind> shader, Type result) {
     if (!at(TokenKind::identifier)) {
       error(peek().range,
             "expected a name for the " + std::string(shader ? "shader" : "function") + ", found " + describe(peek()));
-      skip_statement();
+      skip_to_top_level_item();
       return nullptr;
     }
     const Token& name = advance();
@@ -230,7 +250,7 @@ class Parser {
     function->shader = shader;
     function->result = result;
     if (!expect(TokenKind::l_paren, "after the function name")) {
-      skip_statement();
+      skip_to_top_level_item();
       return nullptr;
     }
     // Formal parameters: the spec separates them with ';'; the paper's figures use ','. Both accepted.
@@ -256,10 +276,13 @@ class Parser {
       function->parameters.push_back(std::move(parameter));
       if (!accept(TokenKind::semicolon) && !accept(TokenKind::comma)) break;
     }
-    expect(TokenKind::r_paren, "at the end of the formal parameters");
+    if (!expect(TokenKind::r_paren, "at the end of the formal parameters")) {
+      while (!at(TokenKind::r_paren) && !at(TokenKind::l_brace) && !at(TokenKind::end_of_file)) advance();
+      accept(TokenKind::r_paren);
+    }
     if (!at(TokenKind::l_brace)) {
       error(peek().range, "expected '{' to begin the body of '" + function->name + "', found " + describe(peek()));
-      skip_statement();
+      skip_to_top_level_item();
       return nullptr;
     }
     function->body = parse_block();
@@ -337,8 +360,8 @@ class Parser {
   }
 
   // ---- statements ----
+  // Not a nesting level of its own: a block statement is counted by parse_statement_into.
   std::unique_ptr<Block> parse_block() {
-    Nesting nesting(*this);
     const Token& open = advance();  // '{'
     auto block = std::make_unique<Block>(open.range);
     while (!at(TokenKind::r_brace) && !at(TokenKind::end_of_file) && !stopped()) {
@@ -408,7 +431,7 @@ class Parser {
     }
     if (first.kind == TokenKind::kw_table) {
       error(first.range, "a table must be declared at file scope");
-      skip_statement();
+      parse_table();  // parsed for recovery, then dropped
       return;
     }
     if (auto statement = parse_assignment_or_call()) out.push_back(std::move(statement));
@@ -439,7 +462,8 @@ class Parser {
       return std::make_unique<ErrorExpr>(peek().range);
     }
     ExprPtr condition = parse_expression();
-    if (!expect(TokenKind::r_paren, (std::string("to close the '") + keyword + "' condition").c_str())) {
+    if (!expect(TokenKind::r_paren, (std::string("to close the '") + keyword + "' condition").c_str()) &&
+        !starts_statement(peek().kind)) {
       while (!at(TokenKind::end_of_file) && !at(TokenKind::r_paren) && !at(TokenKind::l_brace) &&
              !at(TokenKind::semicolon)) {
         advance();
@@ -447,6 +471,12 @@ class Parser {
       accept(TokenKind::r_paren);
     }
     return condition;
+  }
+
+  static bool starts_statement(TokenKind kind) {
+    return kind == TokenKind::identifier || kind == TokenKind::l_brace || kind == TokenKind::kw_if ||
+           kind == TokenKind::kw_repeat || kind == TokenKind::kw_while || kind == TokenKind::kw_return ||
+           is_data_class(kind);
   }
 
   static std::optional<AssignOp> assign_op(TokenKind kind) {

@@ -15,7 +15,7 @@ namespace mpshade::lang {
 struct ParseOptions {
   // Deepest nesting of statements and expressions. Deeper input is refused with "nesting too deep"
   // instead of overflowing the stack (of the parser, the checker or any later tree walk).
-  int max_nesting = 256;
+  int max_nesting = 1000;
 };
 
 // Always returns a tree (possibly partial); every syntax error is reported to `diagnostics`, and
