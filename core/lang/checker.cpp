@@ -734,9 +734,8 @@ class Checker {
                          std::string("the count of '") + keyword + "' must be a float, not " + type.to_string());
       return;
     }
-    if (type.is_varying() && dialect_ == Dialect::isl) {
-      diagnostics_.error(count->range, std::string("a varying repeat count") + isl_plus_hint);
-    }
+    // A varying count cannot reach here in isl: isl's only varying float is FB[i], refused outside
+    // relations by check_index.
   }
 
   void check_repeat(Repeat& statement) {
@@ -1157,9 +1156,8 @@ class Checker {
       } else if (type.is_varying() && type.is_array()) {
         diagnostics_.error(declaration.range, "there are no varying arrays");
         valid_type = false;
-      } else if (type.is_varying() && (type.base == BaseType::matrix || type.base == BaseType::string)) {
-        diagnostics_.error(declaration.range, type.base == BaseType::matrix ? "there are no varying matrices"
-                                                                            : "there are no varying strings");
+      } else if (type.is_varying() && type.base == BaseType::matrix) {
+        diagnostics_.error(declaration.range, "there are no varying matrices");
         valid_type = false;
       } else if (type.is_varying() && type.base == BaseType::float_ && dialect_ == Dialect::isl) {
         diagnostics_.error(declaration.range, std::string("varying float variables") + isl_plus_hint +
@@ -1182,7 +1180,8 @@ class Checker {
       if (declaration.initializer) {
         if (type.is_error()) {
           check_expr_or_mark(declaration.initializer);
-        } else if (type.is_varying() && dialect_ == Dialect::isl) {
+        } else if (type.is_varying() && dialect_ == Dialect::isl &&
+                   declaration.initializer->kind != NodeKind::Aggregate) {
           check_expr(declaration.initializer);
           if (!declaration.initializer->type.is_error() && !is_fb(*declaration.initializer, fb_symbol_)) {
             diagnostics_.error(declaration.initializer->range,

@@ -131,8 +131,11 @@ TEST(Fold, RelationsAndStrings) {
 TEST(Fold, StepBudgetStopsRunawayLoops) {
   FrontEndOptions options;
   options.uniforms.step_budget = 1000;
-  FrontEndResult result = fold("uniform float x = 0; repeat (100000) x += 1;", options);
+  FrontEndResult result = fold("uniform float x = 0; repeat (600) { x += 1; x += 1; }", options);
   EXPECT_FALSE(result.folded->complete);
+  EXPECT_EQ(testing::messages(result),
+            std::vector<std::string>{
+                "uniform folding stopped after 1000 steps; the remaining uniform values are left to run time"});
 }
 
 }  // namespace

@@ -123,6 +123,15 @@ TEST(Parser, LongOperatorChainIsRefusedNotRecursed) {
   EXPECT_EQ(parsed->diagnostics->all()[0].message, "nesting too deep (more than 1000 operators in one chain)");
 }
 
+TEST(Parser, LongIndexChainIsRefused) {
+  std::string text = "surface s() { FB = a";
+  for (int i = 0; i < 1001; ++i) text += "[0]";
+  text += "; }";
+  auto parsed = parse_text(text);
+  ASSERT_EQ(parsed->diagnostics->error_count(), 1u);
+  EXPECT_EQ(parsed->diagnostics->all()[0].message, "nesting too deep (more than 1000 indexes in one chain)");
+}
+
 TEST(Parser, StatementsUnderTheLimitParse) {
   std::string text = "surface s() { uniform float x = 0; ";
   for (int i = 0; i < 100; ++i) text += "if (x < 1) { ";

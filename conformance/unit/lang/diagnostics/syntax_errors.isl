@@ -35,6 +35,9 @@ table 5;
 table t2 = 5;
 table t3 5;
 uniform float j() { return 1 1; }
+surface s4 { }
+table t5 = {1}
+uniform float after_table = 1;
 // EXPECT: syntax_errors.isl:6:8: error: expected an expression, found ';'
 // EXPECT: syntax_errors.isl:7:18: error: expected ')' to close the arguments of 'color', found ';'
 // EXPECT: syntax_errors.isl:8:16: error: expected a variable name, found ';'
@@ -66,3 +69,5 @@ uniform float j() { return 1 1; }
 // EXPECT: syntax_errors.isl:35:12: error: expected '{' to begin the table entries, found number '5'
 // EXPECT: syntax_errors.isl:36:10: error: expected '=' after the table name, found number '5'
 // EXPECT: syntax_errors.isl:37:30: error: expected ';' after the return value, found number '1'
+// EXPECT: syntax_errors.isl:38:12: error: expected '(' after the function name, found '{'
+// EXPECT: syntax_errors.isl:40:1: error: expected ';' after the table, found 'uniform'
