@@ -138,7 +138,7 @@ class Printer : public ConstVisitor<Printer> {
   }
 
  private:
-  void line(const std::string& text) { out += std::string(depth_ * 2, ' ') + text + "\n"; }
+  void line(const std::string& text) { out += std::string(static_cast<std::size_t>(depth_) * 2, ' ') + text + "\n"; }
   void node(const Node& n, const std::string& attributes) {
     std::string text = node_kind_name(n.kind);
     if (n.range.valid()) text += " " + std::to_string(n.range.begin.line) + ":" + std::to_string(n.range.begin.column);

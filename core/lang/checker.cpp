@@ -76,9 +76,9 @@ class Checker {
   }
 
   const Symbol* lookup(const std::string& name) const {
-    for (auto scope = scopes_.rbegin(); scope != scopes_.rend(); ++scope) {
-      auto found = scope->find(name);
-      if (found != scope->end()) return found->second;
+    for (std::size_t i = scopes_.size(); i-- > 0;) {  // innermost scope first
+      auto found = scopes_[i].find(name);
+      if (found != scopes_[i].end()) return found->second;
     }
     return nullptr;
   }
@@ -889,13 +889,14 @@ class Checker {
       return result;
     }
     // Type the index chain like an rvalue, then check what the spec lets one set by element.
-    for (auto it = indexes.rbegin(); it != indexes.rend(); ++it) {
-      check_expr((*it)->index);
-      if ((*it)->index->type.is_error()) {
+    for (std::size_t i = indexes.size(); i-- > 0;) {  // the index nearest the variable first
+      Index* step = indexes[i];
+      check_expr(step->index);
+      if (step->index->type.is_error()) {
         mark_checked_subtree(*target);
         return result;
       }
-      if (!require_uniform_index((*it)->index, "an index of an assignment target")) {
+      if (!require_uniform_index(step->index, "an index of an assignment target")) {
         mark_checked_subtree(*target);
         return result;
       }

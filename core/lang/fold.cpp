@@ -448,7 +448,7 @@ class Folder {
       MaybeValue* stored = slot(symbol);
       if (!stored) continue;
       std::vector<MaybeValue> indexes;
-      for (auto it = path.rbegin(); it != path.rend(); ++it) indexes.push_back(evaluate(*(*it)->index));
+      for (std::size_t i = path.size(); i-- > 0;) indexes.push_back(evaluate(*path[i]->index));  // outermost first
       if (value && indexes.empty() && assign.op == AssignOp::assign) {
         *stored = convert_value(*value, target->type.base);  // a whole assignment needs no previous value
         continue;
@@ -490,11 +490,12 @@ class Folder {
       }
       auto row = element_index(target, at, 4, "matrix row");
       if (!row) return false;
-      Value current = Value::of_color(into.numbers[*row * 4], into.numbers[*row * 4 + 1], into.numbers[*row * 4 + 2],
-                                      into.numbers[*row * 4 + 3]);
+      std::size_t first = static_cast<std::size_t>(*row) * 4;
+      Value current = Value::of_color(into.numbers[first], into.numbers[first + 1], into.numbers[first + 2],
+                                      into.numbers[first + 3]);
       MaybeValue combined = combine(op, current, operand);
       if (!combined) return false;
-      for (int i = 0; i < 4; ++i) into.numbers[*row * 4 + i] = combined->numbers[i];
+      for (std::size_t i = 0; i < 4; ++i) into.numbers[first + i] = combined->numbers[i];
       return true;
     }
     if (into.base == BaseType::color) {

@@ -248,7 +248,9 @@ class Preprocessor {
       std::string reason;
       std::optional<FileId> included = sources_.load_file(candidate, whole.begin, reason);
       if (!included) {
-        diagnostics_.error(whole, "cannot read '" + candidate + "': " + reason);
+        std::string message = "cannot read '" + candidate;
+        message += "': " + reason;
+        diagnostics_.error(whole, std::move(message));
         return;
       }
       process_file(*included, depth + 1);

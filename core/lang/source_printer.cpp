@@ -167,7 +167,7 @@ class SourcePrinter : public ConstVisitor<SourcePrinter, std::string> {
     dispatch(*statement);
     --indent_;
   }
-  void line(const std::string& text) { out += std::string(indent_ * 2, ' ') + text + "\n"; }
+  void line(const std::string& text) { out += std::string(static_cast<std::size_t>(indent_) * 2, ' ') + text + "\n"; }
   int indent_ = 0;
 };
 

@@ -59,7 +59,7 @@ Value convert_value(const Value& value, BaseType to) {
   result.base = to;
   if (to == BaseType::color) result.numbers = {x, x, x, x};
   if (to == BaseType::matrix) {
-    for (int i = 0; i < 4; ++i) result.numbers[i * 5] = x;
+    for (std::size_t i = 0; i < 4; ++i) result.numbers[i * 5] = x;
   }
   return result;
 }

@@ -45,7 +45,7 @@ struct Value {
   static Value identity_matrix() {
     Value value;
     value.base = BaseType::matrix;
-    for (int i = 0; i < 4; ++i) value.numbers[i * 5] = 1;
+    for (std::size_t i = 0; i < 4; ++i) value.numbers[i * 5] = 1;
     return value;
   }
 

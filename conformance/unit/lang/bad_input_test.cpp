@@ -54,9 +54,9 @@ TEST(BadInput, RandomTokenSoup) {
 }
 
 TEST(BadInput, TenMegabyteLine) {
-  std::string text = "surface s() { FB = 1; }  // " + std::string(10 * 1024 * 1024, 'x') + "\n";
+  std::string text = "surface s() { FB = 1; }  // " + std::string(std::size_t{10} * 1024 * 1024, 'x') + "\n";
   EXPECT_TRUE(testing::run(text).ok());
-  std::string bad(10 * 1024 * 1024, 'a');
+  std::string bad(std::size_t{10} * 1024 * 1024, 'a');
   bad += " @";
   FrontEndResult result = testing::run(bad);
   EXPECT_TRUE(result.diagnostics->has_errors());
@@ -85,10 +85,15 @@ TEST(BadInput, TenThousandDeepNesting) {
 }
 
 TEST(BadInput, NulBytesAndInvalidUtf8InAShader) {
-  std::string text = "surface s() {\n  FB = 1;\0\0\n  FB *= \"\xff\xfe\";\n}\n";
-  text.insert(text.find(";\0") + 1, std::string("\0\0", 2));
+  std::string text = "surface s() {\n  FB = 1;";
+  text += std::string(2, '\0');  // two NUL bytes after the statement
+  text += "\n  FB *= \"\xff\xfe\";\n}\n";
   FrontEndResult result = testing::run(text);
-  EXPECT_TRUE(result.diagnostics->has_errors());
+  EXPECT_EQ(testing::messages(result),
+            (std::vector<std::string>{"null character in source", "invalid UTF-8 in string literal",
+                                      // and FB *= "..." is a type error of its own
+                                      "the value assigned with '*=' into FB must be a color, not a string (uniform "
+                                      "string)"}));
 }
 
 TEST(BadInput, ManyErrorsAreCappedAndFast) {

@@ -150,7 +150,7 @@ TEST(Checker, ErrorLimitStopsTheFlood) {
 
 TEST(Checker, PredefinedVariables) {
   std::vector<std::string> names;
-  for (const PredefinedVariable& variable : predefined_variables()) names.push_back(variable.name);
+  for (const PredefinedVariable& variable : predefined_variables()) names.emplace_back(variable.name);
   EXPECT_EQ(names, (std::vector<std::string>{"FB", "shadermatrix", "lightVector", "pi", "numambientlights",
                                              "numdirectlights", "frame", "time", "objectmatrix"}));
 }

@@ -19,7 +19,7 @@ const Value* folded_initializer(const FrontEndResult& result, const std::string&
   return nullptr;
 }
 
-FrontEndResult fold(const std::string& body, FrontEndOptions options = {}) {
+FrontEndResult fold(const std::string& body, const FrontEndOptions& options = {}) {
   FrontEndResult result = testing::run(
       "surface s(uniform float k = 3; parameter float p = 2) {\n" + body + "\nFB = 1; }", "test.isl", options);
   EXPECT_TRUE(result.ok()) << result.diagnostics->render_all();

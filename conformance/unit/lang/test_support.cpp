@@ -7,7 +7,7 @@
 
 namespace mpshade::lang::testing {
 
-FrontEndResult run(const std::string& text, const std::string& name, FrontEndOptions options) {
+FrontEndResult run(const std::string& text, const std::string& name, const FrontEndOptions& options) {
   return parse_and_check_source(name, text, options);
 }
 

@@ -9,7 +9,7 @@
 namespace mpshade::lang::testing {
 
 // Runs the whole front end on in-memory source (name decides the default dialect: *.islp is isl+).
-FrontEndResult run(const std::string& text, const std::string& name = "test.isl", FrontEndOptions options = {});
+FrontEndResult run(const std::string& text, const std::string& name = "test.isl", const FrontEndOptions& options = {});
 
 // Every diagnostic and note as "file:line:col: severity: message" (file is the base name), or
 // "severity: message" when it has no location.

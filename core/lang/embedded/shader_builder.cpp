@@ -76,8 +76,9 @@ Expression string_literal(std::string text) {
 Expression variable(std::string name) {
   return Expression(std::make_unique<VariableRef>(SourceRange{}, std::move(name)));
 }
-Expression call(std::string name, std::vector<Expression> arguments) {
+Expression call(std::string name, const std::vector<Expression>& arguments) {
   std::vector<ExprPtr> trees;
+  trees.reserve(arguments.size());
   for (const Expression& argument : arguments) trees.push_back(argument.tree());
   return Expression(std::make_unique<Call>(SourceRange{}, std::move(name), SourceRange{}, std::move(trees)));
 }
@@ -135,11 +136,12 @@ Expression ShaderBuilder::declare(DataClass data_class, BaseType base, std::stri
 }
 
 Expression ShaderBuilder::declare_array(DataClass data_class, BaseType base, std::string name,
-                                        std::vector<Expression> elements) {
+                                        const std::vector<Expression>& elements) {
   Type type = Type::of(data_class, base);
   type.array_size = static_cast<int>(elements.size());
   auto declaration = std::make_unique<VarDecl>(SourceRange{}, type, name, SourceRange{});
   std::vector<ExprPtr> trees;
+  trees.reserve(elements.size());
   for (const Expression& element : elements) trees.push_back(element.tree());
   declaration->initializer = std::make_unique<Aggregate>(SourceRange{}, std::move(trees), false);
   bool at_file_scope = open_.empty() && !open_function_ && !shader_;

@@ -58,7 +58,7 @@ Expression operator||(const Expression& left, const Expression& right);
 Expression string_literal(std::string text);
 Expression variable(std::string name);
 // Any function, built-in or user-defined: call("smoothstep", {a, b, x}).
-Expression call(std::string name, std::vector<Expression> arguments = {});
+Expression call(std::string name, const std::vector<Expression>& arguments = {});
 // The common built-ins, for readability.
 Expression color(const Expression& r, const Expression& g, const Expression& b, const Expression& a);
 Expression texture(std::string name);
@@ -79,7 +79,8 @@ class ShaderBuilder {
   // initial value. Returns a reference to it.
   Expression declare(DataClass data_class, BaseType base, std::string name,
                      std::optional<Expression> initial = std::nullopt);
-  Expression declare_array(DataClass data_class, BaseType base, std::string name, std::vector<Expression> elements);
+  Expression declare_array(DataClass data_class, BaseType base, std::string name,
+                           const std::vector<Expression>& elements);
 
   Expression fb() const;                               // FB
   Expression fb_channels(std::string channels) const;  // FB.rgb
