@@ -100,6 +100,14 @@ case "$case_name" in
     run check -I "$tmp/inc" "$tmp/s.isl"
     [[ $status -eq 0 ]] || fail "-I did not find the header (exit $status)"
     rm -rf "$tmp" ;;
+  check-dump-folded-and-builtins)
+    run check --dump-folded corpus/shaders/paper/marble.isl
+    [[ $status -eq 0 ]] || fail "--dump-folded exited $status"
+    grep -q '^folded 10:24 Binary = 0.5$' "$out" || fail "x = 1/2 not folded to 0.5"
+    run check --list-builtins
+    [[ $status -eq 0 ]] || fail "--list-builtins exited $status"
+    grep -q 'varying color texture(uniform string texturename; parameter matrix xform; uniform float texgen)' "$out" \
+      || fail "texture's full signature not listed" ;;
   check-warnings-exit-0)
     run check conformance/unit/lang/diagnostics/warnings.isl
     [[ $status -eq 0 ]] || fail "warnings only exited $status, expected 0"

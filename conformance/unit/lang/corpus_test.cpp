@@ -6,6 +6,7 @@
 
 #include "conformance/unit/lang/test_support.h"
 #include "core/lang/ast_visitor.h"
+#include "core/lang/source_printer.h"
 
 namespace mpshade::lang {
 namespace {
@@ -31,6 +32,15 @@ TEST_P(CorpusShader, ChecksWithoutDiagnostics) {
   ASSERT_TRUE(result.program);
   EXPECT_NE(result.program->shader, nullptr) << "no shader in " << GetParam();
   EXPECT_TRUE(result.folded.has_value());
+}
+
+TEST_P(CorpusShader, PrintedBackAsIslItChecksAndPrintsTheSame) {
+  FrontEndResult result = parse_and_check(GetParam(), {});
+  ASSERT_TRUE(result.ok()) << result.diagnostics->render_all();
+  std::string printed = print_isl(*result.program->ast);
+  FrontEndResult again = testing::run(printed, GetParam());
+  ASSERT_TRUE(again.ok()) << printed << again.diagnostics->render_all();
+  EXPECT_EQ(print_isl(*again.program->ast), printed);
 }
 
 INSTANTIATE_TEST_SUITE_P(Files, CorpusShader, ::testing::ValuesIn(corpus_files()),
