@@ -170,8 +170,9 @@ std::vector<BuiltinSignature> make_table() {
 }  // namespace
 
 std::string BuiltinSignature::signature_text() const {
-  std::string out = std::string(result_class == ResultClass::varying ? "varying " : "") + base_type_name(result_base) +
-                    " " + name + "(";
+  // A join-class result has the latest class of its arguments; "float" alone would hide that.
+  std::string out = std::string(result_class == ResultClass::varying ? "varying " : "joined ") +
+                    base_type_name(result_base) + " " + name + "(";
   for (std::size_t i = 0; i < parameters.size(); ++i) {
     const BuiltinParameter& parameter = parameters[i];
     out += (i ? "; " : "") + std::string(data_class_name(parameter.max_class)) + " " + base_type_name(parameter.base) +

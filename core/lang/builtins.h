@@ -63,7 +63,9 @@ struct BuiltinSignature {
   unsigned flags = builtin_none;
   const char* meaning = "";  // one line, for documentation and `mpshade check --list-builtins`
 
-  std::string signature_text() const;  // "uniform float clamp(parameter float x; ...)" style
+  // "joined float clamp(parameter float x; parameter float a; parameter float b)": "joined" is the
+  // latest class of the arguments, "varying" a varying result; parameters show their latest class.
+  std::string signature_text() const;
 };
 
 // Every signature, in table order (isl signatures before isl+ ones of the same name).
