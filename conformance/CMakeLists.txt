@@ -3,3 +3,6 @@
 add_subdirectory(support)
 add_subdirectory(metrics)
 add_subdirectory(unit)
+if(MPSHADE_FUZZ)
+  add_subdirectory(fuzz)
+endif()

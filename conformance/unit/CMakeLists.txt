@@ -2,6 +2,7 @@
 add_subdirectory(gl)
 add_subdirectory(image)
 add_subdirectory(metrics)
+add_subdirectory(lang)
 add_subdirectory(cli)
 add_subdirectory(scene)
 add_subdirectory(refrender)
