@@ -10,7 +10,8 @@ add_executable(mpshade
   command_conform.cpp
   command_sweep.cpp
   command_perf.cpp
-  command_info.cpp)
+  command_info.cpp
+  scene_options.cpp)
 mpshade_target_defaults(mpshade)
-target_link_libraries(mpshade PRIVATE mpshade_support mpshade_gl mpshade_lang mpshade_image mpshade_metrics CLI11::CLI11
+target_link_libraries(mpshade PRIVATE mpshade_support mpshade_scene mpshade_gl mpshade_lang mpshade_image mpshade_metrics CLI11::CLI11
                                       nlohmann_json::nlohmann_json)

@@ -1,0 +1,94 @@
+// Declares and validates the shared scene options (see scene_options.h).
+#include "cli/scene_options.h"
+
+#include <filesystem>
+
+#include "core/scene/scene_settings.h"
+
+namespace mpshade::cli {
+
+void add_scene_options(CLI::App& command, SceneOptions& options) {
+  command.add_option("--shader", options.shader_paths, "Surface shader FILE (repeatable: applied in turn)");
+  command.add_option("--light", options.light_specs,
+                     "Light (repeatable): ambient[:R,G,B], distant:X,Y,Z[:R,G,B] (toward the light), "
+                     "point:X,Y,Z[:R,G,B], or an ISL light shader FILE[@X,Y,Z]");
+  command.add_option("--geometry", options.geometry, "quad, plane, sphere, torus, cube or cylinder")
+      ->capture_default_str();
+  command.add_option("--size", options.size, "Image size WIDTHxHEIGHT")->capture_default_str();
+  command.add_option("--param", options.parameters, "Shader parameter NAME=VALUE (repeatable)");
+  command.add_option("--frame", options.frame, "Frame number (time = frame / 24)")->capture_default_str();
+  command.add_option("--texture-dir", options.texture_directory,
+                     "Folder searched for NAME.png, NAME.exr, NAME.tif after the built-in textures");
+  command.add_option("--dialect", options.dialect, "isl or isl+ (default: isl+ for .islp files, else isl)")
+      ->check(CLI::IsMember({"isl", "isl+"}));
+}
+
+namespace {
+template <typename T>
+const std::string* error_of(const scene::Parsed<T>& parsed) {
+  return std::get_if<std::string>(&parsed);
+}
+}  // namespace
+
+std::variant<SceneRequest, std::string> build_scene(const SceneOptions& options) {
+  SceneRequest request;
+  scene::Scene& scene = request.scene;
+
+  auto size = scene::parse_image_size(options.size);
+  if (const std::string* error = error_of(size)) return "--size '" + options.size + "': " + *error;
+  scene.width = std::get<scene::ImageSize>(size).width;
+  scene.height = std::get<scene::ImageSize>(size).height;
+
+  auto geometry = scene::parse_geometry_setting(options.geometry);
+  if (const std::string* error = error_of(geometry)) return "--geometry: " + *error;
+  scene::GeometryKind kind = std::get<scene::GeometryKind>(geometry);
+  scene.camera = scene::default_camera_for(kind == scene::GeometryKind::quad);
+  scene::SceneObject object;
+  object.geometry = kind;
+  object.surface_shader_paths = options.shader_paths;
+  scene.objects.push_back(object);
+
+  for (const std::string& text : options.parameters) {
+    auto parameter = scene::parse_parameter_setting(text);
+    if (const std::string* error = error_of(parameter)) return "--param '" + text + "': " + *error;
+    scene.parameters.push_back(std::get<scene::ParameterSetting>(parameter));
+  }
+
+  if (options.frame < 0) return "--frame " + std::to_string(options.frame) + ": frames count from 0";
+  scene.frame = options.frame;
+
+  if (!options.texture_directory.empty()) {
+    std::error_code error;
+    if (!std::filesystem::is_directory(options.texture_directory, error))
+      return "--texture-dir '" + options.texture_directory + "': not a folder";
+    scene.texture_directory = options.texture_directory;
+  }
+
+  for (const std::string& text : options.light_specs) {
+    bool looks_like_setting =
+        text.rfind("ambient", 0) == 0 || text.rfind("distant:", 0) == 0 || text.rfind("point:", 0) == 0;
+    if (looks_like_setting) {
+      auto light = scene::parse_light_setting(text);
+      if (const std::string* error = error_of(light)) return "--light '" + text + "': " + *error;
+      scene.lights.push_back(std::get<scene::Light>(light));
+      continue;
+    }
+    LightShaderSpec shader;
+    size_t at = text.rfind('@');
+    shader.path = text.substr(0, at);
+    if (at != std::string::npos) {
+      auto numbers = scene::parse_numbers(std::string_view(text).substr(at + 1), 3);
+      if (const std::string* error = error_of(numbers)) return "--light '" + text + "': placement after '@': " + *error;
+      const auto& v = std::get<std::vector<double>>(numbers);
+      shader.placement = scene::Vec3{v[0], v[1], v[2]};
+    }
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(shader.path, error))
+      return "--light '" + text + "': no light shader file '" + shader.path +
+             "' (and not ambient[:R,G,B], distant:X,Y,Z[:R,G,B] or point:X,Y,Z[:R,G,B])";
+    request.light_shaders.push_back(shader);
+  }
+  return request;
+}
+
+}  // namespace mpshade::cli
