@@ -1,0 +1,1 @@
+mpshade_add_library(mpshade_textures SOURCES texture_files.cpp DEPENDS mpshade_scene mpshade_image)
