@@ -26,8 +26,9 @@ PackedVertex pack(const scene::Vertex& v) {
 
 void attribute(MeshAttribute location, int components, size_t offset) {
   glEnableVertexAttribArray(location);
+  // OpenGL takes a buffer offset in the pointer argument: the integer-to-pointer cast is its API.
   glVertexAttribPointer(location, components, GL_FLOAT, GL_FALSE, sizeof(PackedVertex),
-                        reinterpret_cast<const void*>(offset));
+                        reinterpret_cast<const void*>(offset));  // NOLINT(performance-no-int-to-ptr)
 }
 }  // namespace
 

@@ -477,6 +477,7 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
     const scene::ScreenRectangle& box = s.rectangles[static_cast<size_t>(object.object_index)];
 
     std::vector<GLuint> variables;
+    variables.reserve(static_cast<size_t>(program.texture_variable_count));
     for (int v = 0; v < program.texture_variable_count; ++v)
       variables.push_back(new_texture(options.precision, width, height, GL_NEAREST));
     std::vector<GLuint> tables;

@@ -21,10 +21,11 @@ enum class Kind : unsigned char {
 #define MPSHADE_IR_NODE(Name, operands, meaning) Name,
 #include "core/ir/ir_nodes.def"
 };
-inline constexpr int kind_count = 0
-#define MPSHADE_IR_NODE(Name, operands, meaning) +1
+inline constexpr Kind all_kinds[] = {
+#define MPSHADE_IR_NODE(Name, operands, meaning) Kind::Name,
 #include "core/ir/ir_nodes.def"
-    ;
+};
+inline constexpr int kind_count = static_cast<int>(sizeof(all_kinds) / sizeof(all_kinds[0]));
 
 const char* kind_name(Kind kind);
 int operand_count(Kind kind);

@@ -44,7 +44,7 @@ class StoreAgreesWithLlvmpipe : public ::testing::TestWithParam<Precision> {};
 
 TEST_P(StoreAgreesWithLlvmpipe, ForRandomAndSpecialValues) {
   testing::gl_context();
-  constexpr int size = 64;
+  constexpr size_t size = 64;
   std::vector<float> values;
   const float specials[] = {0.0f,
                             -0.0f,
@@ -65,7 +65,7 @@ TEST_P(StoreAgreesWithLlvmpipe, ForRandomAndSpecialValues) {
   std::mt19937 random(12345);
   std::uniform_real_distribution<float> unit(-0.25f, 1.25f);
   std::uniform_real_distribution<float> exponent(-30.0f, 20.0f);
-  while (values.size() < static_cast<size_t>(size * size)) {
+  while (values.size() < size * size) {
     values.push_back(unit(random));
     float e = exponent(random);
     values.push_back((values.size() % 3 == 0 ? -1.0f : 1.0f) * std::exp2(e));
@@ -77,7 +77,8 @@ TEST_P(StoreAgreesWithLlvmpipe, ForRandomAndSpecialValues) {
   GLuint texture = 0;
   glGenTextures(1, &texture);
   glBindTexture(GL_TEXTURE_2D, texture);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, size, size, 0, GL_RGBA, GL_FLOAT, rgba.data());
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, static_cast<int>(size), static_cast<int>(size), 0, GL_RGBA, GL_FLOAT,
+               rgba.data());
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);  // no mipmaps: keep it complete
   gl::InternalProgram program(
       "store-test",
@@ -85,7 +86,7 @@ TEST_P(StoreAgreesWithLlvmpipe, ForRandomAndSpecialValues) {
       "void main() { gl_Position = vec4(corners[gl_VertexID], 0, 1); }\n",
       "#version 450 core\nuniform sampler2D values;\nout vec4 colour;\n"
       "void main() { colour = texelFetch(values, ivec2(gl_FragCoord.xy), 0); }\n");
-  gl::RenderTarget target(GetParam(), size, size);
+  gl::RenderTarget target(GetParam(), static_cast<int>(size), static_cast<int>(size));
   target.bind();
   program.use();
   glActiveTexture(GL_TEXTURE0);

@@ -12,7 +12,6 @@ namespace mpshade::reference {
 namespace {
 
 using scene::GeometryKind;
-using scene::Vec3;
 
 scene::SceneObject object(GeometryKind kind, scene::Matrix4 transform = scene::Matrix4::identity()) {
   return {kind, transform, {}, {}};

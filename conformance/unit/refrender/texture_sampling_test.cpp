@@ -117,7 +117,7 @@ TEST_P(SamplingAgreesWithLlvmpipe, AtEveryPixel) {
       float t = static_cast<float>(static_cast<float>(y + 0.5) / 64.0f * static_cast<float>(c.scale) +
                                    static_cast<float>(c.offset));
       Colour expected = sample_texture(image, s, t);
-      const gl::Rgba& got = pixels[static_cast<size_t>(y * 64 + x)];
+      const gl::Rgba& got = pixels[static_cast<size_t>(y) * 64 + static_cast<size_t>(x)];
       worst = std::max({worst, std::abs(got.r - expected[0]), std::abs(got.g - expected[1]),
                         std::abs(got.b - expected[2]), std::abs(got.a - expected[3])});
     }
