@@ -13,5 +13,5 @@ add_executable(mpshade
   command_info.cpp
   scene_options.cpp)
 mpshade_target_defaults(mpshade)
-target_link_libraries(mpshade PRIVATE mpshade_support mpshade_scene mpshade_gl mpshade_lang mpshade_image mpshade_metrics CLI11::CLI11
+target_link_libraries(mpshade PRIVATE mpshade_support mpshade_scene mpshade_gl mpshade_lang mpshade_image mpshade_textures mpshade_reference mpshade_metrics CLI11::CLI11
                                       nlohmann_json::nlohmann_json)

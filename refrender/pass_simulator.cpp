@@ -14,6 +14,7 @@
 #include "core/support/internal_error.h"
 #include "refrender/format_emulation.h"
 #include "refrender/lighting.h"
+#include "refrender/sphere_map.h"
 #include "refrender/texture_sampling.h"
 
 namespace mpshade::reference {
@@ -237,16 +238,9 @@ SimulatedImage simulate_passes(const scene::Scene& scene, const std::vector<gl::
               scene::Vec4 c = scene::Vec4{position.x, position.y, position.z, 1} * pr->projection_matrix;
               source = as_pixel(sample_texture(texture(pr->texture, index), m.gpu(c.x / c.w), m.gpu(c.y / c.w)));
             } else if (const auto* e = std::get_if<pass::EnvironmentLookup>(&geom->source)) {
-              // GL's sphere map on the eye-space reflection vector (as the executor's program).
-              scene::Vec3 eye_position = scene::transform_point(position, world_to_view);
-              scene::Vec3 u = scene.camera.projection == scene::Projection::orthographic
-                                  ? scene::Vec3{0, 0, -1}
-                                  : scene::normalize(eye_position);
-              scene::Vec3 n = scene::normalize(scene::transform_direction(normal, world_to_view));
-              scene::Vec3 r = u - n * (2 * scene::dot(n, u));
-              double mm = 2 * std::sqrt(r.x * r.x + r.y * r.y + (r.z + 1) * (r.z + 1));
-              source =
-                  as_pixel(sample_texture(texture(e->texture, index), m.gpu(r.x / mm + 0.5), m.gpu(r.y / mm + 0.5)));
+              // GL's sphere map on the eye-space reflection vector (the executor's program: sphere_map.h).
+              SphereMapCoordinates st = sphere_map_coordinates(scene.camera, world_to_view, position, normal);
+              source = as_pixel(sample_texture(texture(e->texture, index), m.gpu(st.s), m.gpu(st.t)));
             } else if (const auto* l = std::get_if<pass::Lighting>(&geom->source)) {
               LightingResult light;
               switch (l->term) {
