@@ -94,17 +94,35 @@ int run_ref(const RefOptions& options) {
   SceneRequest& request = std::get<SceneRequest>(built);
   scene::Scene& scene = request.scene;
 
+  // Light shaders: each file becomes a light of its shader's kind (placed by "@X,Y,Z": a distant light's
+  // direction toward the light, a point light's position), numbered after the lights given as settings.
+  std::vector<lang::FrontEndResult> light_programs;
+  reference::LightShaders light_shaders(scene.lights.size(), nullptr);
   for (const LightShaderSpec& light : request.light_shaders) {
     std::optional<lang::FrontEndResult> shader = load_shader(light.path, options.scene.dialect, "--light");
     if (!shader) return exit_failure;
+    const lang::ast::FunctionDef& definition = *shader->program->shader;
     if (!reference::is_light_shader_program(*shader->program))
-      return report_error("--light '" + light.path + "': '" + shader->program->shader->name + "' is a " +
-                          lang::ast::shader_kind_name(*shader->program->shader->shader) +
+      return report_error("--light '" + light.path + "': '" + definition.name + "' is a " +
+                          lang::ast::shader_kind_name(*definition.shader) +
                           " shader, not a light shader (ambientlight, distantlight or pointlight)");
-    return report_error("--light '" + light.path +
-                        "': light shaders are not supported by the reference interpreter yet (issue 4); use "
-                        "ambient[:R,G,B], distant:X,Y,Z[:R,G,B] or point:X,Y,Z[:R,G,B]");
+    scene::Light placed;
+    switch (*definition.shader) {
+      case lang::ast::ShaderKind::ambientlight: placed.kind = scene::LightKind::ambient; break;
+      case lang::ast::ShaderKind::pointlight:
+        placed = light.placement ? scene::point_light_at(*light.placement) : scene::Light{};
+        placed.kind = scene::LightKind::point;
+        break;
+      default:
+        placed = light.placement ? scene::distant_light_toward(*light.placement) : scene::Light{};
+        placed.kind = scene::LightKind::distant;
+        break;
+    }
+    placed.shader_path = light.path;
+    scene.lights.push_back(placed);
+    light_programs.push_back(std::move(*shader));
   }
+  for (const lang::FrontEndResult& program : light_programs) light_shaders.push_back(&*program.program);
 
   std::vector<lang::FrontEndResult> shaders;
   for (const std::string& path : options.scene.shader_paths) {
@@ -123,6 +141,10 @@ int run_ref(const RefOptions& options) {
     gl::AttributeSet a = reference::required_attributes(*shader.program);
     wanted.position |= a.position, wanted.normal |= a.normal, wanted.texcoord |= a.texcoord;
   }
+  for (const lang::FrontEndResult& light : light_programs) {
+    gl::AttributeSet a = reference::required_attributes(*light.program);
+    wanted.position |= a.position, wanted.normal |= a.normal, wanted.texcoord |= a.texcoord;
+  }
 
   reference::Rendering rendering;
   try {
@@ -133,7 +155,8 @@ int run_ref(const RefOptions& options) {
       gl::OffscreenContext context;
       samples = reference::widen_gbuffer(gl::rasterize_gbuffer(scene, wanted));
     }
-    rendering = reference::interpret(scene, surfaces, samples, textures::texture_resolver(scene.texture_directory));
+    rendering = reference::interpret(scene, surfaces, samples, textures::texture_resolver(scene.texture_directory),
+                                     light_shaders);
   } catch (const reference::InterpreterError& error) {
     return report_error(error.what());
   }

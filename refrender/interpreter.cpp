@@ -262,7 +262,10 @@ struct PixelInputs {
 class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
  public:
   Interpreter(const scene::Scene& scene, const scene::TextureResolver& resolve_texture)
-      : scene_(scene), resolve_texture_(resolve_texture), world_to_view_(scene::view_matrix(scene.camera)) {
+      : scene_(scene),
+        resolve_texture_(resolve_texture),
+        world_to_view_(scene::view_matrix(scene.camera)),
+        lights_(scene.lights) {
     for (size_t i = 0; i < scene.lights.size(); ++i) {
       (scene.lights[i].kind == scene::LightKind::ambient ? ambient_lights_ : direct_lights_).push_back(i);
     }
@@ -270,10 +273,38 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
 
   long long while_bound_hits = 0;
 
+  // Runs the light shaders of the scene at one pixel: each light's colour becomes the FB its shader
+  // leaves (intensity 1) and its placement the lightVector the shader leaves (README: "Light shaders").
+  void run_light_shaders(const std::vector<std::optional<BoundShader>>& light_shaders, const PixelInputs& pixel,
+                         const scene::SceneObject& object) {
+    for (size_t i = 0; i < light_shaders.size(); ++i) {
+      if (!light_shaders[i]) continue;
+      const scene::Light& light = scene_.lights[i];
+      Value start = Value::of_color(light.colour.x * light.intensity, light.colour.y * light.intensity,
+                                    light.colour.z * light.intensity, 1);
+      Value colour = run(*light_shaders[i], start, pixel, object, &light);
+      scene::Light& lit = lights_[i];
+      lit = light;
+      lit.colour = {colour.numbers[0], colour.numbers[1], colour.numbers[2]};
+      lit.intensity = 1;
+      if (light.kind != scene::LightKind::ambient) {
+        auto& row = lit.shadermatrix[light.kind == scene::LightKind::point ? 3 : 2];
+        for (size_t k = 0; k < 4; ++k) row[k] = light_vector_.numbers[k];
+      }
+    }
+  }
+
   // Runs one surface shader at one pixel; FB starts as `framebuffer`, the result is what the shader
   // leaves in FB (or returns).
   Value run_shader(const BoundShader& shader, const Value& framebuffer, const PixelInputs& pixel,
                    const scene::SceneObject& object) {
+    return run(shader, framebuffer, pixel, object, nullptr);
+  }
+
+ private:
+  // Runs a surface shader (light == nullptr) or the light shader of `light`.
+  Value run(const BoundShader& shader, const Value& framebuffer, const PixelInputs& pixel,
+            const scene::SceneObject& object, const scene::Light* light) {
     pixel_ = &pixel;
     object_ = &object;
     shader_ = &shader;
@@ -281,10 +312,21 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
     fb_ = framebuffer;
     steps_ = 0;
     returned_ = false;
-    // Before any setupLight, lightVector and the configured light are those of setupLight(0).
-    configured_light_ = direct_lights_.empty() ? -1 : static_cast<int>(direct_lights_.front());
-    light_vector_ = configured_light_ >= 0 ? light_vector_of(scene_.lights[static_cast<size_t>(configured_light_)])
-                                           : Value::of_color(0, 0, 0, 0);
+    if (light) {
+      // Spec XI: a light shader's shadermatrix is the light's; lightVector starts as shadermatrix[2]
+      // (distant) or [3] (point); an ambient light has none.
+      shadermatrix_ = Value::identity_matrix();
+      for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) shadermatrix_.numbers[static_cast<size_t>(r * 4 + c)] = light->shadermatrix[r][c];
+      light_vector_ = light->kind == scene::LightKind::ambient ? Value::of_color(0, 0, 0, 0) : light_vector_of(*light);
+      configured_light_ = -1;
+    } else {
+      shadermatrix_ = Value::identity_matrix();  // a surface shader's: identity
+      // Before any setupLight, lightVector and the configured light are those of setupLight(0).
+      configured_light_ = direct_lights_.empty() ? -1 : static_cast<int>(direct_lights_.front());
+      light_vector_ = configured_light_ >= 0 ? light_vector_of(lights_[static_cast<size_t>(configured_light_)])
+                                             : Value::of_color(0, 0, 0, 0);
+    }
     for (const auto& item : shader.program->ast->items) {
       if (item->kind == ast::NodeKind::VarDecl) dispatch(*item);
     }
@@ -305,6 +347,7 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
     return result;
   }
 
+ public:
   // ---- expressions ----
   Value visit(const ast::FloatLiteral& e) { return Value::of_float(e.value); }
   Value visit(const ast::StringLiteral& e) { return Value::of_string(e.value); }
@@ -490,7 +533,7 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
   Value predefined(const std::string& name) {
     if (name == "FB") return fb_;
     if (name == "lightVector") return light_vector_;
-    if (name == "shadermatrix") return Value::identity_matrix();  // a surface shader's: identity
+    if (name == "shadermatrix") return shadermatrix_;
     if (name == "pi") return Value::of_float(3.14159265358979323846);
     if (name == "numambientlights") return Value::of_float(static_cast<double>(ambient_lights_.size()));
     if (name == "numdirectlights") return Value::of_float(static_cast<double>(direct_lights_.size()));
@@ -689,7 +732,7 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
   const scene::Light* light_at(const std::vector<size_t>& list, double number) const {
     double index = std::floor(number);
     if (!(index >= 0 && index < static_cast<double>(list.size()))) return nullptr;
-    return &scene_.lights[list[static_cast<size_t>(index)]];
+    return &lights_[list[static_cast<size_t>(index)]];
   }
 
   void setup_light(double number) {
@@ -698,7 +741,7 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
       configured_light_ = -1;
       return;
     }
-    configured_light_ = static_cast<int>(light - scene_.lights.data());
+    configured_light_ = static_cast<int>(light - lights_.data());
     light_vector_ = light_vector_of(*light);
   }
 
@@ -706,7 +749,7 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
   // position for a point light), as runDiffuse and runSpecular take it.
   std::optional<scene::Light> configured_light_from(const Value& vector) const {
     if (configured_light_ < 0) return std::nullopt;
-    scene::Light light = scene_.lights[static_cast<size_t>(configured_light_)];
+    scene::Light light = lights_[static_cast<size_t>(configured_light_)];
     auto& row = light.shadermatrix[light.kind == scene::LightKind::point ? 3 : 2];
     for (size_t k = 0; k < 4; ++k) row[k] = vector.numbers[k];
     return light;
@@ -779,17 +822,17 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
       case BF::setupLight: {
         setup_light(arguments[0].scalar());
         if (configured_light_ < 0) return black();
-        const scene::Light& light = scene_.lights[static_cast<size_t>(configured_light_)];
+        const scene::Light& light = lights_[static_cast<size_t>(configured_light_)];
         return Value::of_color(light.colour.x * light.intensity, light.colour.y * light.intensity,
                                light.colour.z * light.intensity, 1);
       }
       case BF::ambient: {
-        if (arguments.empty()) return lighting_value(ambient_light(scene_.lights));
+        if (arguments.empty()) return lighting_value(ambient_light(lights_));
         const scene::Light* light = light_at(ambient_lights_, arguments[0].scalar());
         return light ? lighting_value(ambient_light({*light})) : black();
       }
       case BF::diffuse: {
-        if (arguments.empty()) return lighting_value(diffuse_light(scene_.lights, pixel_->position, pixel_->normal));
+        if (arguments.empty()) return lighting_value(diffuse_light(lights_, pixel_->position, pixel_->normal));
         setup_light(arguments[0].scalar());  // diffuse(n) = setupLight(n); runDiffuse(lightVector)
         return configured_light_ < 0 ? black() : run_diffuse(light_vector_);
       }
@@ -797,7 +840,7 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
       case BF::specular: {
         if (arguments.size() == 1)
           return lighting_value(
-              specular_light(scene_.lights, scene_.camera, pixel_->position, pixel_->normal, arguments[0].scalar()));
+              specular_light(lights_, scene_.camera, pixel_->position, pixel_->normal, arguments[0].scalar()));
         setup_light(arguments[0].scalar());  // specular(n, e) = setupLight(n); runSpecular(e, lightVector)
         return configured_light_ < 0 ? black() : run_specular(arguments[1].scalar(), light_vector_);
       }
@@ -835,6 +878,9 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
   scene::Matrix4 world_to_view_;
   std::vector<size_t> ambient_lights_, direct_lights_;  // indexes into scene.lights
   std::map<std::string, scene::TextureImage> textures_;
+  // The scene's lights as the surface shaders see them at this pixel (light shaders' results applied).
+  std::vector<scene::Light> lights_;
+  Value shadermatrix_;
 
   std::unordered_map<const ast::Symbol*, size_t> slot_index_;
   std::vector<Value> slots_;
@@ -852,10 +898,41 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
   long long steps_ = 0;
 };
 
+BoundShader bind_one(const scene::Scene& scene, const lang::TypedProgram* program,
+                     std::unordered_set<std::string>& used) {
+  BoundShader shader{program, {}};
+  for (const scene::ParameterSetting& setting : scene.parameters) {
+    for (const auto& formal : program->shader->parameters) {
+      if (formal->name != setting.name) continue;
+      shader.arguments[formal.get()] = parse_argument(*formal, setting, program->shader->name);
+      used.insert(setting.name);
+    }
+  }
+  return shader;
+}
+
+struct BoundScene {
+  std::vector<std::vector<BoundShader>> surfaces;
+  std::vector<std::optional<BoundShader>> lights;  // per scene light
+};
+
 // Binds the scene's parameter settings to the shaders that declare them.
-std::vector<std::vector<BoundShader>> bind_shaders(const scene::Scene& scene, const ObjectShaders& shaders) {
-  std::vector<std::vector<BoundShader>> bound(shaders.size());
+BoundScene bind_shaders(const scene::Scene& scene, const ObjectShaders& shaders, const LightShaders& light_shaders) {
+  BoundScene result;
+  std::vector<std::vector<BoundShader>>& bound = result.surfaces;
+  bound.resize(shaders.size());
   std::unordered_set<std::string> used;
+  MPSHADE_ASSERT(light_shaders.size() <= scene.lights.size(), "more light shaders than lights");
+  result.lights.resize(scene.lights.size());
+  for (size_t i = 0; i < light_shaders.size(); ++i) {
+    const lang::TypedProgram* program = light_shaders[i];
+    if (!program) continue;
+    MPSHADE_ASSERT(program->shader != nullptr, "a light program without a shader");
+    if (!is_light_kind(*program->shader))
+      throw InterpreterError("'" + program->shader->name + "' is a " + ast::shader_kind_name(*program->shader->shader) +
+                             " shader, not a light shader (ambientlight, distantlight or pointlight)");
+    result.lights[i] = bind_one(scene, program, used);
+  }
   for (size_t object = 0; object < shaders.size(); ++object) {
     for (const lang::TypedProgram* program : shaders[object]) {
       MPSHADE_ASSERT(program && program->shader, "a shader program without a shader");
@@ -864,29 +941,24 @@ std::vector<std::vector<BoundShader>> bind_shaders(const scene::Scene& scene, co
                                ast::shader_kind_name(*program->shader->shader) +
                                " shader, not a surface shader: give light shaders with --light");
       }
-      BoundShader shader{program, {}};
-      for (const scene::ParameterSetting& setting : scene.parameters) {
-        for (const auto& formal : program->shader->parameters) {
-          if (formal->name != setting.name) continue;
-          shader.arguments[formal.get()] = parse_argument(*formal, setting, program->shader->name);
-          used.insert(setting.name);
-        }
-      }
-      bound[object].push_back(std::move(shader));
+      bound[object].push_back(bind_one(scene, program, used));
     }
   }
   for (const scene::ParameterSetting& setting : scene.parameters) {
     if (used.count(setting.name)) continue;
     std::string declared;
+    auto list_formals = [&](const lang::TypedProgram* program) {
+      if (!program) return;
+      for (const auto& formal : program->shader->parameters) declared += (declared.empty() ? "" : ", ") + formal->name;
+    };
     for (const auto& list : shaders)
-      for (const lang::TypedProgram* program : list)
-        for (const auto& formal : program->shader->parameters)
-          declared += (declared.empty() ? "" : ", ") + formal->name;
+      for (const lang::TypedProgram* program : list) list_formals(program);
+    for (const lang::TypedProgram* program : light_shaders) list_formals(program);
     throw InterpreterError("--param '" + setting.name + "=" + setting.value + "': no shader declares a parameter '" +
                            setting.name + "' (" +
                            (declared.empty() ? "the shaders have none" : "declared: " + declared) + ")");
   }
-  return bound;
+  return result;
 }
 
 }  // namespace
@@ -903,20 +975,26 @@ image::Image Rendering::to_image() const {
 }
 
 Rendering interpret(const scene::Scene& scene, const ObjectShaders& shaders, const gl::GBuffer& gbuffer,
-                    const scene::TextureResolver& resolve_texture) {
-  return interpret(scene, shaders, widen_gbuffer(gbuffer), resolve_texture);
+                    const scene::TextureResolver& resolve_texture, const LightShaders& light_shaders) {
+  return interpret(scene, shaders, widen_gbuffer(gbuffer), resolve_texture, light_shaders);
 }
 
 Rendering interpret(const scene::Scene& scene, const ObjectShaders& shaders, const SurfaceSamples& samples,
-                    const scene::TextureResolver& resolve_texture) {
+                    const scene::TextureResolver& resolve_texture, const LightShaders& light_shaders) {
   MPSHADE_ASSERT(shaders.size() <= scene.objects.size(), "more shader lists than scene objects");
-  std::vector<std::vector<BoundShader>> bound = bind_shaders(scene, shaders);
+  BoundScene bound_scene = bind_shaders(scene, shaders, light_shaders);
+  const std::vector<std::vector<BoundShader>>& bound = bound_scene.surfaces;
+  bool any_light_shader = false;
+  for (const auto& light : bound_scene.lights) any_light_shader = any_light_shader || light.has_value();
   gl::AttributeSet needed;
+  auto add_needed = [&](const lang::TypedProgram* program) {
+    if (!program) return;
+    gl::AttributeSet a = required_attributes(*program);
+    needed.position |= a.position, needed.normal |= a.normal, needed.texcoord |= a.texcoord;
+  };
   for (const auto& list : shaders)
-    for (const lang::TypedProgram* program : list) {
-      gl::AttributeSet a = required_attributes(*program);
-      needed.position |= a.position, needed.normal |= a.normal, needed.texcoord |= a.texcoord;
-    }
+    for (const lang::TypedProgram* program : list) add_needed(program);
+  for (const lang::TypedProgram* program : light_shaders) add_needed(program);
   MPSHADE_ASSERT(!needed.position || samples.attributes.position, "the samples lack the positions the shaders read");
   MPSHADE_ASSERT(!needed.normal || samples.attributes.normal, "the samples lack the normals the shaders read");
   MPSHADE_ASSERT(!needed.texcoord || samples.attributes.texcoord, "the samples lack the texture coordinates");
@@ -936,6 +1014,8 @@ Rendering interpret(const scene::Scene& scene, const ObjectShaders& shaders, con
       if (samples.attributes.position) pixel.position = samples.position[p];
       if (samples.attributes.normal) pixel.normal = samples.normal[p];
       if (samples.attributes.texcoord) pixel.s = samples.texcoord[p][0], pixel.t = samples.texcoord[p][1];
+      if (any_light_shader)
+        interpreter.run_light_shaders(bound_scene.lights, pixel, scene.objects[static_cast<size_t>(object)]);
       Value fb = Value::of_color(0, 0, 0, 0);  // the background
       for (const BoundShader& shader : bound[static_cast<size_t>(object)]) {
         fb = interpreter.run_shader(shader, fb, pixel, scene.objects[static_cast<size_t>(object)]);

@@ -35,6 +35,9 @@ class InterpreterError : public std::runtime_error {
 
 // The surface shaders of each scene object (index = scene object), applied in turn.
 using ObjectShaders = std::vector<std::vector<const lang::TypedProgram*>>;
+// The light shader of each scene light (index = scene light; nullptr or missing: none, the light's own
+// colour and placement apply).
+using LightShaders = std::vector<const lang::TypedProgram*>;
 
 struct Rendering {
   int width = 0;
@@ -58,15 +61,15 @@ inline constexpr int while_iteration_bound = 1000;
 // Statements and expressions evaluated at one pixel before the evaluation is declared non-terminating.
 inline constexpr long long pixel_step_budget = 50'000'000;
 
-// Shades every covered pixel with the surface shaders of the object seen there. Shader parameters
-// come from scene.parameters (NAME=VALUE, typed against each shader's declaration; a name no shader
-// declares is an error), textures through `resolve_texture`. Throws InterpreterError for user errors;
-// the samples must hold the attributes required_attributes() names.
+// Shades every covered pixel with the surface shaders of the object seen there, after running the light
+// shaders of the scene's lights at that pixel. Shader parameters come from scene.parameters (NAME=VALUE, typed against
+// each shader's declaration; a name no shader declares is an error), textures through `resolve_texture`. Throws
+// InterpreterError for user errors; the samples must hold the attributes required_attributes() names.
 Rendering interpret(const scene::Scene& scene, const ObjectShaders& shaders, const SurfaceSamples& samples,
-                    const scene::TextureResolver& resolve_texture);
+                    const scene::TextureResolver& resolve_texture, const LightShaders& light_shaders = {});
 // The same from a G-buffer (its binary32 values widened to fp64).
 Rendering interpret(const scene::Scene& scene, const ObjectShaders& shaders, const gl::GBuffer& gbuffer,
-                    const scene::TextureResolver& resolve_texture);
+                    const scene::TextureResolver& resolve_texture, const LightShaders& light_shaders = {});
 
 // The G-buffer attributes the shaders read (texture coordinates for texture(), position for project(),
 // position and normal for environment() and the directional lighting built-ins), following calls into

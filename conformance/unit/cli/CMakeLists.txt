@@ -19,6 +19,7 @@ endforeach()
 
 # mpshade ref (issue 4): the reference interpreter from the command line.
 foreach(case ref-constant-shader-is-exact ref-ramp-on-quad-gives-pixel-centres ref-param-and-light-reach-the-shader
+             ref-light-shader-sets-colour-and-direction
              ref-png-is-written-beside-the-exr ref-bad-inputs-exit-1-and-leave-nothing ref-usage-errors-exit-2)
   add_test(NAME cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ref_test.sh $<TARGET_FILE:mpshade> ${case}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -52,6 +52,15 @@ case "$case_name" in
     [[ $status -eq 0 ]] || fail "exited $status"
     [[ $(stat Min "$work/s.exr") == "0.500000 0.000000 0.000000 0.500000" ]] || fail "min $(stat Min "$work/s.exr")"
     [[ $(stat Max "$work/s.exr") == "0.500000 0.000000 0.000000 0.500000" ]] || fail "max $(stat Max "$work/s.exr")" ;;
+  ref-light-shader-sets-colour-and-direction)
+    # The light shader turns lightVector to (0, 0.6, 0.8) and leaves FB = 1: on the quad (N = +z)
+    # diffuse() = 1 · max(0, N·L) = 0.8 everywhere, alpha 1.
+    shader l.isl 'distantlight l() { lightVector = color(0, 0.6, 0.8, 0); FB = 1; }'
+    shader s.isl 'surface s() { FB = diffuse(); }'
+    run ref --shader "$work/s.isl" --light "$work/l.isl" --size 4x4 -o "$work/s.exr"
+    [[ $status -eq 0 ]] || fail "exited $status"
+    [[ $(stat Min "$work/s.exr") == "0.800000 0.800000 0.800000 1.000000" ]] || fail "min $(stat Min "$work/s.exr")"
+    [[ $(stat Max "$work/s.exr") == "0.800000 0.800000 0.800000 1.000000" ]] || fail "max $(stat Max "$work/s.exr")" ;;
   ref-png-is-written-beside-the-exr)
     shader c.isl 'surface c() { FB = color(0.25, 0.5, 0.75, 1); }'
     run ref --shader "$work/c.isl" --geometry sphere --size 16x16 -o "$work/c.exr" --png "$work/c.png"
@@ -77,7 +86,6 @@ case "$case_name" in
     expect_user_error "--shader '$work/missing.isl'" --shader "$work/missing.isl"
     expect_user_error "e.isl:1:" --shader "$work/e.isl"
     expect_user_error "--light 'ambient:x'" --shader "$work/c.isl" --light ambient:x
-    expect_user_error "not supported by the reference interpreter yet" --shader "$work/c.isl" --light "$work/l.isl"
     expect_user_error "--light '$work/c.isl'.*not a light shader" --shader "$work/c.isl" --light "$work/c.isl" ;;
   ref-usage-errors-exit-2)
     shader c.isl 'surface c() { FB = 1; }'

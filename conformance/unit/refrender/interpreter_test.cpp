@@ -350,15 +350,52 @@ TEST(Interpreter, ParametersAreTypedAgainstTheDeclaration) {
   }
 }
 
-TEST(Interpreter, UnknownTexturesAndLightShadersAreUserErrors) {
+TEST(Interpreter, UnknownTexturesAndMisplacedShadersAreUserErrors) {
   auto shader = checked("surface s() { FB = texture(\"no_such_texture\"); }");
   scene::Scene scene = scene_of(scene::GeometryKind::quad, 2, 2);
+  scene.lights = {scene::distant_light_toward({0, 0, 1})};
   ObjectShaders surfaces{{&*shader->program}};
   EXPECT_THROW(interpret(scene, surfaces, ray_cast_samples(scene), textures::texture_resolver("")), InterpreterError);
   auto light = checked("distantlight d() { FB = color(1, 1, 1, 1); }");
   EXPECT_TRUE(is_light_shader_program(*light->program));
   ObjectShaders lights{{&*light->program}};
   EXPECT_THROW(interpret(scene, lights, ray_cast_samples(scene), textures::texture_resolver("")), InterpreterError);
+  // ... and a surface shader given as a light shader.
+  EXPECT_THROW(interpret(scene, surfaces, ray_cast_samples(scene), textures::texture_resolver(""), {&*shader->program}),
+               InterpreterError);
+}
+
+TEST(Interpreter, LightShadersGiveColourAndDirection) {
+  // Quad 4 × 4, N = +z. The surface is FB = diffuse() (or ambient()).
+  auto diffuse = checked("surface s() { FB = diffuse(); }");
+  auto ambient = checked("surface s() { FB = ambient(); }");
+  scene::Scene scene = scene_of(scene::GeometryKind::quad, 4, 4);
+  auto samples = ray_cast_samples(scene);
+  auto resolver = textures::texture_resolver("");
+  ObjectShaders lit{{&*diffuse->program}};
+  // A distant light shader leaving FB = (0.5, 0.25, 1, 1) with the identity shadermatrix shines from
+  // +z (lightVector = shadermatrix[2] = (0, 0, 1, 0)): N·L = 1, so diffuse() = its colour, alpha 1.
+  auto coloured = checked("distantlight d() { FB = color(0.5, 0.25, 1, 1); }");
+  scene.lights = {scene::Light{}};
+  expect_pixel(interpret(scene, lit, samples, resolver, {&*coloured->program}).at(1, 2), {0.5, 0.25, 1, 1});
+  // It may turn lightVector: (0, 0.6, 0.8) gives N·L = 0.8 with FB = 1.
+  auto turned = checked("distantlight d() { lightVector = color(0, 0.6, 0.8, 0); FB = 1; }");
+  expect_pixel(interpret(scene, lit, samples, resolver, {&*turned->program}).at(1, 2), {0.8, 0.8, 0.8, 1}, 1e-15);
+  // A point light shader at (0, 0, 2) (shadermatrix = translate(0, 0, 2), lightVector = its row 3):
+  // pixel (1, 2) of the 4 × 4 quad sees P = (−0.25, 0.25, 0), L = normalize((0.25, −0.25, 2)),
+  // N·L = 2/√(0.0625 + 0.0625 + 4) = 2/√4.125; the shader's FB = 0.5 scales it.
+  auto point = checked("pointlight p() { FB = 0.5; }");
+  scene.lights = {scene::point_light_at({0, 0, 2})};
+  double expected = 0.5 * 2 / std::sqrt(4.125);
+  expect_pixel(interpret(scene, lit, samples, resolver, {&*point->program}).at(1, 2), {expected, expected, expected, 1},
+               1e-12);
+  // An ambient light shader's FB is its colour for ambient().
+  auto dim = checked("ambientlight a() { FB = color(0.25, 0.25, 0.25, 1); }");
+  scene::Light ambient_light;
+  ambient_light.kind = scene::LightKind::ambient;
+  scene.lights = {ambient_light};
+  ObjectShaders ambient_surface{{&*ambient->program}};
+  expect_pixel(interpret(scene, ambient_surface, samples, resolver, {&*dim->program}).at(0, 0), {0.25, 0.25, 0.25, 1});
 }
 
 TEST(Interpreter, RequiredAttributesFollowTheBuiltinsUsed) {
@@ -403,15 +440,19 @@ TEST(Interpreter, EveryCorpusShaderRenders) {
     ObjectShaders surfaces{{&*result.program}};
     auto resolver = textures::texture_resolver(folder.string());
     if (is_light_shader_program(*result.program)) {
-      // Light shaders are not run by the reference yet (refrender/README.md): a clear user error.
-      EXPECT_THROW(interpret(scene, surfaces, ray_cast_samples(scene), resolver), InterpreterError);
+      // A light shader lights a diffuse surface as the scene's first (distant) light.
+      auto surface = checked("surface lit() { FB = diffuse(); }");
+      ObjectShaders lit{{&*surface->program}};
+      Rendering image = interpret(scene, lit, ray_cast_samples(scene), resolver, {&*result.program});
+      EXPECT_EQ(image.nan_pixels, 0);
+      ++rendered;
       continue;
     }
     Rendering image = interpret(scene, surfaces, ray_cast_samples(scene), resolver);
     EXPECT_EQ(image.nan_pixels, 0);
     ++rendered;
   }
-  EXPECT_EQ(rendered, 10);  // 11 shader files in corpus/shaders, one of them a light shader (leaves)
+  EXPECT_EQ(rendered, 11);  // the 11 shader files of corpus/shaders, one of them a light shader (leaves)
   std::filesystem::remove_all(folder);
 }
 
