@@ -317,7 +317,8 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
       // (distant) or [3] (point); an ambient light has none.
       shadermatrix_ = Value::identity_matrix();
       for (int r = 0; r < 4; ++r)
-        for (int c = 0; c < 4; ++c) shadermatrix_.numbers[static_cast<size_t>(r * 4 + c)] = light->shadermatrix[r][c];
+        for (int c = 0; c < 4; ++c)
+          shadermatrix_.numbers[static_cast<size_t>(r) * 4 + static_cast<size_t>(c)] = light->shadermatrix[r][c];
       light_vector_ = light->kind == scene::LightKind::ambient ? Value::of_color(0, 0, 0, 0) : light_vector_of(*light);
       configured_light_ = -1;
     } else {
@@ -542,13 +543,14 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
     if (name == "objectmatrix") {
       Value m = Value::identity_matrix();
       for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) m.numbers[static_cast<size_t>(i * 4 + j)] = object_->object_to_world[i][j];
+        for (int j = 0; j < 4; ++j)
+          m.numbers[static_cast<size_t>(i) * 4 + static_cast<size_t>(j)] = object_->object_to_world[i][j];
       return m;
     }
     MPSHADE_UNREACHABLE("unknown predefined variable " + name);
   }
 
-  static Value as_colour(Value value) {
+  static Value as_colour(const Value& value) {
     return value.base == BaseType::color ? value : lang::convert_value(value, BaseType::color);
   }
 
@@ -796,7 +798,8 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
         Value result = Value::of_color(0, 0, 0, 0);
         for (int k = 0; k < 4; ++k) {
           double sum = 0;
-          for (int j = 0; j < 4; ++j) sum += fb_.numbers[j] * m[static_cast<size_t>(j * 4 + k)];
+          for (int j = 0; j < 4; ++j)
+            sum += fb_.numbers[static_cast<size_t>(j)] * m[static_cast<size_t>(j) * 4 + static_cast<size_t>(k)];
           result.numbers[k] = sum;
         }
         return result;

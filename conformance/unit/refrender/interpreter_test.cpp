@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -363,6 +364,36 @@ TEST(Interpreter, UnknownTexturesAndMisplacedShadersAreUserErrors) {
   // ... and a surface shader given as a light shader.
   EXPECT_THROW(interpret(scene, surfaces, ray_cast_samples(scene), textures::texture_resolver(""), {&*shader->program}),
                InterpreterError);
+}
+
+TEST(Interpreter, TextureMatrixArraysProjectAndEnvironment) {
+  // Quad 8 × 1: column x sees s = (x + 0.5)/8 and world P.x = 2s − 1 (core/scene/README.md).
+  scene::Scene scene = scene_of(scene::GeometryKind::quad, 8, 1);
+  auto column = [&](const std::string& source, int x) { return render({source}, scene).at(x, 0); };
+  for (int x : {0, 3, 7}) {
+    SCOPED_TRACE(x);
+    double s = (x + 0.5) / 8;
+    // (s, t, 0, 1)·scale(0.5, 0.5, 0.5) = (s/2, t/2, 0, 1): the ramp gives s/2.
+    expect_pixel(column("surface s() { FB = texture(\"ramp\", scale(.5, .5, .5)); }", x), {s / 2, s / 2, s / 2, 1},
+                 1e-12);
+    // Element [3][3] = 4 makes q = 4: (s, t, 0, 4) divided by q samples at s/4.
+    expect_pixel(column("surface s() { FB = texture(\"ramp\", matrix(1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,4)); }", x),
+                 {s / 4, s / 4, s / 4, 1}, 1e-12);
+    // A float array {0, 1} as a 1-D texture: texel centres at s = 0.25 and 0.75, bilinear and clamped,
+    // so 0 below 0.25, 1 above 0.75, (s − 0.25)/0.5 between; texels are (v, v, v, 1).
+    double ramp2 = std::clamp((s - 0.25) / 0.5, 0.0, 1.0);
+    expect_pixel(column("uniform float a[2] = {0, 1};\nsurface s() { FB = texture(a); }", x), {ramp2, ramp2, ramp2, 1},
+                 1e-12);
+    // project: (P.x, P.y, P.z, 1)·scale(0.5, 1, 1)·translate(0.5, 0, 0) has x = (P.x + 1)/2 = s.
+    expect_pixel(column("surface s() { FB = project(\"ramp\", scale(.5, 1, 1) * translate(.5, 0, 0)); }", x),
+                 {s, s, s, 1}, 1e-12);
+    // environment on the quad seen orthographically: u = (0, 0, −1), n = (0, 0, 1) in eye space, so
+    // r = u − 2(n·u)n = (0, 0, 1), m = 2·√(0 + 0 + 2²) = 4 and (s, t) = (0.5, 0.5) at every pixel; the
+    // ramp gives 0.5, and through scale(0.5, 0.5, 0.5) 0.25.
+    expect_pixel(column("surface s() { FB = environment(\"ramp\"); }", x), {0.5, 0.5, 0.5, 1}, 1e-12);
+    expect_pixel(column("surface s() { FB = environment(\"ramp\", scale(.5, .5, .5)); }", x), {0.25, 0.25, 0.25, 1},
+                 1e-12);
+  }
 }
 
 TEST(Interpreter, LightShadersGiveColourAndDirection) {
