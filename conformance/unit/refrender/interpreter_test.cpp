@@ -396,6 +396,34 @@ TEST(Interpreter, TextureMatrixArraysProjectAndEnvironment) {
   }
 }
 
+TEST(Interpreter, LightingBuiltinsSelectAndPlaceLights) {
+  // Quad, N = +z, orthographic camera: V = normalize(eye − target) = +z. Direct light 0 from +z
+  // (colour 1), direct light 1 toward (0, 0.6, 0.8) with colour (0.5, 0.5, 0.5); one ambient light 0.25.
+  scene::Scene scene = scene_of(scene::GeometryKind::quad, 2, 2);
+  scene::Light ambient;
+  ambient.kind = scene::LightKind::ambient;
+  ambient.colour = {0.25, 0.25, 0.25};
+  scene.lights = {scene::distant_light_toward({0, 0, 1}), ambient,
+                  scene::distant_light_toward({0, 0.6, 0.8}, {0.5, 0.5, 0.5})};
+  auto at = [&](const std::string& body) { return render({"surface s() { " + body + " }"}, scene).at(0, 0); };
+  // diffuse(0): light 0 alone, N·L = 1. diffuse(1): 0.5 · 0.8 = 0.4. diffuse(5): no such light, black.
+  expect_pixel(at("FB = diffuse(0);"), {1, 1, 1, 1}, 1e-15);
+  expect_pixel(at("FB = diffuse(1);"), {0.4, 0.4, 0.4, 1}, 1e-15);
+  expect_pixel(at("FB = diffuse(5);"), {0, 0, 0, 1});
+  // ambient(0) is the one ambient light; ambient() the sum of all (the same here).
+  expect_pixel(at("FB = ambient(0);"), {0.25, 0.25, 0.25, 1});
+  expect_pixel(at("FB = ambient();"), {0.25, 0.25, 0.25, 1});
+  // setupLight(1) then runDiffuse from +z instead of its own direction: 0.5 · 1.
+  expect_pixel(at("setupLight(1); FB = runDiffuse(color(0, 0, 1, 0));"), {0.5, 0.5, 0.5, 1}, 1e-15);
+  // specular(1, 2): light 1, N·L = 0.8 > 0, H = normalize(L + V) = (0, 0.6, 1.8)/√3.6, N·H = 1.8/√3.6,
+  // (N·H)² = 3.24/3.6 = 0.9, times its colour 0.5: 0.45.
+  expect_pixel(at("FB = specular(1, 2);"), {0.45, 0.45, 0.45, 1}, 1e-15);
+  // specular(2) sums both lights: light 0 has H = V = N, so 1, plus 0.45.
+  expect_pixel(at("FB = specular(2);"), {1, 1, 1, 1});  // 1.45 clamped by isl
+  expect_pixel(render({"surface s() { FB = specular(2); }"}, scene, Dialect::isl_plus).at(0, 0), {1.45, 1.45, 1.45, 1},
+               1e-15);
+}
+
 TEST(Interpreter, LightShadersGiveColourAndDirection) {
   // Quad 4 × 4, N = +z. The surface is FB = diffuse() (or ambient()).
   auto diffuse = checked("surface s() { FB = diffuse(); }");
