@@ -11,7 +11,8 @@ add_executable(mpshade
   command_sweep.cpp
   command_perf.cpp
   command_info.cpp
-  scene_options.cpp)
+  scene_options.cpp
+  shader_compilation.cpp)
 mpshade_target_defaults(mpshade)
-target_link_libraries(mpshade PRIVATE mpshade_support mpshade_scene mpshade_gl mpshade_lang mpshade_image mpshade_metrics CLI11::CLI11
+target_link_libraries(mpshade PRIVATE mpshade_support mpshade_scene mpshade_gl mpshade_lang mpshade_ir mpshade_select mpshade_textures mpshade_image mpshade_metrics CLI11::CLI11
                                       nlohmann_json::nlohmann_json)

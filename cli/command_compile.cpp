@@ -1,12 +1,96 @@
-// mpshade compile: compile a shader into its list of OpenGL passes.
-// Declared now so that the CLI shows its final shape; its implementation lands with the issue named below.
+// mpshade compile: compile an ISL shader into its list of OpenGL passes (target gl12) and print them in
+// the stable text format of core/pass/pass_text.h (the golden-file format); --explain adds the IR and
+// the cover chosen for each framebuffer statement with its costs.
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
 #include "cli/command.h"
+#include "cli/exit_codes.h"
+#include "cli/shader_compilation.h"
+#include "core/pass/pass_text.h"
+#include "core/scene/scene_settings.h"
 
 namespace mpshade::cli {
 
+namespace {
+
+struct CompileOptions {
+  std::string file;
+  std::string target = "gl12";
+  std::string precision = "fp32";
+  bool explain = false;
+  std::string dialect;
+  std::vector<std::string> include_directories;
+  int lut_size = 0;
+  int frame = 0;
+  std::vector<std::string> parameters;
+};
+
+int run_compile(const CompileOptions& options) {
+  CompileSettings settings;
+  settings.dialect = options.dialect;
+  settings.include_directories = options.include_directories;
+  settings.precision = *parse_precision(options.precision);
+  if (options.frame < 0) {
+    std::fprintf(stderr, "mpshade compile: error: --frame %d: frames count from 0\n", options.frame);
+    return exit_failure;
+  }
+  scene::Scene defaults;
+  settings.uniforms.frame = options.frame;
+  settings.uniforms.time = options.frame / defaults.frames_per_second;
+  for (const std::string& text : options.parameters) {
+    auto parsed = scene::parse_parameter_setting(text);
+    if (const auto* error = std::get_if<std::string>(&parsed)) {
+      std::fprintf(stderr, "mpshade compile: error: --param '%s': %s\n", text.c_str(), error->c_str());
+      return exit_failure;
+    }
+    settings.parameters.push_back(std::get<scene::ParameterSetting>(parsed));
+  }
+  std::optional<CompiledShader> compiled = compile_shader_file(options.file, settings, "compile");
+  if (!compiled) return exit_failure;
+  if (options.explain) {
+    std::printf("# IR\n%s", ir::format_shader(compiled->lowered.shader).c_str());
+    for (std::size_t i = 0; i < compiled->lowered.hidden_parameters.size(); ++i) {
+      const ir::HiddenParameter& hidden = compiled->lowered.hidden_parameters[i];
+      pass::Colour c = compiled->lowered.hidden_parameter_values()[i];
+      std::printf("# hidden parameter %zu: %s (line %d) = (%.9g, %.9g, %.9g, %.9g)\n", i, hidden.description.c_str(),
+                  hidden.origin.line, c[0], c[1], c[2], c[3]);
+    }
+    std::printf("# covers\n%s# passes\n", compiled->selection.explanation.c_str());
+  }
+  std::fputs(pass::format_pass_program(compiled->selection.program).c_str(), stdout);
+  return exit_success;
+}
+
+}  // namespace
+
 Command add_compile_command(CLI::App& parent) {
-  return add_planned_command(parent, "compile", "Compile a shader into its list of OpenGL passes",
-                             "multipass compiler, issue 5");
+  auto options = std::make_shared<CompileOptions>();
+  CLI::App* app = parent.add_subcommand("compile", "Compile a shader into its list of OpenGL passes");
+  app->footer(
+      "Prints one line per pass (core/pass/pass_text.h), stable and diffable. Uniform inputs: --frame (time =\n"
+      "frame / 24) and --param NAME=VALUE for the shader's arguments; the scene has no lights here.\n"
+      "Exit status: 0 compiled, 1 the shader has an error or gl12 cannot express it, 2 usage errors.");
+  app->add_option("FILE", options->file, "ISL shader file")->required()->type_name("FILE");
+  app->add_option("--target", options->target, "Target machine")->check(CLI::IsMember({"gl12"}))->capture_default_str();
+  app->add_option("--precision", options->precision, "Framebuffer precision: rgba8, fp16 or fp32")
+      ->check(CLI::IsMember({"rgba8", "fp16", "fp32"}))
+      ->capture_default_str();
+  app->add_flag("--explain", options->explain, "Also print the IR and each statement's chosen cover with its costs");
+  app->add_option("--dialect", options->dialect, "isl or isl+ (default: isl+ for .islp files, else isl)")
+      ->check(CLI::IsMember({"isl", "isl+"}));
+  app->add_option("-I", options->include_directories, "Folder searched by #include after the including file's")
+      ->type_name("DIR")
+      ->allow_extra_args(false);
+  app->add_option("--lut-size", options->lut_size,
+                  "Lookup-table size for isl+ math on varying values (default 256 at rgba8, 1024 otherwise; "
+                  "gl12 does not lower isl+ math yet)")
+      ->check(CLI::Range(2, 65536));
+  app->add_option("--frame", options->frame, "Frame number (time = frame / 24)")->capture_default_str();
+  app->add_option("--param", options->parameters, "Shader argument NAME=VALUE (repeatable)");
+  return Command{app, [options] { return run_compile(*options); }};
 }
 
 }  // namespace mpshade::cli

@@ -1,12 +1,235 @@
-// mpshade render: render a shader or test with the multipass executor on OSMesa.
-// Declared now so that the CLI shows its final shape; its implementation lands with the issue named below.
+// mpshade render: compile each --shader for gl12 and run the passes on the OSMesa executor at the chosen
+// precision; write the image as EXR (atomically), optionally a PNG through the display transform,
+// per-pass statistics as JSON (--stats) and the framebuffer after every pass (--dump-passes).
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
 #include "cli/command.h"
+#include "cli/exit_codes.h"
+#include "cli/scene_options.h"
+#include "cli/shader_compilation.h"
+#include "core/gl/gl_error.h"
+#include "core/gl/offscreen_context.h"
+#include "core/gl/pass_executor.h"
+#include "core/image/image.h"
+#include "core/image/image_io.h"
+#include "core/textures/texture_files.h"
 
 namespace mpshade::cli {
 
+namespace {
+
+struct RenderOptions {
+  SceneOptions scene;
+  std::string precision;
+  std::string target = "gl12";
+  int lut_size = 0;
+  bool check_gl = false;
+  double max_texture_mb = 0;
+  std::string stats_path;
+  std::string dump_directory;
+  std::string output;
+  std::string png;
+  std::vector<std::string> include_directories;
+};
+
+// Top row first, as image::Image stores it (the executor reads back bottom row first).
+image::Image to_image(const std::vector<gl::Rgba>& pixels, int width, int height) {
+  image::Image picture(width, height);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const gl::Rgba& p = pixels[static_cast<std::size_t>((height - 1 - y) * width + x)];
+      picture.at(x, y) = {p.r, p.g, p.b, p.a};
+    }
+  }
+  return picture;
+}
+
+int error(const std::string& message) {
+  std::fprintf(stderr, "mpshade render: error: %s\n", message.c_str());
+  return exit_failure;
+}
+
+nlohmann::json statistics_json(const gl::FrameStatistics& frame, const scene::Scene& scene, Precision precision) {
+  nlohmann::json passes = nlohmann::json::array();
+  for (const gl::PassStatistics& p : frame.passes) {
+    passes.push_back({{"pass", p.pass_index},
+                      {"kind", p.kind},
+                      {"file", p.origin.file},
+                      {"line", p.origin.line},
+                      {"pixels", p.pixels_touched},
+                      {"gpu_ms", p.gpu_milliseconds},
+                      {"wall_ms", p.wall_milliseconds}});
+  }
+  double mpix = static_cast<double>(frame.pixels_touched) / 1e6;
+  double seconds = frame.wall_milliseconds / 1e3;
+  return {{"target", "gl12"},
+          {"precision", std::string(precision_name(precision))},
+          {"width", scene.width},
+          {"height", scene.height},
+          {"passes", passes},
+          {"frame",
+           {{"pass_count", frame.passes.size()},
+            {"pixels", frame.pixels_touched},
+            {"mpix_filled", mpix},
+            {"gpu_ms", frame.gpu_milliseconds},
+            {"wall_ms", frame.wall_milliseconds},
+            {"mpix_per_second", seconds > 0 ? mpix / seconds : 0.0},
+            {"texture_bytes", frame.texture_bytes}}}};
+}
+
+int run_render(const RenderOptions& options) {
+  Precision precision = *parse_precision(options.precision);
+  auto built = build_scene(options.scene);
+  if (const auto* problem = std::get_if<std::string>(&built)) return error(*problem);
+  SceneRequest& request = std::get<SceneRequest>(built);
+  scene::Scene& scene = request.scene;
+  if (!request.light_shaders.empty())
+    return error("--light '" + request.light_shaders.front().path +
+                 "': light shaders are not rendered by gl12 yet (use ambient, distant: or point: lights)");
+  if (options.scene.shader_paths.empty()) return error("no --shader given: nothing to render");
+  if (options.max_texture_mb < 0) return error("--max-texture-mb must not be negative");
+
+  CompileSettings settings;
+  settings.dialect = options.scene.dialect;
+  settings.include_directories = options.include_directories;
+  settings.precision = precision;
+  settings.uniforms.frame = scene.frame;
+  settings.uniforms.time = scene.time();
+  settings.uniforms.objectmatrix.emplace();
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      (*settings.uniforms.objectmatrix)[static_cast<std::size_t>(4 * i + j)] = scene.objects[0].object_to_world[i][j];
+  double ambient = 0, direct = 0;
+  for (const scene::Light& light : scene.lights) (light.kind == scene::LightKind::ambient ? ambient : direct) += 1;
+  settings.uniforms.numambientlights = ambient;
+  settings.uniforms.numdirectlights = direct;
+  settings.parameters = scene.parameters;
+  // With several shaders a --param may belong to any of them; with one it must name one of its arguments.
+  settings.unknown_parameters_are_errors = options.scene.shader_paths.size() == 1;
+
+  std::vector<CompiledShader> shaders;
+  for (const std::string& path : options.scene.shader_paths) {
+    std::optional<CompiledShader> compiled = compile_shader_file(path, settings, "render");
+    if (!compiled) return exit_failure;
+    shaders.push_back(std::move(*compiled));
+  }
+  // Every texture a pass reads must exist before anything runs: the error names the pass's source line.
+  scene::TextureResolver resolver = textures::texture_resolver(scene.texture_directory);
+  for (const CompiledShader& shader : shaders) {
+    for (const pass::Pass& p : shader.selection.program.passes) {
+      std::string name;
+      pass::SourceOrigin origin;
+      if (const auto* geom = std::get_if<pass::GeomPass>(&p)) {
+        origin = geom->origin;
+        if (const auto* t = std::get_if<pass::TextureLookup>(&geom->source)) name = t->texture;
+        if (const auto* t = std::get_if<pass::ProjectiveLookup>(&geom->source)) name = t->texture;
+        if (const auto* t = std::get_if<pass::EnvironmentLookup>(&geom->source)) name = t->texture;
+      } else if (const auto* copy = std::get_if<pass::CopyPass>(&p)) {
+        origin = copy->origin;
+        if (const auto* t = std::get_if<pass::DependentRead>(&copy->operation)) name = t->texture;
+      }
+      if (name.empty()) continue;
+      try {
+        if (!resolver(name)) {
+          std::fprintf(stderr,
+                       "%s:%d: error: unknown texture \"%s\": neither a built-in texture nor NAME.png, NAME.exr or "
+                       "NAME.tif in the texture folder%s\n",
+                       origin.file.c_str(), origin.line, name.c_str(),
+                       scene.texture_directory.empty() ? " (no --texture-dir given)"
+                                                       : (" '" + scene.texture_directory + "'").c_str());
+          return exit_failure;
+        }
+      } catch (const std::exception& failure) {
+        std::fprintf(stderr, "%s:%d: error: %s\n", origin.file.c_str(), origin.line, failure.what());
+        return exit_failure;
+      }
+    }
+  }
+
+  std::vector<pass::ObjectProgram> objects;
+  for (CompiledShader& shader : shaders) {
+    objects.push_back(pass::ObjectProgram{0, &shader.selection.program, shader.lowered.hidden_parameter_values()});
+  }
+
+  std::error_code ignored;
+  if (!options.dump_directory.empty()) {
+    std::filesystem::create_directories(options.dump_directory, ignored);
+    if (!std::filesystem::is_directory(options.dump_directory, ignored))
+      return error("--dump-passes '" + options.dump_directory + "': cannot create the folder");
+  }
+
+  try {
+    gl::OffscreenContext context;
+    gl::PassExecutor executor(scene, resolver);
+    gl::ExecutionOptions execution;
+    execution.precision = precision;
+    execution.check_gl_after_every_pass = options.check_gl;
+    execution.max_texture_bytes = static_cast<long long>(options.max_texture_mb * 1024 * 1024);
+    int dumped = 0;
+    if (!options.dump_directory.empty()) {
+      execution.after_pass = [&](int pass_index, const pass::SourceOrigin& origin, const gl::RenderTarget& target) {
+        char name[96];
+        std::snprintf(name, sizeof name, "%04d_pass%03d_line%d.exr", dumped++, pass_index, origin.line);
+        image::write_exr(to_image(target.read_pixels(), target.width(), target.height()),
+                         std::filesystem::path(options.dump_directory) / name);
+      };
+    }
+    gl::FrameResult frame = executor.run(objects, execution);
+    image::Image picture = to_image(frame.pixels, scene.width, scene.height);
+    image::write_exr(picture, options.output);
+    if (!options.png.empty()) image::write_png(picture, options.png);
+    if (!options.stats_path.empty()) {
+      std::string temporary = options.stats_path + ".tmp";
+      {
+        std::ofstream out(temporary);
+        out << statistics_json(frame.statistics, scene, precision).dump(2) << "\n";
+        if (!out) return error("--stats '" + options.stats_path + "': cannot write");
+      }
+      std::filesystem::rename(temporary, options.stats_path);
+    }
+  } catch (const gl::GlError& failure) {
+    throw;  // a driver failure is not the user's: main reports it
+  } catch (const std::exception& failure) {
+    std::filesystem::remove(options.output, ignored);
+    return error(failure.what());
+  }
+  return exit_success;
+}
+
+}  // namespace
+
 Command add_render_command(CLI::App& parent) {
-  return add_planned_command(parent, "render", "Render a shader or test with the multipass executor on OSMesa",
-                             "multipass executor, issue 5");
+  auto options = std::make_shared<RenderOptions>();
+  CLI::App* app = parent.add_subcommand("render", "Render a scene with the multipass compiler on OpenGL (OSMesa)");
+  app->footer(
+      "Compiles each --shader for gl12 and runs its passes on llvmpipe. Exit status: 0 rendered, 1 a shader or\n"
+      "scene error (nothing written), 2 usage errors.");
+  add_scene_options(*app, options->scene);
+  app->add_option("--precision", options->precision, "Framebuffer precision: rgba8, fp16 or fp32")
+      ->required()
+      ->check(CLI::IsMember({"rgba8", "fp16", "fp32"}));
+  app->add_option("--target", options->target, "Target machine")->check(CLI::IsMember({"gl12"}))->capture_default_str();
+  app->add_option("--lut-size", options->lut_size,
+                  "Lookup-table size for isl+ math on varying values (gl12 does not lower isl+ math yet)")
+      ->check(CLI::Range(2, 65536));
+  app->add_flag("--check-gl", options->check_gl, "Check for GL errors after every pass");
+  app->add_option("--max-texture-mb", options->max_texture_mb,
+                  "Texture memory limit for texture variables and tables, in MiB (0: no limit)");
+  app->add_option("--stats", options->stats_path, "Write per-pass and frame statistics as JSON")->type_name("OUT.json");
+  app->add_option("--dump-passes", options->dump_directory, "Write the framebuffer after every pass as EXR into DIR")
+      ->type_name("DIR");
+  app->add_option("-I", options->include_directories, "Folder searched by #include after the including file's")
+      ->type_name("DIR")
+      ->allow_extra_args(false);
+  app->add_option("-o", options->output, "Output image (EXR)")->required()->type_name("OUT.exr");
+  app->add_option("--png", options->png, "Also write a PNG through the display transform")->type_name("OUT.png");
+  return Command{app, [options] { return run_render(*options); }};
 }
 
 }  // namespace mpshade::cli

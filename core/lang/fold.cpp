@@ -120,10 +120,7 @@ class Folder {
         const auto& unary = static_cast<const Unary&>(expr);
         MaybeValue operand = evaluate(*unary.operand);
         if (!operand) return std::nullopt;
-        if (unary.op == UnaryOp::logical_not) return Value::of_relation(!operand->truth());
-        Value negated = *operand;
-        for (double& x : negated.numbers) x = -x;
-        return negated;
+        return unary_value(unary.op, *operand);
       }
       case NodeKind::Binary: return binary(static_cast<const Binary&>(expr));
       case NodeKind::Index: return index(static_cast<const Index&>(expr));
@@ -168,64 +165,17 @@ class Folder {
     }
     MaybeValue right = evaluate(*binary.right);
     if (!left || !right) return std::nullopt;
-    const Value& a = *left;
-    const Value& b = *right;
-    auto count = [](const Value& v) { return v.base == BaseType::matrix ? 16 : v.base == BaseType::color ? 4 : 1; };
-    auto all_equal = [&] {
-      if (a.base == BaseType::string) return a.text == b.text;
-      for (int i = 0; i < count(a); ++i) {
-        if (a.numbers[i] != b.numbers[i]) return false;
-      }
-      return true;
-    };
-    switch (binary.op) {
-      case BinaryOp::logical_and: return Value::of_relation(a.truth() && b.truth());
-      case BinaryOp::logical_or: return Value::of_relation(a.truth() || b.truth());
-      case BinaryOp::equal: return Value::of_relation(all_equal());
-      case BinaryOp::not_equal: return Value::of_relation(!all_equal());
-      case BinaryOp::less: return Value::of_relation(a.scalar() < b.scalar());
-      case BinaryOp::less_equal: return Value::of_relation(a.scalar() <= b.scalar());
-      case BinaryOp::greater: return Value::of_relation(a.scalar() > b.scalar());
-      case BinaryOp::greater_equal: return Value::of_relation(a.scalar() >= b.scalar());
-      default: break;
-    }
-    Value result = a;
-    if (binary.op == BinaryOp::multiply && a.base == BaseType::matrix) {
-      result.numbers = multiply_matrices(a.numbers, b.numbers);
-      return result;
-    }
     bool divided_by_zero = false;
-    for (int i = 0; i < count(a); ++i) {
-      double x = a.numbers[i], y = b.numbers[i];
-      switch (binary.op) {
-        case BinaryOp::add: result.numbers[i] = x + y; break;
-        case BinaryOp::subtract: result.numbers[i] = x - y; break;
-        case BinaryOp::multiply: result.numbers[i] = x * y; break;
-        case BinaryOp::divide:
-          if (y == 0) divided_by_zero = true;
-          result.numbers[i] = x / y;
-          break;
-        default: MPSHADE_UNREACHABLE("binary operator");
-      }
-    }
+    Value result = binary_value(binary.op, *left, *right, &divided_by_zero);
     if (divided_by_zero && warned_.insert(&binary).second) {
       diagnostics_.warning(binary.range, "division by zero in a uniform expression (the result is infinite or NaN)");
     }
     return result;
   }
 
-  // Index within 0..limit-1 after floor, or nullopt with a warning (the spec: behaviour undefined).
-  std::optional<int> element_index(const Expr& at, double index, std::size_t limit, const char* what) {
-    double floored = std::floor(index);
-    if (!(floored >= 0 && floored < static_cast<double>(limit))) {
-      if (warned_.insert(&at).second) {
-        diagnostics_.warning(at.range, std::string(what) + " index " + Value::of_float(index).to_string() +
-                                           " is outside 0.." + std::to_string(limit - 1) +
-                                           " (the spec leaves the result undefined)");
-      }
-      return std::nullopt;
-    }
-    return static_cast<int>(floored);
+  // Warns once per expression about a problem of value arithmetic (the spec: behaviour undefined).
+  void warn_once(const Expr& at, const std::string& problem) {
+    if (warned_.insert(&at).second) diagnostics_.warning(at.range, problem);
   }
 
   MaybeValue index(const Index& index) {
@@ -238,9 +188,12 @@ class Folder {
         MaybeValue row = evaluate(*inner.index);
         MaybeValue column = evaluate(*index.index);
         if (!matrix || !row || !column) return std::nullopt;
-        auto element = element_index(index, 4 * row->scalar() + column->scalar(), 16, "matrix element");
-        if (!element) return std::nullopt;
-        return Value::of_float(matrix->numbers[*element]);
+        auto element = matrix_element_value(*matrix, row->scalar(), column->scalar());
+        if (auto* problem = std::get_if<std::string>(&element)) {
+          warn_once(index, *problem);
+          return std::nullopt;
+        }
+        return std::get<Value>(element);
       }
     }
     MaybeValue base = evaluate(*index.base);
@@ -255,24 +208,13 @@ class Folder {
       return std::nullopt;
     }
     if (!base || !at) return std::nullopt;
-    if (base->is_array) {
-      auto element = element_index(*index.index, at->scalar(), base->elements.size(), "array");
-      if (!element) return std::nullopt;
-      return base->elements[*element];
+    if (!base->is_array && base->base != BaseType::color && base->base != BaseType::matrix) return std::nullopt;
+    auto element = index_value(*base, at->scalar());
+    if (auto* problem = std::get_if<std::string>(&element)) {
+      warn_once(*index.index, *problem);
+      return std::nullopt;
     }
-    if (base->base == BaseType::color) {
-      auto channel = element_index(*index.index, at->scalar(), 4, "color channel");
-      if (!channel) return std::nullopt;
-      return Value::of_float(base->numbers[*channel]);
-    }
-    if (base->base == BaseType::matrix) {
-      auto row = element_index(*index.index, at->scalar(), 4, "matrix row");
-      if (!row) return std::nullopt;
-      const auto& m = base->numbers;
-      int r = *row * 4;
-      return Value::of_color(m[r], m[r + 1], m[r + 2], m[r + 3]);
-    }
-    return std::nullopt;
+    return std::get<Value>(element);
   }
 
   MaybeValue call(const Call& call) {
@@ -409,27 +351,6 @@ class Folder {
     }
   }
 
-  static MaybeValue combine(ast::AssignOp op, const Value& current, const Value& operand) {
-    if (op == AssignOp::assign) return operand;
-    Value result = current;
-    if (op == AssignOp::multiply && current.base == BaseType::matrix) {
-      result.numbers = multiply_matrices(current.numbers, operand.numbers);
-      return result;
-    }
-    Value converted = convert_value(operand, current.base);
-    for (std::size_t i = 0; i < result.numbers.size(); ++i) {
-      double x = current.numbers[i], y = converted.numbers[i];
-      switch (op) {
-        case AssignOp::add: result.numbers[i] = x + y; break;
-        case AssignOp::subtract: result.numbers[i] = x - y; break;
-        case AssignOp::multiply: result.numbers[i] = x * y; break;
-        case AssignOp::divide: result.numbers[i] = x / y; break;
-        case AssignOp::assign: break;
-      }
-    }
-    return result;
-  }
-
   void assign(const Assign& assign) {
     MaybeValue value = evaluate(*assign.value);
     for (const ExprPtr& target : assign.targets) {
@@ -457,57 +378,20 @@ class Folder {
         stored->reset();
         continue;
       }
-      if (!store(**stored, indexes, 0, assign.op, convert_value(*value, target->type.base), *target)) stored->reset();
-    }
-  }
-
-  // Writes `operand` (combined with op) at the element `indexes` names inside `into`.
-  bool store(Value& into, const std::vector<MaybeValue>& indexes, std::size_t depth, AssignOp op, const Value& operand,
-             const Expr& target) {
-    if (depth == indexes.size()) {
-      MaybeValue combined = combine(op, into, operand);
-      if (!combined) return false;
-      bool was_array = into.is_array;
-      into = *combined;
-      into.is_array = was_array && into.is_array;
-      return true;
-    }
-    if (!indexes[depth]) return false;
-    double at = indexes[depth]->scalar();
-    if (into.is_array) {
-      auto element = element_index(target, at, into.elements.size(), "array");
-      return element && store(into.elements[*element], indexes, depth + 1, op, operand, target);
-    }
-    if (into.base == BaseType::matrix) {
-      if (depth + 2 == indexes.size() && indexes[depth + 1]) {  // m[i][j]: element floor(4i + j)
-        auto element = element_index(target, 4 * at + indexes[depth + 1]->scalar(), 16, "matrix element");
-        if (!element) return false;
-        Value current = Value::of_float(into.numbers[*element]);
-        MaybeValue combined = combine(op, current, operand);
-        if (!combined) return false;
-        into.numbers[*element] = combined->numbers[0];
-        return true;
+      std::vector<double> at;
+      for (const MaybeValue& index : indexes) {
+        if (index) at.push_back(index->scalar());
       }
-      auto row = element_index(target, at, 4, "matrix row");
-      if (!row) return false;
-      std::size_t first = static_cast<std::size_t>(*row) * 4;
-      Value current = Value::of_color(into.numbers[first], into.numbers[first + 1], into.numbers[first + 2],
-                                      into.numbers[first + 3]);
-      MaybeValue combined = combine(op, current, operand);
-      if (!combined) return false;
-      for (std::size_t i = 0; i < 4; ++i) into.numbers[first + i] = combined->numbers[i];
-      return true;
+      if (at.size() != indexes.size()) {
+        stored->reset();
+        continue;
+      }
+      std::string problem = store_value(**stored, at, assign.op, convert_value(*value, target->type.base));
+      if (!problem.empty()) {
+        warn_once(*target, problem);
+        stored->reset();
+      }
     }
-    if (into.base == BaseType::color) {
-      auto channel = element_index(target, at, 4, "color channel");
-      if (!channel) return false;
-      Value current = Value::of_float(into.numbers[*channel]);
-      MaybeValue combined = combine(op, current, operand);
-      if (!combined) return false;
-      into.numbers[*channel] = combined->numbers[0];
-      return true;
-    }
-    return false;
   }
 
   const TypedProgram& program_;

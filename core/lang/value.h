@@ -2,12 +2,21 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
+#include <span>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "core/lang/types.h"
 
 namespace mpshade::lang {
+
+namespace ast {
+enum class UnaryOp : unsigned char;
+enum class BinaryOp : unsigned char;
+enum class AssignOp : unsigned char;
+}  // namespace ast
 
 struct Value {
   BaseType base = BaseType::error;
@@ -59,5 +68,29 @@ struct Value {
 
 // Implicit base conversion (float -> color, float -> matrix), as the checker's Convert nodes state.
 Value convert_value(const Value& value, BaseType to);
+
+// ---- The arithmetic of ISL values (spec V), shared by uniform folding and the compiler's lowering ----
+// Operands are already converted to a common base type (the checker's Convert nodes), except that
+// a matrix product takes two matrices. Nothing here reports: operations that can go wrong return why.
+
+// -x (every number negated) and !r.
+Value unary_value(ast::UnaryOp op, const Value& operand);
+// a op b: + - * / per element (matrix * matrix is the product of spec V.C), comparisons and logic give
+// relations; == and != compare every element (strings by text). Sets *divided_by_zero for x / 0.
+Value binary_value(ast::BinaryOp op, const Value& a, const Value& b, bool* divided_by_zero = nullptr);
+// current op= operand (op = assign gives operand); a float operand is converted to current's base first.
+Value combine_assign(ast::AssignOp op, const Value& current, const Value& operand);
+
+// floor(index) when it lies in 0..limit-1, else the message "WHAT index I is outside 0..N (the spec
+// leaves the result undefined)".
+std::variant<int, std::string> element_index(double index, std::size_t limit, const char* what);
+// base[index]: an array element, a color channel (a float) or a matrix row (a color).
+std::variant<Value, std::string> index_value(const Value& base, double index);
+// m[i][j] of a matrix: element floor(4i + j) (spec V.A, README decision 15).
+std::variant<Value, std::string> matrix_element_value(const Value& matrix, double row, double column);
+// Assigns `operand` combined by `op` at the element `indexes` (outermost first) names inside `into`:
+// array elements, color channels, matrix rows, and m[i][j] as element floor(4i + j). Returns the problem
+// (an index out of range, a value that cannot be indexed) or an empty string.
+std::string store_value(Value& into, std::span<const double> indexes, ast::AssignOp op, const Value& operand);
 
 }  // namespace mpshade::lang

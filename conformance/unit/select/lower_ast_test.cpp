@@ -1,0 +1,252 @@
+// Lowering of the typed AST to the IR (core/ir/lower_ast.h), checked through gl12 selection: pass counts
+// and structure derived by hand for small shaders, hidden parameters, and the errors a user gets.
+#include "core/ir/lower_ast.h"
+
+#include <gtest/gtest.h>
+
+#include "core/lang/frontend.h"
+#include "core/pass/pass_text.h"
+#include "core/select/gl12.h"
+
+namespace mpshade::ir {
+namespace {
+
+struct Compiled {
+  lang::FrontEndResult front_end;
+  std::optional<LoweredShader> lowered;
+  std::optional<select::SelectionResult> selection;
+  std::string errors;
+};
+
+Compiled compile(const std::string& source, Precision precision = Precision::fp32, const LoweringInputs& inputs = {},
+                 const std::string& name = "test.isl") {
+  Compiled result{lang::parse_and_check_source(name, source, {}), {}, {}, {}};
+  if (!result.front_end.ok()) {
+    result.errors = result.front_end.diagnostics->render_all();
+    return result;
+  }
+  result.lowered =
+      lower_shader(*result.front_end.program, *result.front_end.sources, inputs, *result.front_end.diagnostics);
+  if (!result.lowered) {
+    result.errors = result.front_end.diagnostics->render_all();
+    return result;
+  }
+  try {
+    result.selection = select::select_gl12(result.lowered->shader, {precision, select::CostModel::passes});
+  } catch (const select::SelectionError& error) {
+    result.errors = error.origin().file + ":" + std::to_string(error.origin().line) + ": " + error.what();
+  }
+  return result;
+}
+
+const pass::PassProgram& program_of(const Compiled& c) {
+  EXPECT_TRUE(c.selection.has_value()) << c.errors;
+  static const pass::PassProgram empty;
+  return c.selection ? c.selection->program : empty;
+}
+
+int count_kind(const pass::PassProgram& program, std::size_t kind) {
+  int n = 0;
+  for (const pass::Pass& p : program.passes) n += p.index() == kind ? 1 : 0;
+  return n;
+}
+constexpr std::size_t geom_kind = 0, copy_kind = 1, copytex_kind = 2;
+
+TEST(LowerAst, TextureTimesHalfIsOnePass) {
+  // The seed paper's example: the constant rides on the texture pass (GL_MODULATE). A float converts to a
+  // colour by replication, so alpha is halved too (spec V.B).
+  Compiled c = compile("surface s() { FB = texture(\"noise\"); FB *= .5; }");
+  const pass::PassProgram& p = program_of(c);
+  ASSERT_EQ(p.passes.size(), 1u) << pass::format_pass_program(p);
+  const auto& geom = std::get<pass::GeomPass>(p.passes[0]);
+  EXPECT_EQ(std::get<pass::TextureLookup>(geom.source).modulate, (pass::Colour{0.5, 0.5, 0.5, 0.5}));
+  EXPECT_EQ(geom.origin.line, 1);
+}
+
+TEST(LowerAst, OnePassVariableIsRedrawnNotStored) {
+  // v = FB with FB one texture pass: v is drawn again where it is used (2 passes, no texture variable).
+  Compiled c =
+      compile("surface s() {\n varying color v;\n FB = texture(\"noise\");\n v = FB;\n FB = diffuse();\n FB *= v;\n}");
+  const pass::PassProgram& p = program_of(c);
+  EXPECT_EQ(p.passes.size(), 2u) << pass::format_pass_program(p);
+  EXPECT_EQ(p.texture_variable_count, 0);
+  EXPECT_EQ(count_kind(p, copytex_kind), 0);
+  const auto& second = std::get<pass::GeomPass>(p.passes[1]);
+  EXPECT_TRUE(std::holds_alternative<pass::TextureLookup>(second.source));
+  EXPECT_EQ(second.origin.line, 6);
+}
+
+TEST(LowerAst, TwoPassVariableIsSavedAndRestored) {
+  // v = FB after two passes must be saved: diffuse, ×texture, save, specular, +restore = 5 passes at rgba8
+  // (the clamp after the add is free there).
+  Compiled c = compile(
+      "surface s() { varying color v; FB = diffuse(); FB *= texture(\"noise\"); v = FB; FB = specular(10); FB += v; }",
+      Precision::rgba8);
+  const pass::PassProgram& p = program_of(c);
+  EXPECT_EQ(p.passes.size(), 5u) << pass::format_pass_program(p);
+  EXPECT_EQ(count_kind(p, copytex_kind), 1);
+  EXPECT_EQ(p.texture_variable_count, 1);
+}
+
+TEST(LowerAst, RepeatUnrollsAndIslClampsEachAdd) {
+  // diffuse, then three "+ specular" passes; in isl each add is clamped: free at rgba8, one copy at fp32.
+  const char* source = "surface s() { FB = diffuse(); repeat (3) FB += specular(10); }";
+  const pass::PassProgram& at_rgba8 = program_of(compile(source, Precision::rgba8));
+  EXPECT_EQ(at_rgba8.passes.size(), 4u) << pass::format_pass_program(at_rgba8);
+  EXPECT_EQ(count_kind(at_rgba8, geom_kind), 4);
+  Compiled fp32 = compile(source, Precision::fp32);
+  const pass::PassProgram& at_fp32 = program_of(fp32);
+  EXPECT_EQ(count_kind(at_fp32, geom_kind), 4) << pass::format_pass_program(at_fp32);
+  EXPECT_EQ(count_kind(at_fp32, copy_kind), 3);
+}
+
+TEST(LowerAst, RepeatCountComesFromUniformArithmetic) {
+  Compiled c = compile(
+      "uniform float twice(uniform float x = 0) { return 2 * x; }\n"
+      "surface s(uniform float n = 1.5) { FB = texture(\"noise\"); repeat (twice(n)) FB *= texture(\"noise\"); }",
+      Precision::rgba8);
+  EXPECT_EQ(program_of(c).passes.size(), 4u) << pass::format_pass_program(program_of(c));  // 1 + floor(3)
+}
+
+TEST(LowerAst, UniformIfTakesOneBranch) {
+  Compiled c = compile(
+      "surface s(uniform float k = 2) { if (k > 1) FB = diffuse(); else { FB = specular(3); FB += ambient(); } }");
+  const pass::PassProgram& p = program_of(c);
+  ASSERT_EQ(p.passes.size(), 1u) << pass::format_pass_program(p);
+  EXPECT_EQ(std::get<pass::Lighting>(std::get<pass::GeomPass>(p.passes[0]).source).term, pass::LightingTerm::diffuse);
+  EXPECT_EQ(p.stencil_bits_used, 0u);
+}
+
+TEST(LowerAst, VaryingIfUsesOneStencilBitPerLevel) {
+  Compiled c = compile(
+      "surface s() {\n"
+      "  FB = texture(\"noise\");\n"
+      "  if (FB[0] > .5) {\n"
+      "    FB = 1;\n"
+      "    if (FB[1] < .25) FB = 0;\n"
+      "  } else {\n"
+      "    FB = .5;\n"
+      "  }\n"
+      "}\n");
+  const pass::PassProgram& p = program_of(c);
+  EXPECT_EQ(p.stencil_bits_used, 0x83u) << pass::format_pass_program(p);  // two levels + the coverage bit
+  // texture; clear + relation; FB = 1; clear + relation; FB = 0; FB = .5 (under the complement bit)
+  EXPECT_EQ(p.passes.size(), 8u) << pass::format_pass_program(p);
+  const auto& relation = std::get<pass::CopyPass>(p.passes[2]);
+  const auto& shift = std::get<pass::ColourMatrix>(relation.operation);
+  EXPECT_DOUBLE_EQ(shift.bias[3], 0.0);  // 0.5 − 0.5
+  EXPECT_EQ(relation.state.alpha_test.comparison, pass::Comparison::greater);
+  EXPECT_EQ(relation.origin.line, 3);
+  // The else branch runs where bit 0x01 is clear.
+  const auto& otherwise = std::get<pass::GeomPass>(p.passes[7]);
+  EXPECT_EQ(otherwise.origin.line, 7);
+  EXPECT_EQ(otherwise.state.stencil.read_mask & 0x01u, 0x01u);
+  EXPECT_EQ(otherwise.state.stencil.reference & 0x01u, 0u);
+}
+
+TEST(LowerAst, ValueBeforeFramebufferChannelSwapsTheComparison) {
+  Compiled c = compile("surface s() { FB = texture(\"noise\"); if (.25 < FB[2]) FB = 0; }", Precision::fp32, {},
+                       "swap.islp");  // isl+: isl allows only FB[ch] op value
+  const auto& relation = std::get<pass::CopyPass>(program_of(c).passes[2]);
+  EXPECT_EQ(relation.state.alpha_test.comparison, pass::Comparison::greater);
+  EXPECT_DOUBLE_EQ(std::get<pass::ColourMatrix>(relation.operation).bias[3], 0.25);
+}
+
+TEST(LowerAst, ParameterColourIsAHiddenParameterRecomputedOnTheHost) {
+  Compiled c = compile("surface s(parameter float p = .25) { FB = diffuse(); FB *= p; }");
+  ASSERT_TRUE(c.lowered) << c.errors;
+  ASSERT_EQ(c.lowered->hidden_parameters.size(), 1u);
+  EXPECT_EQ(c.lowered->hidden_parameter_values()[0], (pass::Colour{0.25, 0.25, 0.25, 0.25}));
+  // isl clamps the parameter → varying conversion to [0, 1].
+  EXPECT_EQ(c.lowered->hidden_parameter_values({{"p", lang::Value::of_float(2)}})[0], (pass::Colour{1, 1, 1, 1}));
+  const pass::PassProgram& p = program_of(c);
+  bool drawn = false;
+  for (const pass::Pass& pass : p.passes)
+    if (const auto* geom = std::get_if<pass::GeomPass>(&pass))
+      if (const auto* constant = std::get_if<pass::ConstantColour>(&geom->source))
+        drawn = drawn || constant->parameter_slot == 0;
+  EXPECT_TRUE(drawn) << pass::format_pass_program(p);
+}
+
+TEST(LowerAst, ParameterRelationBiasIsAHiddenParameter) {
+  Compiled c = compile("surface s(parameter float t = .3) { FB = texture(\"noise\"); if (FB[0] > t * 2) FB = 0; }");
+  ASSERT_TRUE(c.lowered) << c.errors;
+  ASSERT_EQ(c.lowered->hidden_parameters.size(), 1u);
+  EXPECT_DOUBLE_EQ(c.lowered->hidden_parameter_values()[0][3], 0.5 - 0.6);
+  EXPECT_DOUBLE_EQ(c.lowered->hidden_parameter_values({{"t", lang::Value::of_float(.1)}})[0][3], 0.5 - 0.2);
+  const auto& relation = std::get<pass::CopyPass>(program_of(c).passes[2]);
+  EXPECT_EQ(std::get<pass::ColourMatrix>(relation.operation).bias_parameter_slot, 0);
+}
+
+TEST(LowerAst, ChannelMaskWritesOnlyItsChannels) {
+  Compiled c = compile("surface s() { FB = diffuse(); FB.rgb = color(1, 0, 0, 1); }");
+  const pass::PassProgram& p = program_of(c);
+  const auto& last = std::get<pass::GeomPass>(p.passes.back());
+  EXPECT_EQ(last.state.mask, (pass::ChannelMask{true, true, true, false})) << pass::format_pass_program(p);
+}
+
+TEST(LowerAst, TableBecomesAPerChannelLookupTable) {
+  Compiled c = compile(
+      "table t = { {0, .2, 0, 1}, {1, .4, .5, 1}, {0, 0, 1, 0} };\n"
+      "surface s() { FB = texture(\"noise\"); FB = lookup(FB, t); }");
+  const pass::PassProgram& p = program_of(c);
+  ASSERT_EQ(p.lookup_tables.size(), 1u);
+  EXPECT_EQ(p.lookup_tables[0].size, 3);
+  EXPECT_EQ(p.lookup_tables[0].entries[1], (std::vector<double>{0.2, 0.4, 0}));
+  EXPECT_EQ(p.lookup_tables[0].entries[3], (std::vector<double>{1, 1, 0}));
+  EXPECT_EQ(p.passes.size(), 2u);  // the texture, then one lookup copy
+  EXPECT_TRUE(std::holds_alternative<pass::ChannelLookup>(std::get<pass::CopyPass>(p.passes[1]).operation));
+}
+
+TEST(LowerAst, UniformMatrixArithmeticReachesTheTextureMatrix) {
+  Compiled c = compile("surface s() { uniform matrix m = scale(2, 2, 2); m[3][0] = .5; FB = texture(\"noise\", m); }");
+  const auto& lookup = std::get<pass::TextureLookup>(std::get<pass::GeomPass>(program_of(c).passes[0]).source);
+  EXPECT_DOUBLE_EQ(lookup.coordinate_matrix[0][0], 2);
+  EXPECT_DOUBLE_EQ(lookup.coordinate_matrix[3][0], 0.5);
+}
+
+TEST(LowerAst, FrameComesFromTheInputs) {
+  LoweringInputs inputs;
+  inputs.uniforms.frame = 3;
+  Compiled c = compile("surface s() { FB = diffuse(); FB *= frame / 4; }", Precision::fp32, inputs);
+  ASSERT_TRUE(c.lowered) << c.errors;
+  std::string ir = format_shader(c.lowered->shader);
+  EXPECT_NE(ir.find("0.75"), std::string::npos) << ir;
+}
+
+TEST(LowerAst, HugeRepeatIsAnErrorNamingTheLine) {
+  Compiled c = compile("surface s() {\n FB = diffuse();\n repeat (1e9) FB *= .5;\n}");
+  EXPECT_FALSE(c.lowered);
+  EXPECT_NE(c.errors.find("test.isl:3:"), std::string::npos) << c.errors;
+  EXPECT_NE(c.errors.find("more than 200000 statements"), std::string::npos) << c.errors;
+}
+
+TEST(LowerAst, IslPlusMathOnVaryingValuesIsAClearError) {
+  Compiled c = compile("surface s() {\n  FB = texture(\"noise\");\n  FB = sqrt(FB);\n}", Precision::fp32, {}, "m.islp");
+  EXPECT_FALSE(c.lowered);
+  EXPECT_NE(c.errors.find("m.islp:3:8: error: sqrt() on varying values is not lowered by gl12 yet"), std::string::npos)
+      << c.errors;
+  EXPECT_NE(c.errors.find("not lowered by gl12 yet"), std::string::npos) << c.errors;
+}
+
+TEST(LowerAst, TooDeepVaryingNestingNamesTheLineAndTheLimit) {
+  std::string source = "surface s() {\nFB = texture(\"noise\");\n";
+  for (int i = 0; i < 8; ++i) source += "if (FB[0] > .5) {\n";
+  source += "FB = 0;\n";
+  for (int i = 0; i < 8; ++i) source += "}\n";
+  source += "}\n";
+  Compiled c = compile(source);
+  EXPECT_FALSE(c.selection);
+  EXPECT_NE(c.errors.find("test.isl:10:"), std::string::npos) << c.errors;  // the eighth if
+  EXPECT_NE(c.errors.find("gl12 has 7"), std::string::npos) << c.errors;
+}
+
+TEST(LowerAst, VaryingWhileIsALoopWithAQuery) {
+  Compiled c =
+      compile("surface s() { FB = texture(\"noise\"); while (FB[0] > .1) FB *= .5; }", Precision::fp32, {}, "w.islp");
+  const pass::PassProgram& p = program_of(c);
+  EXPECT_EQ(count_kind(p, 3), 1) << pass::format_pass_program(p);  // one QueryPass closes the loop
+}
+
+}  // namespace
+}  // namespace mpshade::ir

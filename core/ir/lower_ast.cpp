@@ -1,0 +1,841 @@
+// Lowering of the typed AST to the IR by partial evaluation (see lower_ast.h).
+#include "core/ir/lower_ast.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <set>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "core/ir/shader_builder.h"
+#include "core/lang/builtins.h"
+#include "core/support/internal_error.h"
+
+namespace mpshade::ir {
+
+namespace {
+
+using namespace lang::ast;
+using lang::BaseType;
+using lang::BuiltinFunction;
+using lang::DataClass;
+using lang::Value;
+
+// A user error at a source range: unwinds the lowering to lower_shader, which reports it.
+struct LoweringFailure {
+  lang::SourceRange range;
+  std::string message;
+};
+
+[[noreturn]] void fail(const lang::SourceRange& range, std::string message) {
+  throw LoweringFailure{range, std::move(message)};
+}
+
+// A uniform or parameter value. Uniform: `current` is the value. Parameter: `current` is its value at the
+// lowering's parameter values and `compute` recomputes it from any parameter values (seed 002's symbolic
+// parameter expressions, as closures over the already-lowered operands).
+struct Operand {
+  Value current;
+  std::function<Value(const ParameterValues&)> compute;  // null for uniform values
+  bool is_parameter() const { return static_cast<bool>(compute); }
+  Value at(const ParameterValues& values) const { return compute ? compute(values) : current; }
+};
+
+Operand uniform(Value value) { return Operand{std::move(value), nullptr}; }
+
+// Applies `f` to operands: a uniform result when every operand is uniform, else a parameter closure.
+Operand lift(std::vector<Operand> operands, std::function<Value(const std::vector<Value>&)> f) {
+  std::vector<Value> currents;
+  bool parameter = false;
+  for (const Operand& operand : operands) {
+    currents.push_back(operand.current);
+    parameter = parameter || operand.is_parameter();
+  }
+  Value current = f(currents);
+  if (!parameter) return uniform(std::move(current));
+  auto shared = std::make_shared<std::vector<Operand>>(std::move(operands));
+  return Operand{std::move(current), [shared, f](const ParameterValues& values) {
+                   std::vector<Value> at;
+                   for (const Operand& operand : *shared) at.push_back(operand.at(values));
+                   return f(at);
+                 }};
+}
+
+pass::Colour colour_of(const Value& value) {
+  Value c = lang::convert_value(value, BaseType::color);
+  return {c.numbers[0], c.numbers[1], c.numbers[2], c.numbers[3]};
+}
+
+pass::Colour clamped(pass::Colour c) {
+  for (double& x : c) x = std::clamp(x, 0.0, 1.0);
+  return c;
+}
+
+scene::Matrix4 matrix_of(const Value& value) {
+  scene::Matrix4 m;
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) m[i][j] = value.numbers[static_cast<std::size_t>(4 * i + j)];
+  }
+  return m;
+}
+
+pass::Comparison comparison_of(BinaryOp op, bool swapped) {
+  switch (op) {
+    case BinaryOp::less: return swapped ? pass::Comparison::greater : pass::Comparison::less;
+    case BinaryOp::less_equal: return swapped ? pass::Comparison::greater_equal : pass::Comparison::less_equal;
+    case BinaryOp::greater: return swapped ? pass::Comparison::less : pass::Comparison::greater;
+    case BinaryOp::greater_equal: return swapped ? pass::Comparison::less_equal : pass::Comparison::greater_equal;
+    case BinaryOp::equal: return pass::Comparison::equal;
+    case BinaryOp::not_equal: return pass::Comparison::not_equal;
+    default: MPSHADE_UNREACHABLE("not a comparison");
+  }
+}
+
+class Lowerer {
+ public:
+  Lowerer(const lang::TypedProgram& program, const lang::SourceManager& sources, const LoweringInputs& inputs)
+      : program_(program), sources_(sources), inputs_(inputs), builder_(program.dialect == lang::Dialect::isl) {}
+
+  LoweredShader run() {
+    const FunctionDef* shader = program_.shader;
+    if (!shader || !shader->body) fail(program_.ast->range, "the file defines no shader to compile");
+    frames_.emplace_back();  // globals
+    for (const auto& item : program_.ast->items) {
+      if (item->kind == NodeKind::VarDecl) declare(static_cast<const VarDecl&>(*item));
+    }
+    frames_.emplace_back();
+    for (const auto& parameter : shader->parameters) bind_shader_argument(*parameter);
+    execute(*shader->body);
+    frames_.pop_back();
+    LoweredShader lowered;
+    lowered.shader = builder_.finish();
+    lowered.hidden_parameters = std::move(hidden_);
+    lowered.parameters = parameters_;
+    return lowered;
+  }
+
+ private:
+  // ---------------------------------------------------------------- environment
+  struct Binding {
+    std::optional<Operand> value;  // uniform and parameter variables
+    std::string varying_name;      // varying variables: the builder's variable name
+  };
+
+  void bind_shader_argument(const VarDecl& parameter) {
+    const lang::ast::Symbol* symbol = parameter.symbol;
+    if (!symbol) return;
+    const std::string& name = parameter.name;
+    if (symbol->type.data_class == DataClass::uniform) {
+      auto given = inputs_.uniforms.shader_arguments.find(name);
+      if (given != inputs_.uniforms.shader_arguments.end()) {
+        frames_.back()[symbol].value = uniform(lang::convert_value(given->second, symbol->type.base));
+      } else if (parameter.initializer) {
+        frames_.back()[symbol].value = evaluate(*parameter.initializer);
+      }
+      return;
+    }
+    // A parameter argument: read from the parameter values, its default when they do not set it.
+    Value current;
+    auto given = inputs_.parameters.find(name);
+    if (given != inputs_.parameters.end()) {
+      current = lang::convert_value(given->second, symbol->type.base);
+    } else if (parameter.initializer) {
+      current = evaluate(*parameter.initializer).current;
+    } else {
+      fail(parameter.range, "parameter '" + name + "' has no default and no value");
+    }
+    parameters_[name] = current;
+    BaseType base = symbol->type.base;
+    frames_.back()[symbol].value =
+        Operand{current, [name, current, base](const ParameterValues& values) {
+                  auto found = values.find(name);
+                  return found == values.end() ? current : lang::convert_value(found->second, base);
+                }};
+  }
+
+  Binding* slot(const lang::ast::Symbol* symbol) {
+    auto local = frames_.back().find(symbol);
+    if (local != frames_.back().end()) return &local->second;
+    auto global = frames_.front().find(symbol);
+    if (global != frames_.front().end()) return &global->second;
+    return nullptr;
+  }
+
+  pass::SourceOrigin origin(const lang::SourceRange& range) const {
+    if (!range.valid()) return {};
+    return {sources_.file(range.begin.file).path, static_cast<int>(range.begin.line)};
+  }
+
+  void spend(const lang::SourceRange& range) {
+    if (++statements_ > inputs_.statement_budget) {
+      fail(range, "the shader unrolls to more than " + std::to_string(inputs_.statement_budget) +
+                      " statements (repeat counts multiply); gl12 would need at least that many passes");
+    }
+  }
+
+  // ---------------------------------------------------------------- uniform and parameter values
+  Operand predefined(const VariableRef& ref) {
+    const auto& u = inputs_.uniforms;
+    const std::string& name = ref.name;
+    if (name == "pi") return uniform(Value::of_float(std::numbers::pi));
+    if (name == "frame") return uniform(Value::of_float(u.frame.value_or(0)));
+    if (name == "time") return uniform(Value::of_float(u.time.value_or(0)));
+    if (name == "numambientlights") return uniform(Value::of_float(u.numambientlights.value_or(0)));
+    if (name == "numdirectlights") return uniform(Value::of_float(u.numdirectlights.value_or(0)));
+    if (name == "objectmatrix") {
+      Value m = Value::identity_matrix();
+      if (u.objectmatrix) m.numbers = *u.objectmatrix;
+      return uniform(m);
+    }
+    if (name == "shadermatrix" || name == "lightVector") {
+      if (auto assigned = predefined_values_.find(name); assigned != predefined_values_.end()) return assigned->second;
+      Value fallback = name == "shadermatrix" ? Value::identity_matrix() : Value::of_color(0, 0, 1, 0);
+      auto given = inputs_.parameters.find(name);
+      Value current = given == inputs_.parameters.end() ? fallback : given->second;
+      parameters_[name] = current;
+      return Operand{current, [name, current](const ParameterValues& values) {
+                       auto found = values.find(name);
+                       return found == values.end() ? current : found->second;
+                     }};
+    }
+    fail(ref.range, "'" + name + "' has no value at compile time");
+  }
+
+  Operand evaluate(const Expr& expr) {
+    switch (expr.kind) {
+      case NodeKind::FloatLiteral: return uniform(Value::of_float(static_cast<const FloatLiteral&>(expr).value));
+      case NodeKind::StringLiteral: return uniform(Value::of_string(static_cast<const StringLiteral&>(expr).value));
+      case NodeKind::VariableRef: {
+        const auto& ref = static_cast<const VariableRef&>(expr);
+        if (!ref.symbol) fail(ref.range, "unresolved name '" + ref.name + "'");
+        if (ref.symbol->kind == lang::ast::Symbol::Kind::predefined) return predefined(ref);
+        Binding* binding = slot(ref.symbol);
+        if (!binding || !binding->value)
+          fail(ref.range, "'" + ref.name + "' is used before it has a value (gl12 needs it at compile time)");
+        return *binding->value;
+      }
+      case NodeKind::Unary: {
+        const auto& unary = static_cast<const Unary&>(expr);
+        UnaryOp op = unary.op;
+        return lift({evaluate(*unary.operand)},
+                    [op](const std::vector<Value>& v) { return lang::unary_value(op, v[0]); });
+      }
+      case NodeKind::Binary: {
+        const auto& binary = static_cast<const Binary&>(expr);
+        BinaryOp op = binary.op;
+        return lift({evaluate(*binary.left), evaluate(*binary.right)},
+                    [op](const std::vector<Value>& v) { return lang::binary_value(op, v[0], v[1]); });
+      }
+      case NodeKind::Index: return index(static_cast<const Index&>(expr));
+      case NodeKind::Call: return call(static_cast<const Call&>(expr));
+      case NodeKind::Aggregate: {
+        const auto& list = static_cast<const Aggregate&>(expr);
+        std::vector<Operand> elements;
+        for (const ExprPtr& element : list.elements) elements.push_back(evaluate(*element));
+        lang::Type type = list.type;
+        return lift(std::move(elements), [type](const std::vector<Value>& v) {
+          Value value;
+          value.base = type.base;
+          if (type.is_array()) {
+            value.is_array = true;
+            value.elements = v;
+          } else {
+            for (std::size_t i = 0; i < v.size() && i < 16; ++i) value.numbers[i] = v[i].numbers[0];
+          }
+          return value;
+        });
+      }
+      case NodeKind::Convert: {
+        const auto& convert = static_cast<const Convert&>(expr);
+        if (convert.type.is_varying()) fail(expr.range, "internal: varying value where a uniform one was expected");
+        BaseType to = convert.type.base;
+        return lift({evaluate(*convert.operand)},
+                    [to](const std::vector<Value>& v) { return lang::convert_value(v[0], to); });
+      }
+      default:
+        fail(expr.range, std::string("gl12 cannot evaluate a ") + node_kind_name(expr.kind) + " at compile time");
+    }
+  }
+
+  static Value checked(std::variant<Value, std::string> result, const lang::SourceRange& range) {
+    if (auto* problem = std::get_if<std::string>(&result)) fail(range, *problem);
+    return std::get<Value>(std::move(result));
+  }
+
+  Operand index(const Index& index) {
+    if (index.base->type.is_varying())
+      fail(index.range, "a varying channel FB[ch] is only lowered as the left side of a relation (gl12)");
+    if (index.base->kind == NodeKind::Index) {
+      const auto& inner = static_cast<const Index&>(*index.base);
+      if (!inner.base->type.is_array() && inner.base->type.base == BaseType::matrix) {
+        lang::SourceRange range = index.range;
+        return lift({evaluate(*inner.base), evaluate(*inner.index), evaluate(*index.index)},
+                    [range](const std::vector<Value>& v) {
+                      return checked(lang::matrix_element_value(v[0], v[1].scalar(), v[2].scalar()), range);
+                    });
+      }
+    }
+    Operand at = evaluate(*index.index);
+    if (at.is_parameter()) fail(index.index->range, "gl12 needs a uniform index here, not a parameter one");
+    lang::SourceRange range = index.index->range;
+    double i = at.current.scalar();
+    return lift({evaluate(*index.base)},
+                [range, i](const std::vector<Value>& v) { return checked(lang::index_value(v[0], i), range); });
+  }
+
+  Operand call(const Call& call) {
+    if (call.function) {
+      if (call.function->result.is_varying())
+        fail(call.range, "a varying function's result is used as a uniform value");
+      return call_function(*call.function, call);
+    }
+    if (!call.builtin) fail(call.range, "unresolved call to '" + call.callee + "'");
+    if (call.type.is_varying()) fail(call.range, "internal: varying call where a uniform value was expected");
+    std::vector<Operand> arguments;
+    for (const ExprPtr& argument : call.arguments) arguments.push_back(evaluate(*argument));
+    const lang::BuiltinSignature* signature = call.builtin;
+    lang::SourceRange range = call.range;
+    return lift(std::move(arguments), [signature, range](const std::vector<Value>& v) {
+      std::optional<Value> result = lang::evaluate_builtin(*signature, v);
+      if (!result) fail(range, std::string(signature->name) + "() has no value for these arguments");
+      return *result;
+    });
+  }
+
+  // Inlines a user function: binds its formals, runs its body, and returns the value of its return
+  // statement (uniform and parameter functions) — varying functions write FB through the builder.
+  Operand call_function(const FunctionDef& function, const Call& call) {
+    if (!function.body) fail(call.range, "function '" + function.name + "' has no body");
+    if (frames_.size() > 200) fail(call.range, "function calls nested more than 200 deep");
+    std::unordered_map<const lang::ast::Symbol*, Binding> frame;
+    for (std::size_t i = 0; i < function.parameters.size(); ++i) {
+      const VarDecl& formal = *function.parameters[i];
+      Binding binding;
+      if (i < call.arguments.size()) {
+        binding.value = evaluate(*call.arguments[i]);
+      } else if (formal.initializer) {
+        binding.value = evaluate(*formal.initializer);
+      }
+      frame[formal.symbol] = std::move(binding);
+    }
+    frames_.push_back(std::move(frame));
+    std::optional<Operand> returned;
+    for (const StmtPtr& statement : function.body->statements) {
+      if (statement->kind == NodeKind::Return) {
+        const auto& ret = static_cast<const Return&>(*statement);
+        if (ret.value && function.result.is_varying()) {
+          lower_return_into_framebuffer(*ret.value, ret.range);
+        } else if (ret.value) {
+          returned = evaluate(*ret.value);
+        }
+      } else {
+        execute(*statement);
+      }
+    }
+    frames_.pop_back();
+    if (function.result.is_varying()) return uniform(Value::of_float(0));
+    if (!returned) fail(call.range, "function '" + function.name + "' returned no value");
+    return *returned;
+  }
+
+  // ---------------------------------------------------------------- varying values
+  int hidden_parameter(std::string description, const lang::SourceRange& range,
+                       std::function<pass::Colour(const ParameterValues&)> compute) {
+    int slot = builder_.add_hidden_parameter();
+    MPSHADE_ASSERT(slot == static_cast<int>(hidden_.size()), "hidden parameter slots out of step");
+    hidden_.push_back(HiddenParameter{std::move(description), origin(range), std::move(compute)});
+    return slot;
+  }
+
+  // A uniform or parameter value drawn as a constant colour (clamped to [0, 1] in isl).
+  NodeId constant_colour(const Operand& operand, bool clamps, const lang::SourceRange& range) {
+    if (!operand.is_parameter()) {
+      pass::Colour c = colour_of(operand.current);
+      return builder_.constant(clamps ? clamped(c) : c);
+    }
+    auto compute = operand.compute;
+    int slot = hidden_parameter(clamps ? "clamp(parameter colour)" : "parameter colour", range,
+                                [compute, clamps](const ParameterValues& values) {
+                                  pass::Colour c = colour_of(compute(values));
+                                  return clamps ? clamped(c) : c;
+                                });
+    return builder_.parameter(slot);
+  }
+
+  std::string table_name(const Expr& expr) const {
+    if (expr.kind == NodeKind::VariableRef) return static_cast<const VariableRef&>(expr).name;
+    return "table";
+  }
+
+  int lookup_table(const Expr& table_expr) {
+    Operand table = evaluate(table_expr);
+    if (table.is_parameter())
+      fail(table_expr.range, "gl12 builds lookup tables at compile time: the table must be uniform, not parameter");
+    const Value& value = table.current;
+    if (!value.is_array || value.elements.size() < 2)
+      fail(table_expr.range,
+           "a lookup table needs at least two entries (GL colour tables interpolate between entries)");
+    pass::LookupTable lut;
+    lut.function = "user table " + table_name(table_expr);
+    lut.size = static_cast<int>(value.elements.size());
+    for (const Value& entry : value.elements) {
+      pass::Colour c = colour_of(entry);
+      for (std::size_t channel = 0; channel < 4; ++channel) lut.entries[channel].push_back(c[channel]);
+    }
+    // Tables with one function name but different contents must not merge: name them by content too.
+    for (std::size_t i = 0; i < table_contents_.size(); ++i) {
+      if (table_contents_[i].first == lut.function && table_contents_[i].second != lut.entries) {
+        lut.function += " #" + std::to_string(i + 1);
+      }
+    }
+    table_contents_.emplace_back(lut.function, lut.entries);
+    return builder_.add_lookup_table(std::move(lut));
+  }
+
+  scene::Matrix4 matrix_argument(const Expr& expr) { return matrix_of(evaluate(expr).current); }
+
+  std::string string_argument(const Expr& expr) {
+    Operand name = evaluate(expr);
+    if (name.current.base != BaseType::string || name.current.is_array)
+      fail(expr.range, "gl12 takes textures by name: a texture array is not lowered");
+    return name.current.text;
+  }
+
+  NodeId varying_builtin(const Call& call) {
+    const lang::BuiltinSignature& signature = *call.builtin;
+    const auto& args = call.arguments;
+    auto not_lowered = [&](const std::string& what, const std::string& note = "") -> NodeId {
+      fail(call.range, what + " is not lowered by gl12 yet" + note);
+    };
+    switch (signature.function) {
+      case BuiltinFunction::texture:
+        if (args.size() == 2 && args[1]->type.is_varying())
+          return builder_.dependent_read(varying(*args[1]), string_argument(*args[0]));
+        if (args.size() == 3) return not_lowered("texture() with a texgen mode");
+        return builder_.texture(string_argument(*args[0]),
+                                args.size() == 2 ? matrix_argument(*args[1]) : scene::Matrix4::identity());
+      case BuiltinFunction::project:
+        return builder_.project(string_argument(*args[0]),
+                                args.size() == 2 ? matrix_argument(*args[1]) : scene::Matrix4::identity());
+      case BuiltinFunction::environment:
+        if (args.size() == 2) return not_lowered("environment() with a coordinate matrix");
+        return builder_.environment(string_argument(*args[0]));
+      case BuiltinFunction::ambient:
+        if (!args.empty()) return not_lowered("ambient(lightnum) (one light)");
+        return builder_.ambient();
+      case BuiltinFunction::diffuse:
+        if (!args.empty()) return not_lowered("diffuse(lightnum) (one light)");
+        return builder_.diffuse();
+      case BuiltinFunction::specular:
+        if (args.size() != 1) return not_lowered("specular(lightnum, e) (one light)");
+        return builder_.specular(evaluate(*args[0]).current.scalar());
+      case BuiltinFunction::transform: {
+        NodeId fb = builder_.framebuffer();
+        return builder_.transform(fb, matrix_argument(*args[0]));
+      }
+      case BuiltinFunction::lookup: {
+        int table = lookup_table(*args[0]);
+        return builder_.lookup(builder_.framebuffer(), table);
+      }
+      case BuiltinFunction::blend:
+      case BuiltinFunction::over:
+      case BuiltinFunction::under: {
+        NodeId fb = builder_.framebuffer();
+        NodeId v = varying(*args[0]);
+        if (signature.function == BuiltinFunction::blend) return builder_.blend(fb, v);
+        if (signature.function == BuiltinFunction::over) return builder_.over(fb, v);
+        return builder_.under(fb, v);
+      }
+      case BuiltinFunction::min:
+      case BuiltinFunction::max: {
+        if (args.size() != 2 || call.type.base != BaseType::color)
+          return not_lowered(std::string(signature.name) + "() on varying floats");
+        NodeId a = varying(*args[0]);
+        NodeId b = varying(*args[1]);
+        return signature.function == BuiltinFunction::min ? builder_.minimum(a, b) : builder_.maximum(a, b);
+      }
+      case BuiltinFunction::runDiffuse:
+      case BuiltinFunction::runSpecular:
+      case BuiltinFunction::setupLight:
+        return not_lowered(std::string(signature.name) + "() (lights configured by setupLight)");
+      default:
+        return not_lowered(std::string(signature.name) + "() on varying values",
+                           " (isl+ math through lookup tables is planned)");
+    }
+  }
+
+  // The tree of a varying expression (reads FB's current value where the expression names FB).
+  NodeId varying(const Expr& expr) {
+    switch (expr.kind) {
+      case NodeKind::VariableRef: {
+        const auto& ref = static_cast<const VariableRef&>(expr);
+        if (ref.name == "FB" && ref.symbol && ref.symbol->kind == lang::ast::Symbol::Kind::predefined)
+          return builder_.framebuffer();
+        Binding* binding = ref.symbol ? slot(ref.symbol) : nullptr;
+        if (!binding || binding->varying_name.empty() || !saved_.count(binding->varying_name))
+          fail(ref.range, "varying variable '" + ref.name + "' is read before it is assigned");
+        return builder_.variable(binding->varying_name);
+      }
+      case NodeKind::Convert: {
+        const auto& convert = static_cast<const Convert&>(expr);
+        if (convert.operand->type.is_varying()) {
+          if (convert.operand->type.base != BaseType::color || convert.type.base != BaseType::color)
+            fail(expr.range, "varying float values are not lowered by gl12 yet");
+          return varying(*convert.operand);
+        }
+        return constant_colour(evaluate(*convert.operand), convert.clamps, expr.range);
+      }
+      case NodeKind::Call: {
+        const auto& call = static_cast<const Call&>(expr);
+        if (call.function) fail(call.range, "gl12 lowers a varying function call only as FB = f(...)");
+        return varying_builtin(call);
+      }
+      case NodeKind::Binary: {
+        const auto& binary = static_cast<const Binary&>(expr);
+        switch (binary.op) {
+          case BinaryOp::add: return builder_.add(varying(*binary.left), varying(*binary.right));
+          case BinaryOp::subtract: return builder_.subtract(varying(*binary.left), varying(*binary.right));
+          case BinaryOp::multiply: return builder_.multiply(varying(*binary.left), varying(*binary.right));
+          case BinaryOp::divide: {
+            NodeId left = varying(*binary.left);
+            return builder_.multiply(left, reciprocal(*binary.right));
+          }
+          default: fail(expr.range, "a relation is not a value");
+        }
+      }
+      case NodeKind::Unary: {
+        const auto& unary = static_cast<const Unary&>(expr);
+        NodeId zero = builder_.constant({0, 0, 0, 0});
+        return builder_.subtract(zero, varying(*unary.operand));
+      }
+      default: fail(expr.range, std::string("gl12 does not lower a varying ") + node_kind_name(expr.kind) + " yet");
+    }
+  }
+
+  // 1 / x of a uniform or parameter divisor as a colour (division by a varying value is not lowered).
+  NodeId reciprocal(const Expr& divisor) {
+    const Expr* inner = &divisor;
+    if (inner->kind == NodeKind::Convert && !static_cast<const Convert*>(inner)->operand->type.is_varying())
+      inner = static_cast<const Convert*>(inner)->operand.get();
+    if (inner->type.is_varying()) fail(divisor.range, "gl12 does not lower division by a varying value yet");
+    Operand one_over = lift({evaluate(*inner)}, [](const std::vector<Value>& v) {
+      Value c = lang::convert_value(v[0], BaseType::color);
+      for (std::size_t i = 0; i < 4; ++i) c.numbers[i] = 1 / c.numbers[i];
+      return c;
+    });
+    return constant_colour(one_over, false, divisor.range);
+  }
+
+  // ---------------------------------------------------------------- statements
+  void declare(const VarDecl& declaration) {
+    if (!declaration.symbol) return;
+    Binding& binding = frames_.back()[declaration.symbol];
+    binding = Binding{};
+    if (declaration.symbol->type.is_varying()) {
+      binding.varying_name = declaration.name + "#" + std::to_string(++varying_count_);
+      if (declaration.initializer) {
+        spend(declaration.range);
+        assign_varying_variable(binding.varying_name, *declaration.initializer, declaration.range);
+      }
+      return;
+    }
+    if (declaration.initializer) binding.value = evaluate(*declaration.initializer);
+  }
+
+  void assign_varying_variable(const std::string& name, const Expr& value, const lang::SourceRange& range) {
+    const Expr* inner = &value;
+    while (inner->kind == NodeKind::Convert && static_cast<const Convert*>(inner)->operand->type.is_varying())
+      inner = static_cast<const Convert*>(inner)->operand.get();
+    bool is_fb = inner->kind == NodeKind::VariableRef && static_cast<const VariableRef*>(inner)->name == "FB";
+    if (is_fb) {
+      builder_.save_framebuffer(name, origin(range));
+    } else {
+      // isl+: v = expression. Keep FB, compute the value in FB, save it, put FB back.
+      std::string keep = "FB#" + std::to_string(++varying_count_);
+      builder_.save_framebuffer(keep, origin(range));
+      saved_.insert(keep);
+      builder_.assign_framebuffer(varying(value), origin(range));
+      builder_.save_framebuffer(name, origin(range));
+      builder_.assign_framebuffer(builder_.variable(keep), origin(range));
+    }
+    saved_.insert(name);
+  }
+
+  void execute(const Stmt& statement) {
+    switch (statement.kind) {
+      case NodeKind::Block:
+        for (const StmtPtr& inner : static_cast<const Block&>(statement).statements) execute(*inner);
+        return;
+      case NodeKind::VarDecl: return declare(static_cast<const VarDecl&>(statement));
+      case NodeKind::Assign: spend(statement.range); return assign(static_cast<const Assign&>(statement));
+      case NodeKind::If: return lower_if(static_cast<const If&>(statement));
+      case NodeKind::Repeat: {
+        const auto& loop = static_cast<const Repeat&>(statement);
+        if (loop.count->type.is_varying()) fail(loop.count->range, "gl12 does not lower a varying repeat count yet");
+        double times = std::max(0.0, std::floor(evaluate(*loop.count).current.scalar()));
+        if (!loop.body) return;
+        for (double i = 0; i < times; ++i) {
+          spend(statement.range);
+          execute(*loop.body);
+        }
+        return;
+      }
+      case NodeKind::While: {
+        const auto& loop = static_cast<const While&>(statement);
+        Relation relation = varying_relation(*loop.condition);
+        builder_.begin_while(relation, 1000, origin(statement.range));
+        ++varying_depth_;
+        if (loop.body) execute(*loop.body);
+        --varying_depth_;
+        builder_.end_while();
+        return;
+      }
+      case NodeKind::Return: {
+        // Only a shader's own body reaches here (functions handle their returns when inlined).
+        const auto& ret = static_cast<const Return&>(statement);
+        if (ret.value && ret.value->type.is_varying()) lower_return_into_framebuffer(*ret.value, ret.range);
+        return;
+      }
+      case NodeKind::CallStmt:
+        fail(statement.range, "setupLight() and the run* lighting built-ins are not lowered by gl12 yet");
+      default: fail(statement.range, std::string("gl12 cannot lower a ") + node_kind_name(statement.kind));
+    }
+  }
+
+  // `return value;` of a shader or varying function: its value becomes FB (nothing to do for FB itself).
+  void lower_return_into_framebuffer(const Expr& value, const lang::SourceRange& range) {
+    const Expr* inner = &value;
+    while (inner->kind == NodeKind::Convert && static_cast<const Convert*>(inner)->operand->type.is_varying())
+      inner = static_cast<const Convert*>(inner)->operand.get();
+    if (inner->kind == NodeKind::VariableRef && static_cast<const VariableRef*>(inner)->name == "FB") return;
+    builder_.assign_framebuffer(varying(value), origin(range));
+  }
+
+  void lower_if(const If& branch) {
+    if (!branch.condition->type.is_varying()) {
+      Operand condition = evaluate(*branch.condition);  // parameter conditions: at the current values
+      const Stmt* taken = condition.current.truth() ? branch.then_branch.get() : branch.else_branch.get();
+      if (taken) execute(*taken);
+      return;
+    }
+    Relation relation = varying_relation(*branch.condition);
+    builder_.begin_if(relation, origin(branch.range));
+    ++varying_depth_;
+    if (branch.then_branch) execute(*branch.then_branch);
+    if (branch.else_branch) {
+      builder_.begin_else();
+      execute(*branch.else_branch);
+    }
+    --varying_depth_;
+    builder_.end_if();
+  }
+
+  // FB[ch] op value (or value op FB[ch]), value uniform or parameter.
+  Relation varying_relation(const Expr& condition) {
+    auto refuse = [&]() -> Relation {
+      fail(condition.range,
+           "gl12 lowers a varying condition only as FB[channel] op value, with a uniform channel and a uniform "
+           "or parameter value");
+    };
+    if (condition.kind != NodeKind::Binary) return refuse();
+    const auto& relation = static_cast<const Binary&>(condition);
+    if (!is_comparison(relation.op)) return refuse();
+    auto strip = [](const Expr* e) {
+      while (e->kind == NodeKind::Convert) e = static_cast<const Convert*>(e)->operand.get();
+      return e;
+    };
+    const Expr* left = strip(relation.left.get());
+    const Expr* right = strip(relation.right.get());
+    bool swapped = false;
+    if (!left->type.is_varying()) {
+      std::swap(left, right);
+      swapped = true;
+    }
+    if (right->type.is_varying() || left->kind != NodeKind::Index) return refuse();
+    const auto& channel_of = static_cast<const Index&>(*left);
+    const Expr* base = strip(channel_of.base.get());
+    if (base->kind != NodeKind::VariableRef || static_cast<const VariableRef*>(base)->name != "FB") return refuse();
+    Operand channel = evaluate(*channel_of.index);
+    if (channel.is_parameter()) return refuse();
+    double ch = std::floor(channel.current.scalar());
+    if (!(ch >= 0 && ch <= 3))
+      fail(channel_of.index->range, "framebuffer channel index " + channel.current.to_string() + " is not 0 to 3");
+    Relation result;
+    result.channel = static_cast<int>(ch);
+    result.comparison = comparison_of(relation.op, swapped);
+    Operand value = evaluate(*right);
+    result.value = value.current.scalar();
+    if (value.is_parameter()) {
+      auto compute = value.compute;
+      result.parameter_slot =
+          hidden_parameter("relation bias 0.5 - value", condition.range, [compute](const ParameterValues& values) {
+            return pass::Colour{0, 0, 0, 0.5 - compute(values).scalar()};
+          });
+    }
+    return result;
+  }
+
+  void assign(const Assign& assign) {
+    if (assign.targets.size() > 1 && assign.value->type.is_varying())
+      fail(assign.range, "a chained assignment of a varying value is not lowered by gl12");
+    const Expr& first_target = *assign.targets.front();
+    if (first_target.type.is_varying()) return assign_varying(assign, first_target);
+    Operand value = evaluate(*assign.value);
+    for (const ExprPtr& target : assign.targets) store(*target, assign.op, value, assign.range);
+  }
+
+  void assign_varying(const Assign& assign, const Expr& target) {
+    pass::SourceOrigin here = origin(assign.range);
+    unsigned mask = 0xf;
+    const Expr* root = &target;
+    if (root->kind == NodeKind::ChannelMask) {
+      mask = static_cast<const ChannelMask*>(root)->mask;
+      root = static_cast<const ChannelMask*>(root)->base.get();
+    }
+    if (root->kind != NodeKind::VariableRef) fail(target.range, "gl12 cannot assign to this varying target");
+    const auto& ref = static_cast<const VariableRef&>(*root);
+    if (ref.name != "FB" || !ref.symbol || ref.symbol->kind != lang::ast::Symbol::Kind::predefined) {
+      Binding* binding = slot(ref.symbol);
+      if (!binding || binding->varying_name.empty()) fail(target.range, "unknown varying variable '" + ref.name + "'");
+      if (assign.op != AssignOp::assign || mask != 0xf)
+        fail(assign.range, "gl12 assigns a varying variable only as a whole, v = value (not op= or v.C =) yet");
+      assign_varying_variable(binding->varying_name, *assign.value, assign.range);
+      return;
+    }
+    // FB = f(...): inline the varying function, which computes into FB.
+    const Expr* value = assign.value.get();
+    while (value->kind == NodeKind::Convert && static_cast<const Convert*>(value)->operand->type.is_varying())
+      value = static_cast<const Convert*>(value)->operand.get();
+    if (value->kind == NodeKind::Call && static_cast<const Call*>(value)->function) {
+      if (assign.op != AssignOp::assign || mask != 0xf)
+        fail(assign.range, "gl12 lowers a varying function call only as FB = f(...)");
+      call_function(*static_cast<const Call*>(value)->function, *static_cast<const Call*>(value));
+      return;
+    }
+    NodeId tree = 0;
+    switch (assign.op) {
+      case AssignOp::assign: tree = varying(*assign.value); break;
+      case AssignOp::add: {
+        NodeId fb = builder_.framebuffer();
+        tree = builder_.add(fb, varying(*assign.value));
+        break;
+      }
+      case AssignOp::subtract: {
+        NodeId fb = builder_.framebuffer();
+        tree = builder_.subtract(fb, varying(*assign.value));
+        break;
+      }
+      case AssignOp::multiply: {
+        NodeId fb = builder_.framebuffer();
+        tree = builder_.multiply(fb, varying(*assign.value));
+        break;
+      }
+      case AssignOp::divide: {
+        NodeId fb = builder_.framebuffer();
+        tree = builder_.multiply(fb, reciprocal(*assign.value));
+        break;
+      }
+    }
+    if (mask != 0xf) tree = builder_.masked(builder_.framebuffer(), tree, mask);
+    builder_.assign_framebuffer(tree, here);
+  }
+
+  // A uniform or parameter variable (or element) assigned: recompute its binding.
+  void store(const Expr& target, AssignOp op, const Operand& value, const lang::SourceRange& range) {
+    std::vector<const Index*> path;
+    const Expr* root = &target;
+    while (root->kind == NodeKind::Index) {
+      path.push_back(static_cast<const Index*>(root));
+      root = static_cast<const Index*>(root)->base.get();
+    }
+    if (root->kind != NodeKind::VariableRef) fail(target.range, "gl12 cannot assign to this target");
+    const auto& ref = static_cast<const VariableRef&>(*root);
+    if (varying_depth_ > 0)
+      fail(range, "'" + ref.name +
+                      "' is assigned under a varying condition: its value would differ per pixel, which gl12 "
+                      "cannot hold in a uniform variable");
+    std::vector<double> indexes;
+    for (std::size_t i = path.size(); i-- > 0;) {
+      Operand at = evaluate(*path[i]->index);
+      if (at.is_parameter()) fail(path[i]->index->range, "gl12 needs a uniform index here, not a parameter one");
+      indexes.push_back(at.current.scalar());
+    }
+    bool is_predefined = ref.symbol && ref.symbol->kind == lang::ast::Symbol::Kind::predefined;
+    Binding* binding = is_predefined ? nullptr : slot(ref.symbol);
+    if (!is_predefined && !binding) fail(target.range, "unknown variable '" + ref.name + "'");
+    std::optional<Operand> current;
+    if (is_predefined) {
+      if (auto found = predefined_values_.find(ref.name); found != predefined_values_.end()) current = found->second;
+    } else {
+      current = binding->value;
+    }
+    BaseType base = target.type.base;
+    lang::SourceRange where = target.range;
+    Operand updated;
+    if (!current && indexes.empty() && op == AssignOp::assign) {
+      updated = lift({value}, [base](const std::vector<Value>& v) { return lang::convert_value(v[0], base); });
+    } else {
+      if (!current) {
+        if (!is_predefined) fail(target.range, "'" + ref.name + "' is used before it has a value");
+        current = predefined(ref);
+      }
+      updated = lift({*current, value}, [indexes, op, base, where](const std::vector<Value>& v) {
+        Value into = v[0];
+        if (indexes.empty() && op == AssignOp::assign) return lang::convert_value(v[1], base);
+        std::string problem = lang::store_value(into, indexes, op, lang::convert_value(v[1], base));
+        if (!problem.empty()) fail(where, problem);
+        return into;
+      });
+    }
+    if (is_predefined) {
+      predefined_values_[ref.name] = updated;
+    } else {
+      binding->value = updated;
+    }
+  }
+
+  const lang::TypedProgram& program_;
+  const lang::SourceManager& sources_;
+  const LoweringInputs& inputs_;
+  ShaderBuilder builder_;
+  std::vector<std::unordered_map<const lang::ast::Symbol*, Binding>> frames_;
+  std::map<std::string, Operand> predefined_values_;  // lightVector assigned by a light shader
+  std::vector<HiddenParameter> hidden_;
+  ParameterValues parameters_;
+  std::set<std::string> saved_;  // varying variables that hold a value
+  std::vector<std::pair<std::string, std::array<std::vector<double>, 4>>> table_contents_;
+  int varying_count_ = 0;
+  int varying_depth_ = 0;
+  long long statements_ = 0;
+};
+
+}  // namespace
+
+std::vector<pass::Colour> LoweredShader::hidden_parameter_values(const ParameterValues& values) const {
+  ParameterValues merged = parameters;
+  for (const auto& [name, value] : values) merged[name] = value;
+  std::vector<pass::Colour> colours;
+  for (const HiddenParameter& hidden : hidden_parameters) {
+    try {
+      colours.push_back(hidden.compute(merged));
+    } catch (const LoweringFailure& failure) {
+      throw std::runtime_error(hidden.origin.file + ":" + std::to_string(hidden.origin.line) + ": " + failure.message);
+    }
+  }
+  return colours;
+}
+
+std::optional<LoweredShader> lower_shader(const lang::TypedProgram& program, const lang::SourceManager& sources,
+                                          const LoweringInputs& inputs, lang::Diagnostics& diagnostics) {
+  try {
+    return Lowerer(program, sources, inputs).run();
+  } catch (const LoweringFailure& failure) {
+    diagnostics.error(failure.range, failure.message);
+    return std::nullopt;
+  }
+}
+
+}  // namespace mpshade::ir

@@ -1,0 +1,71 @@
+// Lowering: the typed AST of core/lang → an IR shader, by partial evaluation.
+//
+// The uniform part of the shader runs here, at compile time (spec III: uniform changes take effect when the
+// shader is recompiled): uniform variables hold values, a uniform `if` takes one branch, `repeat` unrolls,
+// user functions are inlined, and frame, time, objectmatrix and the light counts come from the scene
+// (`LoweringInputs::uniforms`). The varying part is emitted through ir::ShaderBuilder: FB assignments with
+// every operator and channel mask, `v = FB`, varying if/else and isl+ while on relations `FB[ch] op value`,
+// the geometry-pass built-ins, lookup/transform/blend/over/under on FB, and the older forms of the paper's
+// figures (all of which the checker has already normalised).
+//
+// Parameter values (spec VI) stay symbolic where the pass program can carry them: a parameter colour drawn
+// as a constant, and the value a varying relation compares against, become hidden parameters (seed 002).
+// Each `HiddenParameter` keeps a function that recomputes its colour from the current parameter values,
+// so the host recomputes them per frame without compiling again. Parameter values that shape the pass
+// list itself (a texture matrix, a specular exponent, a parameter `if`) are taken at the parameter values
+// given in `LoweringInputs::parameters` (defaults otherwise); such a program is valid for those values.
+//
+// What gl12 cannot lower is a user error at file:line:col in the Diagnostics, never a crash.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/ir/ir.h"
+#include "core/lang/checker.h"
+#include "core/lang/diagnostics.h"
+#include "core/lang/fold.h"
+#include "core/lang/value.h"
+
+namespace mpshade::ir {
+
+// Current values of the shader's parameter-class arguments by name, and of the predefined parameters
+// `shadermatrix` (default identity) and `lightVector` (default color(0, 0, 1, 0)).
+using ParameterValues = std::map<std::string, lang::Value>;
+
+struct LoweringInputs {
+  // frame, time, objectmatrix, numambientlights, numdirectlights; uniform shader arguments by name. Unset
+  // scene inputs take the values of an empty scene: frame 0, time 0, identity, no lights.
+  lang::UniformInputs uniforms;
+  ParameterValues parameters;  // parameter-class arguments; absent ones take their defaults
+  // Statements executed (after unrolling and inlining) before lowering gives up: repeat(1e9) is an error.
+  long long statement_budget = 200'000;
+};
+
+// A host-side parameter colour: slot i of the pass program's hidden parameters.
+struct HiddenParameter {
+  std::string description;  // what it computes, e.g. "clamp(parameter expression)" or "relation bias"
+  pass::SourceOrigin origin;
+  // The colour from the current parameter values (the AST the lowering read must still be alive).
+  std::function<pass::Colour(const ParameterValues&)> compute;
+};
+
+struct LoweredShader {
+  Shader shader;
+  std::vector<HiddenParameter> hidden_parameters;  // index = ConstantColour::parameter_slot / bias slot
+  ParameterValues parameters;                      // the parameter values the lowering used
+
+  // Every hidden parameter's colour for `values` (entries missing from `values` keep the lowering's).
+  std::vector<pass::Colour> hidden_parameter_values(const ParameterValues& values) const;
+  std::vector<pass::Colour> hidden_parameter_values() const { return hidden_parameter_values(parameters); }
+};
+
+// Lowers the shader of `program` (which checked without errors). Reports what gl12 cannot lower as errors
+// in `diagnostics` and returns nullopt then. `sources` names the files of the pass origins.
+std::optional<LoweredShader> lower_shader(const lang::TypedProgram& program, const lang::SourceManager& sources,
+                                          const LoweringInputs& inputs, lang::Diagnostics& diagnostics);
+
+}  // namespace mpshade::ir
