@@ -1,0 +1,139 @@
+#!/usr/bin/env bash
+# mpshade compile and mpshade render (issue 5): golden output, options, exit codes, files written (and
+# not written after an error). Usage: compile_render_test.sh PATH/TO/mpshade CASE  (run from the
+# repository root: the paper shaders and golden files are read from there).
+set -uo pipefail
+mpshade=$1
+case_name=$2
+work=$(mktemp -d)
+out=$work/stdout err=$work/stderr
+trap 'rm -rf "$work"' EXIT
+
+fail() { echo "FAIL: $*"; echo "--- stdout"; head -c 4000 "$out"; echo "--- stderr"; cat "$err"; exit 1; }
+run() { "$mpshade" "$@" >"$out" 2>"$err"; status=$?; }
+passes() { head -1 "$out" | sed -E 's/^# mpshade passes: ([0-9]+) passes.*/\1/'; }
+
+golden=conformance/unit/select/golden
+paper=corpus/shaders/paper
+
+case "$case_name" in
+  compile-paper-shaders-match-golden)
+    for shader in marble celtic bump shiprockrot toon leaves; do
+      run compile "$paper/$shader.isl"
+      [[ $status -eq 0 ]] || fail "compile $shader exited $status"
+      diff -u "$golden/$shader.passes" "$out" >"$work/diff" || { cat "$work/diff"; fail "$shader differs from its golden file"; }
+    done ;;
+  compile-precision-decides-the-clamps)
+    run compile "$paper/marble.isl" --precision rgba8
+    [[ $status -eq 0 && $(passes) -eq 11 ]] || fail "marble at rgba8: expected 11 passes (clamps are free)"
+    run compile "$paper/marble.isl" --precision fp16
+    [[ $status -eq 0 && $(passes) -eq 15 ]] || fail "marble at fp16: expected 15 passes"
+    run compile "$paper/marble.isl" --target gl12 --precision fp32
+    [[ $status -eq 0 && $(passes) -eq 15 ]] || fail "marble at fp32: expected 15 passes" ;;
+  compile-explain-shows-ir-and-covers)
+    run compile "$paper/marble.isl" --explain
+    [[ $status -eq 0 ]] || fail "exited $status"
+    grep -q '^# IR' "$out" || fail "no IR section"
+    grep -q 'Lookup' "$out" || fail "IR does not show the lookup"
+    grep -q '^# covers' "$out" || fail "no covers section"
+    grep -q 'cost' "$out" || fail "covers show no costs"
+    grep -q '^# mpshade passes: 15 passes' "$out" || fail "no pass list after the explanation" ;;
+  compile-uniform-inputs-and-parameters)
+    run compile "$paper/shiprockrot.isl" --frame 20
+    # .32*(1 - cos(.08*frame)) at frame 20: .32*(1 - cos 1.6) = 0.329343847 (frame 0 gives 0)
+    grep -q 'source=constant(0.329343847 0.329343847 0.329343847 0.329343847) blend=add(one,one)' "$out" \
+      || fail "frame 20 does not reach the uniform expression"
+    run compile "$paper/toon.isl" --param do=0
+    [[ $status -eq 0 && $(passes) -eq 1 ]] || fail "toon with do=0 takes the empty branch: 1 pass"
+    run compile "$paper/toon.isl" --param nosuch=1
+    [[ $status -eq 1 ]] || fail "unknown --param exited $status"
+    grep -q "no parameter 'nosuch'" "$err" || fail "error does not name the parameter"
+    cat >"$work/p.isl" <<'ISL'
+surface p(parameter color tint = color(.2, .4, .6, 1)) { FB = diffuse(); FB *= tint; }
+ISL
+    run compile "$work/p.isl" --explain
+    [[ $status -eq 0 ]] || fail "parameter shader exited $status"
+    grep -q 'hidden parameter 0: clamp(parameter colour) (line 1) = (0.2, 0.4, 0.6, 1)' "$out" \
+      || fail "the parameter colour is not a hidden parameter" ;;
+  compile-errors-name-the-line)
+    printf 'surface s() {\n  FB = diffuse()\n}\n' >"$work/syntax.isl"
+    run compile "$work/syntax.isl"
+    [[ $status -eq 1 ]] || fail "syntax error exited $status"
+    grep -q 'syntax.isl:[0-9]*:[0-9]*: error:' "$err" || fail "no file:line:col error"
+    printf 'surface s() {\n  FB = texture("noise");\n  FB = sqrt(FB);\n}\n' >"$work/math.islp"
+    run compile "$work/math.islp"
+    [[ $status -eq 1 ]] || fail "isl+ math exited $status"
+    grep -q 'math.islp:3:8: error: sqrt() on varying values is not lowered by gl12 yet' "$err" || fail "no lowering error"
+    { echo 'surface s() {'; echo 'FB = texture("noise");'
+      for i in 1 2 3 4 5 6 7 8; do echo 'if (FB[0] > .5) {'; done
+      echo 'FB = 0;'; for i in 1 2 3 4 5 6 7 8; do echo '}'; done; echo '}'; } >"$work/deep.isl"
+    run compile "$work/deep.isl"
+    [[ $status -eq 1 ]] || fail "too deep nesting exited $status"
+    grep -q 'deep.isl:10: error: .*gl12 has 7' "$err" || fail "nesting error does not name the line and the limit"
+    run compile "$work/missing.isl"
+    [[ $status -eq 1 ]] || fail "missing file exited $status"
+    [[ ! -s "$out" ]] || fail "a failed compile printed passes" ;;
+  compile-usage-errors-exit-2)
+    run compile
+    [[ $status -eq 2 ]] || fail "no FILE exited $status"
+    run compile "$paper/marble.isl" --target gl99
+    [[ $status -eq 2 ]] || fail "--target gl99 exited $status"
+    run compile "$paper/marble.isl" --precision fp64
+    [[ $status -eq 2 ]] || fail "--precision fp64 exited $status"
+    run compile "$paper/marble.isl" --lut-size 1
+    [[ $status -eq 2 ]] || fail "--lut-size 1 exited $status" ;;
+  render-constant-colour-exact)
+    printf 'surface c() { FB = color(.25, .5, .75, 1); }\n' >"$work/c.isl"
+    run render --shader "$work/c.isl" --precision fp32 --size 16x16 -o "$work/c.exr"
+    [[ $status -eq 0 ]] || fail "render exited $status"
+    oiiotool "$work/c.exr" --printstats >"$work/stats" 2>&1 || fail "oiiotool cannot read the EXR"
+    grep -q 'Stats Max: 0.250000 0.500000 0.750000 1.000000' "$work/stats" || { cat "$work/stats"; fail "wrong colour"; } ;;
+  render-writes-stats-png-and-pass-dumps)
+    printf 'surface t() {\n  FB = texture("ramp");\n  FB *= .5;\n  if (FB[0] > .25) {\n    FB += diffuse();\n  }\n}\n' \
+      >"$work/t.isl"
+    run render --shader "$work/t.isl" --light distant:0,0,1 --precision fp16 --size 32x32 -o "$work/t.exr" \
+      --png "$work/t.png" --stats "$work/t.json" --dump-passes "$work/dump" --check-gl
+    [[ $status -eq 0 ]] || fail "render exited $status"
+    [[ -s "$work/t.exr" && -s "$work/t.png" && -s "$work/t.json" ]] || fail "missing output files"
+    python3 - "$work/t.json" <<'PY' || fail "stats JSON lacks per-pass or frame fields"
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["precision"] == "fp16" and s["width"] == 32
+for p in s["passes"]:
+    for key in ("pass", "kind", "file", "line", "pixels", "gpu_ms", "wall_ms"):
+        assert key in p, key
+assert [p["kind"] for p in s["passes"]] == ["geom", "clear", "copy", "geom", "copy"], s["passes"]
+f = s["frame"]
+for key in ("pass_count", "pixels", "mpix_filled", "mpix_per_second", "texture_bytes", "gpu_ms", "wall_ms"):
+    assert key in f, key
+assert f["pass_count"] == 5 and f["pixels"] > 0
+PY
+    [[ $(ls "$work/dump" | wc -l) -eq 5 ]] || fail "expected 5 pass dumps, got $(ls "$work/dump")"
+    [[ -f "$work/dump/0000_pass000_line3.exr" ]] || fail "dump names do not carry pass number and line: $(ls "$work/dump")" ;;
+  render-errors-leave-no-output)
+    printf 'surface u() {\n  FB = diffuse();\n  FB *= texture("no_such_texture");\n}\n' >"$work/u.isl"
+    run render --shader "$work/u.isl" --precision fp32 -o "$work/u.exr"
+    [[ $status -eq 1 ]] || fail "unknown texture exited $status"
+    grep -q 'u.isl:3: error: unknown texture "no_such_texture"' "$err" || fail "error does not name the line"
+    [[ ! -e "$work/u.exr" ]] || fail "an output file was left behind"
+    printf 'surface v() {\n  varying color a;\n  FB = diffuse();\n  FB *= texture("noise");\n  a = FB;\n  FB = specular(8);\n  FB += a;\n}\n' \
+      >"$work/v.isl"
+    run render --shader "$work/v.isl" --precision fp32 -o "$work/b.exr" --max-texture-mb 0.01
+    [[ $status -eq 1 ]] || fail "over the texture budget exited $status"
+    grep -q 'v.isl:5: .*over the limit of 1 MB (--max-texture-mb)' "$err" || fail "budget error does not name line and limit"
+    [[ ! -e "$work/b.exr" ]] || fail "an output file was left behind"
+    printf 'surface m() { FB = texture("noise"); FB = sqrt(FB); }\n' >"$work/m.islp"
+    run render --shader "$work/m.islp" --precision fp32 -o "$work/m.exr"
+    [[ $status -eq 1 && ! -e "$work/m.exr" ]] || fail "a shader gl12 cannot lower exited $status or wrote output"
+    grep -q 'm.islp:1:' "$err" || fail "lowering error does not name the line" ;;
+  render-usage-errors-exit-2)
+    run render --shader "$paper/marble.isl" --precision fp32
+    [[ $status -eq 2 ]] || fail "missing -o exited $status"
+    run render --shader "$paper/marble.isl" -o "$work/x.exr"
+    [[ $status -eq 2 ]] || fail "missing --precision exited $status"
+    run render --shader "$paper/leaves.isl" --precision fp32 -o "$work/x.exr" --size 64
+    [[ $status -eq 1 ]] || fail "bad --size exited $status"
+    grep -q -- '--size' "$err" || fail "error does not name --size" ;;
+  *) echo "unknown case $case_name"; exit 2 ;;
+esac
+echo "PASS: $case_name"
