@@ -122,6 +122,7 @@ class Lowerer {
   struct Binding {
     std::optional<Operand> value;  // uniform and parameter variables
     std::string varying_name;      // varying variables: the builder's variable name
+    int varying_depth = 0;         // varying conditionals and loops open where it was declared
   };
 
   void bind_shader_argument(const VarDecl& parameter) {
@@ -534,6 +535,7 @@ class Lowerer {
     if (!declaration.symbol) return;
     Binding& binding = frames_.back()[declaration.symbol];
     binding = Binding{};
+    binding.varying_depth = varying_depth_;
     if (declaration.symbol->type.is_varying()) {
       binding.varying_name = declaration.name + "#" + std::to_string(++varying_count_);
       if (declaration.initializer) {
@@ -753,7 +755,10 @@ class Lowerer {
     }
     if (root->kind != NodeKind::VariableRef) fail(target.range, "gl12 cannot assign to this target");
     const auto& ref = static_cast<const VariableRef&>(*root);
-    if (varying_depth_ > 0)
+    bool is_predefined = ref.symbol && ref.symbol->kind == lang::ast::Symbol::Kind::predefined;
+    Binding* binding = is_predefined ? nullptr : slot(ref.symbol);
+    if (!is_predefined && !binding) fail(target.range, "unknown variable '" + ref.name + "'");
+    if (varying_depth_ > (binding ? binding->varying_depth : 0))
       fail(range, "'" + ref.name +
                       "' is assigned under a varying condition: its value would differ per pixel, which gl12 "
                       "cannot hold in a uniform variable");
@@ -763,9 +768,6 @@ class Lowerer {
       if (at.is_parameter()) fail(path[i]->index->range, "gl12 needs a uniform index here, not a parameter one");
       indexes.push_back(at.current.scalar());
     }
-    bool is_predefined = ref.symbol && ref.symbol->kind == lang::ast::Symbol::Kind::predefined;
-    Binding* binding = is_predefined ? nullptr : slot(ref.symbol);
-    if (!is_predefined && !binding) fail(target.range, "unknown variable '" + ref.name + "'");
     std::optional<Operand> current;
     if (is_predefined) {
       if (auto found = predefined_values_.find(ref.name); found != predefined_values_.end()) current = found->second;

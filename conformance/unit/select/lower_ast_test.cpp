@@ -4,9 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include "conformance/support/gl_test_environment.h"
+#include "core/gl/gbuffer.h"
+#include "core/gl/pass_executor.h"
 #include "core/lang/frontend.h"
 #include "core/pass/pass_text.h"
+#include "core/scene/texture.h"
 #include "core/select/gl12.h"
+#include "refrender/pass_simulator.h"
 
 namespace mpshade::ir {
 namespace {
@@ -241,11 +246,68 @@ TEST(LowerAst, TooDeepVaryingNestingNamesTheLineAndTheLimit) {
   EXPECT_NE(c.errors.find("gl12 has 7"), std::string::npos) << c.errors;
 }
 
+TEST(LowerAst, UniformAssignedUnderAVaryingConditionIsAnError) {
+  Compiled c = compile(
+      "surface s() {\n uniform float k = 1;\n FB = texture(\"noise\");\n if (FB[0] > .5) {\n  k = 2;\n }\n FB *= "
+      "k;\n}");
+  EXPECT_FALSE(c.lowered);
+  EXPECT_NE(c.errors.find("test.isl:5:3: error: 'k' is assigned under a varying condition"), std::string::npos)
+      << c.errors;
+  // A uniform declared inside the branch is the same at every pixel that runs it: allowed.
+  Compiled local =
+      compile("surface s() { FB = texture(\"noise\"); if (FB[0] > .5) { uniform float k = 1; k = k * 2; FB *= k; } }");
+  EXPECT_TRUE(local.lowered) << local.errors;
+}
+
 TEST(LowerAst, VaryingWhileIsALoopWithAQuery) {
   Compiled c =
       compile("surface s() { FB = texture(\"noise\"); while (FB[0] > .1) FB *= .5; }", Precision::fp32, {}, "w.islp");
   const pass::PassProgram& p = program_of(c);
   EXPECT_EQ(count_kind(p, 3), 1) << pass::format_pass_program(p);  // one QueryPass closes the loop
+}
+
+// ---- a lowered shader run on both oracles against what it means ----
+
+TEST(LowerAst, LoweredShaderMeansWhatItSaysOnTheSimulatorAndOnGl) {
+  // On a 16 × 4 quad texture("ramp") is s = (x + 0.5)/16 in r, g and b. The shader computes
+  // r = s/2 + .25 (alpha .5), then where r > t sets green to 1, elsewhere blue to 1; t is a parameter, so
+  // the relation's bias is a hidden parameter the host recomputes for t = .5 and t = .6.
+  testing::gl_context();
+  Compiled c = compile(
+      "surface s(parameter float t = .5) {\n"
+      "  FB = texture(\"ramp\");\n"
+      "  FB *= .5;\n"
+      "  FB += color(.25, 0, 0, 0);\n"
+      "  if (FB[0] > t) FB.g = 1; else FB.b = 1;\n"
+      "}\n");
+  const pass::PassProgram& program = program_of(c);
+  ASSERT_TRUE(c.lowered);
+  scene::Scene scene;
+  scene.width = 16;
+  scene.height = 4;
+  scene.objects.push_back({scene::GeometryKind::quad, scene::Matrix4::identity(), {}, {}});
+  gl::AttributeSet all;
+  all.position = all.normal = all.texcoord = all.depth = true;
+  gl::GBuffer g = gl::rasterize_gbuffer(scene, all, 0);
+  gl::PassExecutor executor(scene, scene::builtin_texture);
+  for (double t : {0.5, 0.6}) {
+    pass::ObjectProgram object{0, &program, c.lowered->hidden_parameter_values({{"t", lang::Value::of_float(t)}})};
+    reference::SimulatedImage simulated = reference::simulate_passes(scene, {g}, {object}, scene::builtin_texture, {});
+    gl::FrameResult frame = executor.run({object}, {});
+    for (int x = 0; x < 16; ++x) {
+      double s = (x + 0.5) / 16;
+      double r = s / 2 + 0.25;
+      bool above = r > t;
+      std::array<double, 4> expected{r, above ? 1 : s / 2, above ? s / 2 : 1, 0.5};
+      const auto& exact = simulated.pixels[static_cast<std::size_t>(x)];
+      const gl::Rgba& driver = frame.pixels[static_cast<std::size_t>(x)];
+      std::array<double, 4> on_gl{driver.r, driver.g, driver.b, driver.a};
+      for (std::size_t ch = 0; ch < 4; ++ch) {
+        EXPECT_NEAR(exact[ch], expected[ch], 1e-12) << "simulator, t = " << t << ", column " << x << ", channel " << ch;
+        EXPECT_NEAR(on_gl[ch], expected[ch], 1e-6) << "GL, t = " << t << ", column " << x << ", channel " << ch;
+      }
+    }
+  }
 }
 
 }  // namespace
