@@ -43,7 +43,8 @@ image::Image to_image(const std::vector<gl::Rgba>& pixels, int width, int height
   image::Image picture(width, height);
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
-      const gl::Rgba& p = pixels[static_cast<std::size_t>((height - 1 - y) * width + x)];
+      const gl::Rgba& p = pixels[static_cast<std::size_t>(height - 1 - y) * static_cast<std::size_t>(width) +
+                                 static_cast<std::size_t>(x)];
       picture.at(x, y) = {p.r, p.g, p.b, p.a};
     }
   }
@@ -104,7 +105,8 @@ int run_render(const RenderOptions& options) {
   settings.uniforms.objectmatrix.emplace();
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j)
-      (*settings.uniforms.objectmatrix)[static_cast<std::size_t>(4 * i + j)] = scene.objects[0].object_to_world[i][j];
+      (*settings.uniforms.objectmatrix)[static_cast<std::size_t>(i) * 4 + static_cast<std::size_t>(j)] =
+          scene.objects[0].object_to_world[i][j];
   double ambient = 0, direct = 0;
   for (const scene::Light& light : scene.lights) (light.kind == scene::LightKind::ambient ? ambient : direct) += 1;
   settings.uniforms.numambientlights = ambient;
@@ -153,6 +155,7 @@ int run_render(const RenderOptions& options) {
   }
 
   std::vector<pass::ObjectProgram> objects;
+  objects.reserve(shaders.size());
   for (CompiledShader& shader : shaders) {
     objects.push_back(pass::ObjectProgram{0, &shader.selection.program, shader.lowered.hidden_parameter_values()});
   }

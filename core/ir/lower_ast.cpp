@@ -57,7 +57,7 @@ Operand lift(std::vector<Operand> operands, std::function<Value(const std::vecto
   Value current = f(currents);
   if (!parameter) return uniform(std::move(current));
   auto shared = std::make_shared<std::vector<Operand>>(std::move(operands));
-  return Operand{std::move(current), [shared, f](const ParameterValues& values) {
+  return Operand{std::move(current), [shared, f = std::move(f)](const ParameterValues& values) {
                    std::vector<Value> at;
                    for (const Operand& operand : *shared) at.push_back(operand.at(values));
                    return f(at);
@@ -77,7 +77,7 @@ pass::Colour clamped(pass::Colour c) {
 scene::Matrix4 matrix_of(const Value& value) {
   scene::Matrix4 m;
   for (int i = 0; i < 4; ++i) {
-    for (int j = 0; j < 4; ++j) m[i][j] = value.numbers[static_cast<std::size_t>(4 * i + j)];
+    for (int j = 0; j < 4; ++j) m[i][j] = value.numbers[static_cast<std::size_t>(i) * 4 + static_cast<std::size_t>(j)];
   }
   return m;
 }
