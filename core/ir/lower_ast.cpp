@@ -250,11 +250,16 @@ class Lowerer {
         });
       }
       case NodeKind::Convert: {
+        // Also a uniform or parameter value converted to varying (then `clamps` applies: isl's [0, 1]).
         const auto& convert = static_cast<const Convert&>(expr);
-        if (convert.type.is_varying()) fail(expr.range, "internal: varying value where a uniform one was expected");
         BaseType to = convert.type.base;
-        return lift({evaluate(*convert.operand)},
-                    [to](const std::vector<Value>& v) { return lang::convert_value(v[0], to); });
+        bool clamps = convert.clamps;
+        return lift({evaluate(*convert.operand)}, [to, clamps](const std::vector<Value>& v) {
+          Value converted = lang::convert_value(v[0], to);
+          if (clamps)
+            for (double& x : converted.numbers) x = std::clamp(x, 0.0, 1.0);
+          return converted;
+        });
       }
       default:
         fail(expr.range, std::string("gl12 cannot evaluate a ") + node_kind_name(expr.kind) + " at compile time");
@@ -294,7 +299,8 @@ class Lowerer {
       return call_function(*call.function, call);
     }
     if (!call.builtin) fail(call.range, "unresolved call to '" + call.callee + "'");
-    if (call.type.is_varying()) fail(call.range, "internal: varying call where a uniform value was expected");
+    if (call.builtin->result_class == lang::ResultClass::varying)
+      fail(call.range, std::string(call.builtin->name) + "() is per pixel: it has no value at compile time");
     std::vector<Operand> arguments;
     for (const ExprPtr& argument : call.arguments) arguments.push_back(evaluate(*argument));
     const lang::BuiltinSignature* signature = call.builtin;
@@ -468,8 +474,47 @@ class Lowerer {
     }
   }
 
+  // Whether an expression reads a per-pixel value (FB, a varying variable, a per-pixel built-in). A
+  // varying-typed expression that does not (isl+: color(.1, .1, .1, 1) converted argument by argument) is
+  // one uniform or parameter colour.
+  static bool depends_on_pixel(const Expr& expr) {
+    switch (expr.kind) {
+      case NodeKind::VariableRef: return expr.type.is_varying();
+      case NodeKind::Unary: return depends_on_pixel(*static_cast<const Unary&>(expr).operand);
+      case NodeKind::Binary: {
+        const auto& binary = static_cast<const Binary&>(expr);
+        return depends_on_pixel(*binary.left) || depends_on_pixel(*binary.right);
+      }
+      case NodeKind::Index: {
+        const auto& index = static_cast<const Index&>(expr);
+        return depends_on_pixel(*index.base) || depends_on_pixel(*index.index);
+      }
+      case NodeKind::Call: {
+        const auto& call = static_cast<const Call&>(expr);
+        if (call.function) return call.function->result.is_varying();
+        if (!call.builtin || call.builtin->result_class == lang::ResultClass::varying) return true;
+        return std::any_of(call.arguments.begin(), call.arguments.end(),
+                           [](const ExprPtr& argument) { return depends_on_pixel(*argument); });
+      }
+      case NodeKind::Aggregate: {
+        const auto& list = static_cast<const Aggregate&>(expr);
+        return std::any_of(list.elements.begin(), list.elements.end(),
+                           [](const ExprPtr& element) { return depends_on_pixel(*element); });
+      }
+      case NodeKind::Convert: return depends_on_pixel(*static_cast<const Convert&>(expr).operand);
+      default: return false;
+    }
+  }
+
   // The tree of a varying expression (reads FB's current value where the expression names FB).
   NodeId varying(const Expr& expr) {
+    if (!depends_on_pixel(expr)) {
+      if (expr.type.base != BaseType::color && expr.type.base != BaseType::float_)
+        fail(expr.range, "gl12 draws only colour values");
+      // Convert nodes inside apply isl's clamp; saying it again at the top names the hidden slot (idempotent).
+      bool clamps = expr.kind == NodeKind::Convert && static_cast<const Convert&>(expr).clamps;
+      return constant_colour(evaluate(expr), clamps, expr.range);
+    }
     switch (expr.kind) {
       case NodeKind::VariableRef: {
         const auto& ref = static_cast<const VariableRef&>(expr);

@@ -259,6 +259,18 @@ TEST(LowerAst, UniformAssignedUnderAVaryingConditionIsAnError) {
   EXPECT_TRUE(local.lowered) << local.errors;
 }
 
+TEST(LowerAst, IslPlusUniformArgumentsOfAVaryingCallAreOneConstant) {
+  // isl+ types color(.1, .1, .1, 1) here as varying (its arguments are converted); it reads no pixel, so it is
+  // one constant: draw the texture, then a max blend with the constant.
+  Compiled c =
+      compile("surface s() { FB = max(texture(\"noise\"), color(.1, .1, .1, 1)); }", Precision::fp32, {}, "c.islp");
+  const pass::PassProgram& p = program_of(c);
+  ASSERT_EQ(p.passes.size(), 2u) << pass::format_pass_program(p);
+  const auto& second = std::get<pass::GeomPass>(p.passes[1]);
+  EXPECT_EQ(std::get<pass::ConstantColour>(second.source).value, (pass::Colour{0.1, 0.1, 0.1, 1}));
+  EXPECT_EQ(second.state.blend.equation, pass::BlendEquation::max);
+}
+
 TEST(LowerAst, VaryingWhileIsALoopWithAQuery) {
   Compiled c =
       compile("surface s() { FB = texture(\"noise\"); while (FB[0] > .1) FB *= .5; }", Precision::fp32, {}, "w.islp");
