@@ -58,6 +58,8 @@ int run_compile(const CompileOptions& options) {
       std::printf("# hidden parameter %zu: %s (line %d) = (%.9g, %.9g, %.9g, %.9g)\n", i, hidden.description.c_str(),
                   hidden.origin.line, c[0], c[1], c[2], c[3]);
     }
+    for (const std::string& use : compiled->lowered.fixed_parameter_uses)
+      std::printf("# fixed at the current parameter values (lower again when they change): %s\n", use.c_str());
     std::printf("# covers\n%s# passes\n", compiled->selection.explanation.c_str());
   }
   std::fputs(pass::format_pass_program(compiled->selection.program).c_str(), stdout);

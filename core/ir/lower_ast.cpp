@@ -114,6 +114,7 @@ class Lowerer {
     lowered.shader = builder_.finish();
     lowered.hidden_parameters = std::move(hidden_);
     lowered.parameters = parameters_;
+    lowered.fixed_parameter_uses = std::move(fixed_uses_);
     return lowered;
   }
 
@@ -163,6 +164,16 @@ class Lowerer {
     auto global = frames_.front().find(symbol);
     if (global != frames_.front().end()) return &global->second;
     return nullptr;
+  }
+
+  // A parameter value taken at its current value because the pass list depends on it.
+  const Operand& fixed(const Operand& operand, const lang::SourceRange& range, const char* what) {
+    if (operand.is_parameter()) {
+      pass::SourceOrigin at = origin(range);
+      std::string use = at.file + ":" + std::to_string(at.line) + ": " + what;
+      if (std::find(fixed_uses_.begin(), fixed_uses_.end(), use) == fixed_uses_.end()) fixed_uses_.push_back(use);
+    }
+    return operand;
   }
 
   pass::SourceOrigin origin(const lang::SourceRange& range) const {
@@ -402,7 +413,9 @@ class Lowerer {
     return builder_.add_lookup_table(std::move(lut));
   }
 
-  scene::Matrix4 matrix_argument(const Expr& expr) { return matrix_of(evaluate(expr).current); }
+  scene::Matrix4 matrix_argument(const Expr& expr) {
+    return matrix_of(fixed(evaluate(expr), expr.range, "parameter matrix").current);
+  }
 
   std::string string_argument(const Expr& expr) {
     Operand name = evaluate(expr);
@@ -438,7 +451,8 @@ class Lowerer {
         return builder_.diffuse();
       case BuiltinFunction::specular:
         if (args.size() != 1) return not_lowered("specular(lightnum, e) (one light)");
-        return builder_.specular(evaluate(*args[0]).current.scalar());
+        return builder_.specular(
+            fixed(evaluate(*args[0]), args[0]->range, "parameter specular exponent").current.scalar());
       case BuiltinFunction::transform: {
         NodeId fb = builder_.framebuffer();
         return builder_.transform(fb, matrix_argument(*args[0]));
@@ -622,7 +636,9 @@ class Lowerer {
       case NodeKind::Repeat: {
         const auto& loop = static_cast<const Repeat&>(statement);
         if (loop.count->type.is_varying()) fail(loop.count->range, "gl12 does not lower a varying repeat count yet");
-        double times = std::max(0.0, std::floor(evaluate(*loop.count).current.scalar()));
+        double times = std::max(
+            0.0,
+            std::floor(fixed(evaluate(*loop.count), loop.count->range, "parameter repeat count").current.scalar()));
         if (!loop.body) return;
         for (double i = 0; i < times; ++i) {
           spend(statement.range);
@@ -663,7 +679,8 @@ class Lowerer {
 
   void lower_if(const If& branch) {
     if (!branch.condition->type.is_varying()) {
-      Operand condition = evaluate(*branch.condition);  // parameter conditions: at the current values
+      // Parameter conditions take the branch of the current values.
+      Operand condition = fixed(evaluate(*branch.condition), branch.condition->range, "parameter condition");
       const Stmt* taken = condition.current.truth() ? branch.then_branch.get() : branch.else_branch.get();
       if (taken) execute(*taken);
       return;
@@ -851,6 +868,7 @@ class Lowerer {
   std::vector<std::unordered_map<const lang::ast::Symbol*, Binding>> frames_;
   std::map<std::string, Operand> predefined_values_;  // lightVector assigned by a light shader
   std::vector<HiddenParameter> hidden_;
+  std::vector<std::string> fixed_uses_;
   ParameterValues parameters_;
   std::set<std::string> saved_;  // varying variables that hold a value
   std::vector<std::pair<std::string, std::array<std::vector<double>, 4>>> table_contents_;

@@ -13,7 +13,8 @@
 // Each `HiddenParameter` keeps a function that recomputes its colour from the current parameter values,
 // so the host recomputes them per frame without compiling again. Parameter values that shape the pass
 // list itself (a texture matrix, a specular exponent, a parameter `if`) are taken at the parameter values
-// given in `LoweringInputs::parameters` (defaults otherwise); such a program is valid for those values.
+// given in `LoweringInputs::parameters` (defaults otherwise); such a program is valid for those values, and
+// `LoweredShader::fixed_parameter_uses` lists every such use so the host knows to lower again.
 //
 // What gl12 cannot lower is a user error at file:line:col in the Diagnostics, never a crash.
 #pragma once
@@ -57,6 +58,11 @@ struct LoweredShader {
   Shader shader;
   std::vector<HiddenParameter> hidden_parameters;  // index = ConstantColour::parameter_slot / bias slot
   ParameterValues parameters;                      // the parameter values the lowering used
+  // Where a parameter value shaped the pass list itself (a parameter `if`, a texture or transform matrix, a
+  // specular exponent, a repeat count), e.g. "shader.isl:4: parameter condition": when one of these
+  // parameters changes, the host must lower again; hidden parameters alone do not cover it. Empty: the
+  // pass list is valid for every parameter value.
+  std::vector<std::string> fixed_parameter_uses;
 
   // Every hidden parameter's colour for `values` (entries missing from `values` keep the lowering's).
   std::vector<pass::Colour> hidden_parameter_values(const ParameterValues& values) const;

@@ -173,6 +173,21 @@ TEST(LowerAst, ParameterColourIsAHiddenParameterRecomputedOnTheHost) {
   EXPECT_TRUE(drawn) << pass::format_pass_program(p);
 }
 
+TEST(LowerAst, ParametersThatShapeThePassListAreListed) {
+  Compiled c = compile(
+      "surface s(parameter float p = 1; parameter float e = 8) {\n"
+      "  FB = specular(e);\n"
+      "  if (p > .5) FB *= texture(\"noise\", scale(p, p, p));\n"
+      "}\n");
+  ASSERT_TRUE(c.lowered) << c.errors;
+  EXPECT_EQ(c.lowered->fixed_parameter_uses,
+            (std::vector<std::string>{"test.isl:2: parameter specular exponent", "test.isl:3: parameter condition",
+                                      "test.isl:3: parameter matrix"}));
+  Compiled constant_only = compile("surface s(parameter float p = 1) { FB = diffuse(); FB *= p; }");
+  ASSERT_TRUE(constant_only.lowered) << constant_only.errors;
+  EXPECT_TRUE(constant_only.lowered->fixed_parameter_uses.empty());  // a hidden parameter covers it
+}
+
 TEST(LowerAst, ParameterRelationBiasIsAHiddenParameter) {
   Compiled c = compile("surface s(parameter float t = .3) { FB = texture(\"noise\"); if (FB[0] > t * 2) FB = 0; }");
   ASSERT_TRUE(c.lowered) << c.errors;
