@@ -125,7 +125,10 @@ PY
     printf 'surface m() { FB = texture("noise"); FB = sqrt(FB); }\n' >"$work/m.islp"
     run render --shader "$work/m.islp" --precision fp32 -o "$work/m.exr"
     [[ $status -eq 1 && ! -e "$work/m.exr" ]] || fail "a shader gl12 cannot lower exited $status or wrote output"
-    grep -q 'm.islp:1:' "$err" || fail "lowering error does not name the line" ;;
+    grep -q 'm.islp:1:' "$err" || fail "lowering error does not name the line"
+    run render --shader "$work/u.isl" --light "$paper/leaves.isl" --precision fp32 -o "$work/l.exr"
+    [[ $status -eq 1 && ! -e "$work/l.exr" ]] || fail "a light shader exited $status or wrote output"
+    grep -q 'light shaders are not rendered by gl12 yet' "$err" || fail "light-shader error unclear" ;;
   render-usage-errors-exit-2)
     run render --shader "$paper/marble.isl" --precision fp32
     [[ $status -eq 2 ]] || fail "missing -o exited $status"
