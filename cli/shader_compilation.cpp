@@ -104,9 +104,16 @@ std::optional<CompiledShader> compile_shader_file(const std::string& path, const
   try {
     compiled.selection = select::select_gl12(compiled.lowered.shader, {settings.precision, select::CostModel::passes});
   } catch (const select::SelectionError& error) {
+    // GCC style with the statement's source line and caret when the lowering knows the statement.
     const pass::SourceOrigin& origin = error.origin();
-    std::fprintf(stderr, "%s:%d: error: %s\n", origin.file.empty() ? path.c_str() : origin.file.c_str(), origin.line,
-                 error.what());
+    auto statement = compiled.lowered.statement_ranges.find({origin.file, origin.line});
+    if (statement != compiled.lowered.statement_ranges.end()) {
+      lang::Diagnostic diagnostic{lang::Severity::error, statement->second, error.what(), {}};
+      std::fputs(front_end.diagnostics->render(diagnostic).c_str(), stderr);
+    } else {
+      std::fprintf(stderr, "%s:%d: error: %s\n", origin.file.empty() ? path.c_str() : origin.file.c_str(), origin.line,
+                   error.what());
+    }
     return std::nullopt;
   }
   return compiled;

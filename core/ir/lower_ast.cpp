@@ -115,6 +115,7 @@ class Lowerer {
     lowered.hidden_parameters = std::move(hidden_);
     lowered.parameters = parameters_;
     lowered.fixed_parameter_uses = std::move(fixed_uses_);
+    lowered.statement_ranges = std::move(statement_ranges_);
     return lowered;
   }
 
@@ -176,9 +177,11 @@ class Lowerer {
     return operand;
   }
 
-  pass::SourceOrigin origin(const lang::SourceRange& range) const {
+  pass::SourceOrigin origin(const lang::SourceRange& range) {
     if (!range.valid()) return {};
-    return {sources_.file(range.begin.file).path, static_cast<int>(range.begin.line)};
+    pass::SourceOrigin at{sources_.file(range.begin.file).path, static_cast<int>(range.begin.line)};
+    statement_ranges_.emplace(std::pair{at.file, at.line}, range);
+    return at;
   }
 
   void spend(const lang::SourceRange& range) {
@@ -869,6 +872,7 @@ class Lowerer {
   std::map<std::string, Operand> predefined_values_;  // lightVector assigned by a light shader
   std::vector<HiddenParameter> hidden_;
   std::vector<std::string> fixed_uses_;
+  std::map<std::pair<std::string, int>, lang::SourceRange> statement_ranges_;
   ParameterValues parameters_;
   std::set<std::string> saved_;  // varying variables that hold a value
   std::vector<std::pair<std::string, std::array<std::vector<double>, 4>>> table_contents_;

@@ -63,6 +63,9 @@ struct LoweredShader {
   // parameters changes, the host must lower again; hidden parameters alone do not cover it. Empty: the
   // pass list is valid for every parameter value.
   std::vector<std::string> fixed_parameter_uses;
+  // The source range of the first statement on each (file, line) a pass origin names, so that errors found
+  // later (selection, execution) can be reported GCC style with the source line and a caret.
+  std::map<std::pair<std::string, int>, lang::SourceRange> statement_ranges;
 
   // Every hidden parameter's colour for `values` (entries missing from `values` keep the lowering's).
   std::vector<pass::Colour> hidden_parameter_values(const ParameterValues& values) const;

@@ -69,7 +69,7 @@ ISL
       echo 'FB = 0;'; for i in 1 2 3 4 5 6 7 8; do echo '}'; done; echo '}'; } >"$work/deep.isl"
     run compile "$work/deep.isl"
     [[ $status -eq 1 ]] || fail "too deep nesting exited $status"
-    grep -q 'deep.isl:10: error: .*gl12 has 7' "$err" || fail "nesting error does not name the line and the limit"
+    grep -q 'deep.isl:10:1: error: .*gl12 has 7' "$err" || fail "nesting error does not name the line and the limit"
     run compile "$work/missing.isl"
     [[ $status -eq 1 ]] || fail "missing file exited $status"
     [[ ! -s "$out" ]] || fail "a failed compile printed passes" ;;
