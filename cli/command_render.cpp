@@ -125,7 +125,7 @@ int run_render(const RenderOptions& options) {
   scene::TextureResolver resolver = textures::texture_resolver(scene.texture_directory);
   for (const CompiledShader& shader : shaders) {
     for (const pass::Pass& p : shader.selection.program.passes) {
-      std::string name;
+      std::optional<std::string> name;  // "" is a name too (bump's default), and unknown
       pass::SourceOrigin origin;
       if (const auto* geom = std::get_if<pass::GeomPass>(&p)) {
         origin = geom->origin;
@@ -136,13 +136,13 @@ int run_render(const RenderOptions& options) {
         origin = copy->origin;
         if (const auto* t = std::get_if<pass::DependentRead>(&copy->operation)) name = t->texture;
       }
-      if (name.empty()) continue;
+      if (!name) continue;
       try {
-        if (!resolver(name)) {
+        if (!resolver(*name)) {
           std::fprintf(stderr,
                        "%s:%d: error: unknown texture \"%s\": neither a built-in texture nor NAME.png, NAME.exr or "
                        "NAME.tif in the texture folder%s\n",
-                       origin.file.c_str(), origin.line, name.c_str(),
+                       origin.file.c_str(), origin.line, name->c_str(),
                        scene.texture_directory.empty() ? " (no --texture-dir given)"
                                                        : (" '" + scene.texture_directory + "'").c_str());
           return exit_failure;

@@ -21,6 +21,7 @@ endforeach()
 foreach(case compile-paper-shaders-match-golden compile-precision-decides-the-clamps compile-explain-shows-ir-and-covers
              compile-uniform-inputs-and-parameters compile-errors-name-the-line compile-usage-errors-exit-2
              render-constant-colour-exact render-writes-stats-png-and-pass-dumps render-errors-leave-no-output
+             render-every-paper-shader-at-every-precision
              render-usage-errors-exit-2)
   add_test(NAME cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compile_render_test.sh $<TARGET_FILE:mpshade> ${case}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

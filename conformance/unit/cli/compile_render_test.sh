@@ -129,6 +129,30 @@ PY
     run render --shader "$work/u.isl" --light "$paper/leaves.isl" --precision fp32 -o "$work/l.exr"
     [[ $status -eq 1 && ! -e "$work/l.exr" ]] || fail "a light shader exited $status or wrote output"
     grep -q 'light shaders are not rendered by gl12 yet' "$err" || fail "light-shader error unclear" ;;
+  render-every-paper-shader-at-every-precision)
+    # Textures the figures name, as small gradient EXRs; every golden program runs on GL at every precision.
+    mkdir -p "$work/tex"
+    for name in noisebw.tx env celtic silk rot rock moss park.env sun; do
+      oiiotool --pattern fill:topleft=0.1,0.2,0.3:topright=0.9,0.5,0.1:bottomleft=0.3,0.8,0.5:bottomright=1,1,1 \
+        16x16 3 -d float -o "$work/tex/$name.exr" || fail "oiiotool cannot make $name"
+    done
+    for shader in marble:15:11 celtic:15:12 bump:3:3 shiprockrot:20:16 toon:7:5; do
+      IFS=: read -r name float_passes rgba8_passes <<<"$shader"
+      params=(); [[ $name == bump ]] && params=(--param b=rot --param tx=rock)
+      for precision in rgba8 fp16 fp32; do
+        run render --shader "$paper/$name.isl" "${params[@]}" --texture-dir "$work/tex" \
+          --light distant:0,1,1 --light ambient:0.1,0.1,0.1 --geometry sphere --size 32x32 --precision $precision \
+          -o "$work/$name.exr" --stats "$work/$name.json"
+        [[ $status -eq 0 && -s "$work/$name.exr" ]] || fail "$name at $precision exited $status"
+        expected=$float_passes; [[ $precision == rgba8 ]] && expected=$rgba8_passes
+        count=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['frame']['pass_count'])" "$work/$name.json")
+        [[ $count -eq $expected ]] || fail "$name at $precision ran $count passes, expected $expected"
+      done
+    done
+    # bump's texture names default to "" (as printed in the figure): an error at the line, not a crash.
+    run render --shader "$paper/bump.isl" --texture-dir "$work/tex" --precision fp32 -o "$work/bump_default.exr"
+    [[ $status -eq 1 && ! -e "$work/bump_default.exr" ]] || fail "bump with its empty default texture exited $status"
+    grep -q 'bump.isl:10: error: unknown texture ""' "$err" || fail "empty texture name not reported at its line" ;;
   render-usage-errors-exit-2)
     run render --shader "$paper/marble.isl" --precision fp32
     [[ $status -eq 2 ]] || fail "missing -o exited $status"
