@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Issue 5's acceptance check: at fp32, the multipass image of every isl surface shader of the seed papers
+# and the specification matches the fp64 reference to 1e-4 max abs, on a lit sphere and on the quad.
+# Usage: render_matches_ref.sh PATH/TO/mpshade SHADER.isl GEOMETRY [EXTRA SCENE OPTIONS...]
+# Textures the paper's shaders name (celtic, silk, noisebw.tx, park.env, …) are made here with oiiotool.
+set -uo pipefail
+mpshade=$1
+shader=$2
+geometry=$3
+shift 3
+extra=("$@")
+bound=1e-4
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+textures="$work/textures"
+mkdir -p "$textures"
+make_texture() {  # NAME PATTERN
+  oiiotool --pattern "$2" 64x64 4 -d float -o "$textures/$1.exr" >/dev/null 2>&1 ||
+    { echo "FAIL: oiiotool could not make texture $1"; exit 1; }
+}
+make_texture celtic checker:width=8:height=8:color1=0.9,0.8,0.2,1:color2=0.1,0.3,0.6,1
+make_texture silk "noise:type=uniform:min=0.2:max=0.8:seed=3"
+make_texture noisebw.tx "noise:type=gaussian:mean=0.5:stddev=0.15:mono=1:seed=7"
+make_texture park.env fill:top=0.8,0.9,1,1:bottom=0.3,0.25,0.2,1
+make_texture env fill:top=0.9,0.9,1,1:bottom=0.2,0.2,0.3,1
+make_texture sun "noise:type=uniform:min=0:max=0.3:seed=5"
+for name in leaves moss rock rot t1 t2 tex; do make_texture "$name" "noise:type=uniform:min=0:max=1:seed=11"; done
+
+scene=(--shader "$shader" --geometry "$geometry" --size 48x48 --texture-dir "$textures"
+       --light distant:1,1,2:0.9,0.85,0.8 --light point:-2,1,3:0.3,0.3,0.5 --light ambient:0.1,0.1,0.12
+       "${extra[@]}")
+if ! "$mpshade" ref "${scene[@]}" -o "$work/ref.exr" 2>"$work/ref.err"; then
+  echo "FAIL: mpshade ref failed:"; cat "$work/ref.err"; exit 1
+fi
+if ! "$mpshade" render "${scene[@]}" --precision fp32 -o "$work/gl.exr" 2>"$work/gl.err"; then
+  echo "FAIL: mpshade render failed:"; cat "$work/gl.err"; exit 1
+fi
+"$mpshade" diff "$work/ref.exr" "$work/gl.exr" --metric maxabs --json >"$work/diff.json" 2>"$work/diff.err"
+status=$?
+value=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['maxabs']['value'])" "$work/diff.json" 2>/dev/null)
+if [[ -z "$value" ]]; then echo "FAIL: no maxabs from mpshade diff (exit $status):"; cat "$work/diff.err"; exit 1; fi
+if python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) <= float(sys.argv[2]) else 1)" "$value" "$bound"; then
+  echo "ok: $(basename "$shader") on $geometry: max abs $value <= $bound"
+else
+  echo "FAIL: $(basename "$shader") on $geometry: max abs $value > $bound"
+  cat "$work/diff.json"; exit 1
+fi
