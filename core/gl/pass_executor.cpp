@@ -323,6 +323,27 @@ void check_texture_budget(const pass::PassProgram& program, const ExecutionOptio
                            "the image size or the precision, or save fewer varying variables at once");
 }
 
+// Owns GL textures and queries of one frame, so that an error thrown mid-frame (an unknown texture, a
+// loop past its bound) releases them instead of leaving them to the context's destruction.
+class FrameResources {
+ public:
+  FrameResources() { glGenQueries(2, queries); }
+  ~FrameResources() {
+    glDeleteQueries(2, queries);
+    glDeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
+  }
+  FrameResources(const FrameResources&) = delete;
+  FrameResources& operator=(const FrameResources&) = delete;
+  GLuint keep(GLuint texture) {
+    textures.push_back(texture);
+    return texture;
+  }
+  GLuint queries[2] = {0, 0};
+
+ private:
+  std::vector<GLuint> textures;
+};
+
 }  // namespace
 
 struct PassExecutor::State {
@@ -446,7 +467,25 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
   FrameResult result;
 
   // Texture variables and lookup tables live at the framebuffer's precision (DESIGN.md).
-  GLuint scratch = new_texture(options.precision, width, height, GL_NEAREST);
+  // Every texture a program names is resolved before any pass runs: an unknown one is reported before
+  // the frame has changed any GL state.
+  for (const pass::ObjectProgram& object : objects) {
+    for (size_t index = 0; index < object.program->passes.size(); ++index) {
+      const pass::Pass& current = object.program->passes[index];
+      std::string name;
+      if (const auto* geom = std::get_if<pass::GeomPass>(&current)) {
+        if (const auto* t = std::get_if<pass::TextureLookup>(&geom->source)) name = t->texture;
+        if (const auto* p = std::get_if<pass::ProjectiveLookup>(&geom->source)) name = p->texture;
+        if (const auto* e = std::get_if<pass::EnvironmentLookup>(&geom->source)) name = e->texture;
+      } else if (const auto* copy = std::get_if<pass::CopyPass>(&current)) {
+        if (const auto* d = std::get_if<pass::DependentRead>(&copy->operation)) name = d->texture;
+      }
+      if (!name.empty()) s.texture_named(name, static_cast<int>(index));
+    }
+  }
+
+  FrameResources frame;
+  GLuint scratch = frame.keep(new_texture(options.precision, width, height, GL_NEAREST));
   result.statistics.texture_bytes += bytes_per_texel(options.precision) * width * height;
 
   glDisable(GL_SCISSOR_TEST);
@@ -459,8 +498,7 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
   glClearStencil(0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
 
-  GLuint queries[2];
-  glGenQueries(2, queries);
+  GLuint* queries = frame.queries;
   auto frame_start = std::chrono::steady_clock::now();
 
   if (options.max_texture_bytes > 0) {
@@ -479,14 +517,14 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
     std::vector<GLuint> variables;
     variables.reserve(static_cast<size_t>(program.texture_variable_count));
     for (int v = 0; v < program.texture_variable_count; ++v)
-      variables.push_back(new_texture(options.precision, width, height, GL_NEAREST));
+      variables.push_back(frame.keep(new_texture(options.precision, width, height, GL_NEAREST)));
     std::vector<GLuint> tables;
     for (const pass::LookupTable& table : program.lookup_tables) {
       MPSHADE_ASSERT(table.size >= 2, "lookup table '" + table.function + "' has fewer than two entries");
       std::vector<float> texels;
       for (int i = 0; i < table.size; ++i)
         for (size_t c = 0; c < 4; ++c) texels.push_back(static_cast<float>(table.entries[c][static_cast<size_t>(i)]));
-      GLuint texture = new_texture(options.precision, table.size, 1, GL_LINEAR);
+      GLuint texture = frame.keep(new_texture(options.precision, table.size, 1, GL_LINEAR));
       glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, table.size, 1, GL_RGBA, GL_FLOAT, texels.data());
       tables.push_back(texture);
     }
@@ -692,13 +730,9 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
       if (options.after_pass) options.after_pass(index, origin, target);
       index = next - 1;
     }
-    glDeleteTextures(static_cast<GLsizei>(variables.size()), variables.data());
-    glDeleteTextures(static_cast<GLsizei>(tables.size()), tables.data());
   }
 
   glClampColor(GL_CLAMP_FRAGMENT_COLOR, GL_FALSE);
-  glDeleteQueries(2, queries);
-  glDeleteTextures(1, &scratch);
   apply_state({});
   glUseProgram(0);
   result.statistics.wall_milliseconds =
