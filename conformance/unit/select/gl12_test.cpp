@@ -24,7 +24,7 @@ int count_kind(const pass::PassProgram& program, size_t kind) {
   for (const pass::Pass& p : program.passes) n += p.index() == kind ? 1 : 0;
   return n;
 }
-constexpr size_t geom_kind = 0, copy_kind = 1, copytex_kind = 2;
+constexpr size_t copy_kind = 1, copytex_kind = 2;  // pass::Pass alternatives (GeomPass is 0)
 
 SelectionResult compile(const ir::Shader& shader, Precision precision = Precision::fp32) {
   return select_gl12(shader, {precision, CostModel::passes});
