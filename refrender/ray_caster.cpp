@@ -184,6 +184,23 @@ std::optional<RayHit> intersect_object(const scene::SceneObject& object, Vec3 or
   return hit;
 }
 
+PixelHit cast_primary_ray(const scene::Scene& scene, const scene::Matrix4& clip_to_world, int x, int y) {
+  // The pixel centre on the near and far planes, unprojected: the primary ray of that pixel.
+  double ndc_x = 2 * (x + 0.5) / scene.width - 1, ndc_y = 2 * (y + 0.5) / scene.height - 1;
+  Vec3 near_point = scene::transform_point({ndc_x, ndc_y, -1}, clip_to_world);
+  Vec3 far_point = scene::transform_point({ndc_x, ndc_y, 1}, clip_to_world);
+  Vec3 direction = scene::normalize(far_point - near_point);
+  PixelHit nearest;
+  for (size_t index = 0; index < scene.objects.size(); ++index) {
+    std::optional<RayHit> hit = intersect_object(scene.objects[index], near_point, direction);
+    if (hit && (!nearest.hit || hit->distance < nearest.hit->distance)) {
+      nearest.hit = hit;
+      nearest.object = static_cast<int>(index);
+    }
+  }
+  return nearest;
+}
+
 gl::GBuffer ray_cast_gbuffer(const scene::Scene& scene) {
   gl::GBuffer g;
   g.width = scene.width;
@@ -194,20 +211,9 @@ gl::GBuffer ray_cast_gbuffer(const scene::Scene& scene) {
   scene::Matrix4 clip_to_world = scene::inverse(world_to_clip);
   for (int y = 0; y < scene.height; ++y)
     for (int x = 0; x < scene.width; ++x) {
-      // The pixel centre on the near and far planes, unprojected: the primary ray of that pixel.
-      double ndc_x = 2 * (x + 0.5) / scene.width - 1, ndc_y = 2 * (y + 0.5) / scene.height - 1;
-      Vec3 near_point = scene::transform_point({ndc_x, ndc_y, -1}, clip_to_world);
-      Vec3 far_point = scene::transform_point({ndc_x, ndc_y, 1}, clip_to_world);
-      Vec3 direction = scene::normalize(far_point - near_point);
-      std::optional<RayHit> nearest;
-      int nearest_object = -1;
-      for (size_t index = 0; index < scene.objects.size(); ++index) {
-        std::optional<RayHit> hit = intersect_object(scene.objects[index], near_point, direction);
-        if (hit && (!nearest || hit->distance < nearest->distance)) {
-          nearest = hit;
-          nearest_object = static_cast<int>(index);
-        }
-      }
+      PixelHit pixel = cast_primary_ray(scene, clip_to_world, x, y);
+      const std::optional<RayHit>& nearest = pixel.hit;
+      int nearest_object = pixel.object;
       g.object_index.push_back(nearest_object);
       auto f = [](double v) { return static_cast<float>(v); };
       if (!nearest) {

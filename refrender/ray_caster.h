@@ -24,6 +24,14 @@ struct RayHit {
 // The nearest hit of the ray origin + λ·direction (λ > 0, direction of unit length) with one object.
 std::optional<RayHit> intersect_object(const scene::SceneObject& object, scene::Vec3 origin, scene::Vec3 direction);
 
+// The nearest hit over all objects of the primary ray through pixel (x, y)'s centre (row 0 at the
+// bottom), with `clip_to_world` the inverse of the camera's world-to-clip matrix. object is −1 on a miss.
+struct PixelHit {
+  int object = -1;
+  std::optional<RayHit> hit;
+};
+PixelHit cast_primary_ray(const scene::Scene& scene, const scene::Matrix4& clip_to_world, int x, int y);
+
 // Every pixel's nearest hit over all objects, with all attributes filled (position, normal, tangent,
 // texcoord, window depth as OpenGL would compute it for that point).
 gl::GBuffer ray_cast_gbuffer(const scene::Scene& scene);
