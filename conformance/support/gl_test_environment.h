@@ -9,4 +9,10 @@ namespace mpshade::testing {
 // library's message rather than crashing the binary.
 gl::OffscreenContext& gl_context();
 
+// The vertex shader of a full-screen triangle strip of four vertices (no vertex buffers needed).
+extern const char* const full_screen_vertex_source;
+
+// Draws the full-screen strip with whatever program and state are current.
+void draw_full_screen();
+
 }  // namespace mpshade::testing

@@ -80,24 +80,16 @@ TEST_P(StoreAgreesWithLlvmpipe, ForRandomAndSpecialValues) {
   glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, static_cast<int>(size), static_cast<int>(size), 0, GL_RGBA, GL_FLOAT,
                rgba.data());
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);  // no mipmaps: keep it complete
-  gl::InternalProgram program(
-      "store-test",
-      "#version 450 core\nconst vec2 corners[4] = vec2[](vec2(-1,-1), vec2(1,-1), vec2(-1,1), vec2(1,1));\n"
-      "void main() { gl_Position = vec4(corners[gl_VertexID], 0, 1); }\n",
-      "#version 450 core\nuniform sampler2D values;\nout vec4 colour;\n"
-      "void main() { colour = texelFetch(values, ivec2(gl_FragCoord.xy), 0); }\n");
+  gl::InternalProgram program("store-test", testing::full_screen_vertex_source,
+                              "#version 450 core\nuniform sampler2D values;\nout vec4 colour;\n"
+                              "void main() { colour = texelFetch(values, ivec2(gl_FragCoord.xy), 0); }\n");
   gl::RenderTarget target(GetParam(), static_cast<int>(size), static_cast<int>(size));
   target.bind();
   program.use();
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, texture);  // RenderTarget's constructor left unit 0 unbound
   glUniform1i(program.uniform("values"), 0);
-  GLuint vertex_array = 0;
-  glGenVertexArrays(1, &vertex_array);
-  glBindVertexArray(vertex_array);
-  glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
-  glBindVertexArray(0);
-  glDeleteVertexArrays(1, &vertex_array);
+  testing::draw_full_screen();
   glUseProgram(0);
   glDeleteTextures(1, &texture);
   std::vector<gl::Rgba> pixels = target.read_pixels();

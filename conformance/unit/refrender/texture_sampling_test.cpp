@@ -87,9 +87,7 @@ TEST_P(SamplingAgreesWithLlvmpipe, AtEveryPixel) {
   gl::TextureObject texture(image);
   gl::RenderTarget target(Precision::fp32, 64, 64);
   gl::InternalProgram program(
-      "sampling-test",
-      "#version 450 core\nconst vec2 corners[4] = vec2[](vec2(-1,-1), vec2(1,-1), "
-      "vec2(-1,1), vec2(1,1));\nvoid main() { gl_Position = vec4(corners[gl_VertexID], 0, 1); }\n",
+      "sampling-test", testing::full_screen_vertex_source,
       "#version 450 core\nuniform sampler2D image;\nuniform float scale;\nuniform float offset;\n"
       "out vec4 colour;\nvoid main() { vec2 st = gl_FragCoord.xy / 64.0 * scale + offset;\n"
       "  colour = texture(image, st); }\n");
@@ -99,12 +97,7 @@ TEST_P(SamplingAgreesWithLlvmpipe, AtEveryPixel) {
   glUniform1i(program.uniform("image"), 0);
   glUniform1f(program.uniform("scale"), static_cast<float>(c.scale));
   glUniform1f(program.uniform("offset"), static_cast<float>(c.offset));
-  GLuint empty_vertex_array = 0;
-  glGenVertexArrays(1, &empty_vertex_array);
-  glBindVertexArray(empty_vertex_array);
-  glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
-  glBindVertexArray(0);
-  glDeleteVertexArrays(1, &empty_vertex_array);
+  testing::draw_full_screen();
   glUseProgram(0);
   std::vector<gl::Rgba> pixels = target.read_pixels();
 
