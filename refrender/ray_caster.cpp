@@ -201,17 +201,23 @@ PixelHit cast_primary_ray(const scene::Scene& scene, const scene::Matrix4& clip_
   return nearest;
 }
 
+scene::Matrix4 clip_to_world(const scene::Scene& scene) {
+  double aspect = static_cast<double>(scene.width) / scene.height;
+  return scene::inverse(scene::view_matrix(scene.camera) * scene::projection_matrix(scene.camera, aspect));
+}
+
 gl::GBuffer ray_cast_gbuffer(const scene::Scene& scene) {
   gl::GBuffer g;
   g.width = scene.width;
   g.height = scene.height;
   g.attributes = {true, true, true, true, true};
   double aspect = static_cast<double>(scene.width) / scene.height;
-  scene::Matrix4 world_to_clip = scene::view_matrix(scene.camera) * scene::projection_matrix(scene.camera, aspect);
-  scene::Matrix4 clip_to_world = scene::inverse(world_to_clip);
+  const scene::Matrix4 world_to_clip =  // for the window depth of each hit
+      scene::view_matrix(scene.camera) * scene::projection_matrix(scene.camera, aspect);
+  const scene::Matrix4 unproject = clip_to_world(scene);
   for (int y = 0; y < scene.height; ++y)
     for (int x = 0; x < scene.width; ++x) {
-      PixelHit pixel = cast_primary_ray(scene, clip_to_world, x, y);
+      PixelHit pixel = cast_primary_ray(scene, unproject, x, y);
       const std::optional<RayHit>& nearest = pixel.hit;
       int nearest_object = pixel.object;
       g.object_index.push_back(nearest_object);

@@ -31,6 +31,8 @@ struct PixelHit {
   std::optional<RayHit> hit;
 };
 PixelHit cast_primary_ray(const scene::Scene& scene, const scene::Matrix4& clip_to_world, int x, int y);
+// The inverse of the scene camera's world-to-clip matrix for the scene's image aspect.
+scene::Matrix4 clip_to_world(const scene::Scene& scene);
 
 // Every pixel's nearest hit over all objects, with all attributes filled (position, normal, tangent,
 // texcoord, window depth as OpenGL would compute it for that point).

@@ -26,12 +26,10 @@ SurfaceSamples ray_cast_samples(const scene::Scene& scene) {
   out.width = scene.width;
   out.height = scene.height;
   out.attributes = {true, true, false, true, false};
-  double aspect = static_cast<double>(scene.width) / scene.height;
-  scene::Matrix4 world_to_clip = scene::view_matrix(scene.camera) * scene::projection_matrix(scene.camera, aspect);
-  scene::Matrix4 clip_to_world = scene::inverse(world_to_clip);
+  const scene::Matrix4 unproject = clip_to_world(scene);
   for (int y = 0; y < scene.height; ++y)
     for (int x = 0; x < scene.width; ++x) {
-      PixelHit pixel = cast_primary_ray(scene, clip_to_world, x, y);
+      PixelHit pixel = cast_primary_ray(scene, unproject, x, y);
       const std::optional<RayHit>& nearest = pixel.hit;
       int nearest_object = pixel.object;
       out.object_index.push_back(nearest_object);

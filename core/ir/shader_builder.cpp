@@ -75,23 +75,19 @@ NodeId ShaderBuilder::binary(Kind kind, NodeId a, NodeId b) {
   return shader_.expressions.add(std::move(node));
 }
 
-NodeId ShaderBuilder::add(NodeId a, NodeId b) {
-  NodeId sum = binary(Kind::Add, a, b);
-  if (!shader_.clamp_to_unit_range) return sum;
-  Node clamp;
-  clamp.kind = Kind::Clamp;
-  clamp.operands = {sum};
-  return shader_.expressions.add(std::move(clamp));
+NodeId ShaderBuilder::unary(Kind kind, NodeId a) {
+  Node node;
+  node.kind = kind;
+  node.operands = {a};
+  return shader_.expressions.add(std::move(node));
 }
 
-NodeId ShaderBuilder::subtract(NodeId a, NodeId b) {
-  NodeId difference = binary(Kind::Subtract, a, b);
-  if (!shader_.clamp_to_unit_range) return difference;
-  Node clamp;
-  clamp.kind = Kind::Clamp;
-  clamp.operands = {difference};
-  return shader_.expressions.add(std::move(clamp));
+NodeId ShaderBuilder::clamped_in_isl(NodeId value) {
+  return shader_.clamp_to_unit_range ? unary(Kind::Clamp, value) : value;
 }
+
+NodeId ShaderBuilder::add(NodeId a, NodeId b) { return clamped_in_isl(binary(Kind::Add, a, b)); }
+NodeId ShaderBuilder::subtract(NodeId a, NodeId b) { return clamped_in_isl(binary(Kind::Subtract, a, b)); }
 
 NodeId ShaderBuilder::multiply(NodeId a, NodeId b) { return binary(Kind::Multiply, a, b); }
 NodeId ShaderBuilder::minimum(NodeId a, NodeId b) { return binary(Kind::Minimum, a, b); }
@@ -107,37 +103,29 @@ NodeId ShaderBuilder::masked(NodeId old_value, NodeId new_value, unsigned mask) 
 }
 
 NodeId ShaderBuilder::lookup(NodeId a, int table) {
-  Node node;
-  node.kind = Kind::Lookup;
-  node.operands = {a};
-  node.index = table;
-  return shader_.expressions.add(std::move(node));
+  NodeId id = unary(Kind::Lookup, a);
+  shader_.expressions[id].index = table;
+  return id;
 }
 
 NodeId ShaderBuilder::transform(NodeId a, const scene::Matrix4& matrix, Colour bias) {
-  Node node;
-  node.kind = Kind::Transform;
-  node.operands = {a};
-  node.matrix = matrix;
-  node.bias = bias;
-  return shader_.expressions.add(std::move(node));
+  NodeId id = unary(Kind::Transform, a);
+  shader_.expressions[id].matrix = matrix;
+  shader_.expressions[id].bias = bias;
+  return id;
 }
 
 NodeId ShaderBuilder::scale_bias(NodeId a, Colour scale, Colour bias) {
-  Node node;
-  node.kind = Kind::ScaleBias;
-  node.operands = {a};
-  node.colour = scale;
-  node.bias = bias;
-  return shader_.expressions.add(std::move(node));
+  NodeId id = unary(Kind::ScaleBias, a);
+  shader_.expressions[id].colour = scale;
+  shader_.expressions[id].bias = bias;
+  return id;
 }
 
 NodeId ShaderBuilder::dependent_read(NodeId a, const std::string& name) {
-  Node node;
-  node.kind = Kind::DependentRead;
-  node.operands = {a};
-  node.texture = name;
-  return shader_.expressions.add(std::move(node));
+  NodeId id = unary(Kind::DependentRead, a);
+  shader_.expressions[id].texture = name;
+  return id;
 }
 
 int ShaderBuilder::add_lookup_table(pass::LookupTable table) {

@@ -71,6 +71,9 @@ class ShaderBuilder {
  private:
   NodeId leaf(Kind kind);
   NodeId binary(Kind kind, NodeId a, NodeId b);
+  NodeId unary(Kind kind, NodeId a);
+  // isl keeps varying values in [0, 1]: a Clamp after the operations that can leave it.
+  NodeId clamped_in_isl(NodeId value);
   NodeId copy_tree(NodeId root);
   void stamp_origin(NodeId root, const pass::SourceOrigin& origin);
   int count_framebuffer_leaves(NodeId root) const;
