@@ -11,9 +11,8 @@ add_executable(mpshade
   command_sweep.cpp
   command_perf.cpp
   command_info.cpp
-  scene_options.cpp
-  shader_compilation.cpp)
+  scene_options.cpp)
 mpshade_target_defaults(mpshade)
 target_link_libraries(mpshade PRIVATE mpshade_support mpshade_scene mpshade_gl mpshade_lang mpshade_ir mpshade_select
-                                      mpshade_image mpshade_textures mpshade_reference mpshade_metrics CLI11::CLI11
+                                      mpshade_image mpshade_textures mpshade_testfile mpshade_render mpshade_reference mpshade_metrics CLI11::CLI11
                                       nlohmann_json::nlohmann_json)

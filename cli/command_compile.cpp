@@ -8,8 +8,8 @@
 
 #include "cli/command.h"
 #include "cli/exit_codes.h"
-#include "cli/shader_compilation.h"
 #include "core/pass/pass_text.h"
+#include "core/render/shader_compilation.h"
 #include "core/scene/scene_settings.h"
 
 namespace mpshade::cli {
@@ -29,7 +29,7 @@ struct CompileOptions {
 };
 
 int run_compile(const CompileOptions& options) {
-  CompileSettings settings;
+  render::CompileSettings settings;
   settings.dialect = options.dialect;
   settings.include_directories = options.include_directories;
   settings.precision = *parse_precision(options.precision);
@@ -48,7 +48,10 @@ int run_compile(const CompileOptions& options) {
     }
     settings.parameters.push_back(std::get<scene::ParameterSetting>(parsed));
   }
-  std::optional<CompiledShader> compiled = compile_shader_file(options.file, settings, "compile");
+  std::string messages;
+  std::optional<render::CompiledShader> compiled =
+      render::compile_shader(scene::ShaderSource{options.file, std::nullopt, ""}, settings, messages);
+  std::fputs(messages.c_str(), stderr);
   if (!compiled) return exit_failure;
   if (options.explain) {
     std::printf("# IR\n%s", ir::format_shader(compiled->lowered.shader).c_str());

@@ -1,4 +1,5 @@
-// mpshade ref: renders the scene with the fp64 reference interpreter (refrender/interpreter.h) and
+// mpshade ref: renders the scene (scene options or a test file) with the fp64 reference
+// (refrender/reference_render.h) and
 // writes a linear binary32 RGBA EXR (and, on request, a display PNG). The G-buffer comes from OpenGL
 // (only the attributes the shaders read, at binary32) or, with --ray-cast, from the analytic ray caster
 // (fp64 throughout).
@@ -17,13 +18,10 @@
 #include "cli/command.h"
 #include "cli/exit_codes.h"
 #include "cli/scene_options.h"
-#include "core/gl/gbuffer.h"
 #include "core/gl/offscreen_context.h"
 #include "core/image/image_io.h"
-#include "core/lang/frontend.h"
 #include "core/textures/texture_files.h"
-#include "refrender/interpreter.h"
-#include "refrender/surface_samples.h"
+#include "refrender/reference_render.h"
 
 namespace mpshade::cli {
 
@@ -47,32 +45,14 @@ bool has_extension(const std::string& path, const char* extension) {
   return found == extension;
 }
 
-// Runs the front end on one file, printing its diagnostics; nullopt (after printing) when it has errors.
-std::optional<lang::FrontEndResult> load_shader(const std::string& path, const std::string& dialect,
-                                                const char* option) {
-  lang::FrontEndOptions front_end;
-  if (!dialect.empty()) front_end.dialect = lang::parse_dialect(dialect);
-  lang::FrontEndResult result = lang::parse_and_check(path, front_end);
-  std::string diagnostics = result.diagnostics->render_all();
-  if (!result.program) {
-    // A whole-file problem (unreadable): one line naming the option and the file.
-    std::fprintf(stderr, "mpshade ref: %s '%s': %s", option, path.c_str(), diagnostics.c_str());
-    return std::nullopt;
+int run_ref(const RefOptions& options, bool scene_flags) {
+  if (!options.scene.test_file.empty() && scene_flags) {
+    std::fprintf(stderr,
+                 "mpshade ref: error: a test file gives the scene itself: give TESTFILE or --shader and the scene "
+                 "options, not both\nhint: run 'mpshade ref --help'\n");
+    return exit_usage;
   }
-  std::fputs(diagnostics.c_str(), stderr);
-  if (!result.ok()) {
-    std::fprintf(stderr, "mpshade ref: error: %s '%s' has errors\n", option, path.c_str());
-    return std::nullopt;
-  }
-  if (!result.program->shader) {
-    report_error(std::string(option) + " '" + path + "' defines no shader");
-    return std::nullopt;
-  }
-  return result;
-}
-
-int run_ref(const RefOptions& options) {
-  if (options.scene.shader_paths.empty()) {
+  if (options.scene.test_file.empty() && options.scene.shader_paths.empty()) {
     std::fprintf(stderr, "mpshade ref: error: no --shader given\nhint: run 'mpshade ref --help'\n");
     return exit_usage;
   }
@@ -91,75 +71,23 @@ int run_ref(const RefOptions& options) {
 
   auto built = build_scene(options.scene);
   if (const std::string* error = std::get_if<std::string>(&built)) return report_error(*error);
-  SceneRequest& request = std::get<SceneRequest>(built);
-  scene::Scene& scene = request.scene;
+  scene::SceneRequest& request = std::get<scene::SceneRequest>(built);
+  const scene::Scene& scene = request.scene;
 
-  // Light shaders: each file becomes a light of its shader's kind (placed by "@X,Y,Z": a distant light's
-  // direction toward the light, a point light's position), numbered after the lights given as settings.
-  std::vector<lang::FrontEndResult> light_programs;
-  reference::LightShaders light_shaders(scene.lights.size(), nullptr);
-  for (const LightShaderSpec& light : request.light_shaders) {
-    std::optional<lang::FrontEndResult> shader = load_shader(light.path, options.scene.dialect, "--light");
-    if (!shader) return exit_failure;
-    const lang::ast::FunctionDef& definition = *shader->program->shader;
-    if (!reference::is_light_shader_program(*shader->program))
-      return report_error("--light '" + light.path + "': '" + definition.name + "' is a " +
-                          lang::ast::shader_kind_name(*definition.shader) +
-                          " shader, not a light shader (ambientlight, distantlight or pointlight)");
-    scene::Light placed;
-    switch (*definition.shader) {
-      case lang::ast::ShaderKind::ambientlight: placed.kind = scene::LightKind::ambient; break;
-      case lang::ast::ShaderKind::pointlight:
-        placed = light.placement ? scene::point_light_at(*light.placement) : scene::Light{};
-        placed.kind = scene::LightKind::point;
-        break;
-      default:
-        placed = light.placement ? scene::distant_light_toward(*light.placement) : scene::Light{};
-        placed.kind = scene::LightKind::distant;
-        break;
-    }
-    placed.shader_path = light.path;
-    scene.lights.push_back(placed);
-    light_programs.push_back(std::move(*shader));
+  reference::ReferenceSettings settings;
+  settings.ray_cast = options.ray_cast;
+  std::variant<reference::ReferenceRendering, reference::ReferenceFailure> rendered;
+  {
+    std::optional<gl::OffscreenContext> context;  // the G-buffer is rasterised by OpenGL
+    if (!options.ray_cast) context.emplace();
+    rendered = reference::render_reference(request, settings, textures::texture_resolver(scene.texture_directory));
   }
-  for (const lang::FrontEndResult& program : light_programs) light_shaders.push_back(&*program.program);
-
-  std::vector<lang::FrontEndResult> shaders;
-  for (const std::string& path : options.scene.shader_paths) {
-    std::optional<lang::FrontEndResult> shader = load_shader(path, options.scene.dialect, "--shader");
-    if (!shader) return exit_failure;
-    if (reference::is_light_shader_program(*shader->program))
-      return report_error("--shader '" + path + "': '" + shader->program->shader->name + "' is a " +
-                          lang::ast::shader_kind_name(*shader->program->shader->shader) +
-                          " shader; --shader takes surface shaders (give light shaders with --light)");
-    shaders.push_back(std::move(*shader));
+  if (const auto* failure = std::get_if<reference::ReferenceFailure>(&rendered)) {
+    std::fputs(failure->messages.c_str(), stderr);
+    return report_error("nothing rendered");
   }
-  reference::ObjectShaders surfaces(1);
-  gl::AttributeSet wanted;
-  for (const lang::FrontEndResult& shader : shaders) {
-    surfaces[0].push_back(&*shader.program);
-    gl::AttributeSet a = reference::required_attributes(*shader.program);
-    wanted.position |= a.position, wanted.normal |= a.normal, wanted.texcoord |= a.texcoord;
-  }
-  for (const lang::FrontEndResult& light : light_programs) {
-    gl::AttributeSet a = reference::required_attributes(*light.program);
-    wanted.position |= a.position, wanted.normal |= a.normal, wanted.texcoord |= a.texcoord;
-  }
-
-  reference::Rendering rendering;
-  try {
-    reference::SurfaceSamples samples;
-    if (options.ray_cast) {
-      samples = reference::ray_cast_samples(scene);
-    } else {
-      gl::OffscreenContext context;
-      samples = reference::widen_gbuffer(gl::rasterize_gbuffer(scene, wanted));
-    }
-    rendering = reference::interpret(scene, surfaces, samples, textures::texture_resolver(scene.texture_directory),
-                                     light_shaders);
-  } catch (const reference::InterpreterError& error) {
-    return report_error(error.what());
-  }
+  std::fputs(std::get<reference::ReferenceRendering>(rendered).messages.c_str(), stderr);
+  const reference::Rendering& rendering = std::get<reference::ReferenceRendering>(rendered).rendering;
 
   image::Image picture = rendering.to_image();
   try {
@@ -200,7 +128,7 @@ Command add_ref_command(CLI::App& parent) {
   app->add_option("--png", options->png_path, "Also write a display PNG")->type_name("OUT.png");
   app->add_flag("--ray-cast", options->ray_cast,
                 "Take the G-buffer from the analytic ray caster instead of OpenGL rasterisation");
-  return Command{app, [options] { return run_ref(*options); }};
+  return Command{app, [options, app] { return run_ref(*options, scene_flags_given(*app)); }};
 }
 
 }  // namespace mpshade::cli

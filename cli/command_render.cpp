@@ -1,6 +1,7 @@
-// mpshade render: compile each --shader for gl12 and run the passes on the OSMesa executor at the chosen
-// precision; write the image as EXR (atomically), optionally a PNG through the display transform,
-// per-pass statistics as JSON (--stats) and the framebuffer after every pass (--dump-passes).
+// mpshade render: compile each --shader (or a test file's surface shaders) for gl12 and run the passes on
+// the OSMesa executor at the chosen precision (core/render/multipass_render.h); write the image as EXR (atomically),
+// optionally a PNG through the display transform, per-pass statistics as JSON (--stats) and the framebuffer after every
+// pass (--dump-passes).
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,12 +13,12 @@
 #include "cli/command.h"
 #include "cli/exit_codes.h"
 #include "cli/scene_options.h"
-#include "cli/shader_compilation.h"
 #include "core/gl/gl_error.h"
 #include "core/gl/offscreen_context.h"
 #include "core/gl/pass_executor.h"
 #include "core/image/image.h"
 #include "core/image/image_io.h"
+#include "core/render/multipass_render.h"
 #include "core/textures/texture_files.h"
 
 namespace mpshade::cli {
@@ -37,19 +38,6 @@ struct RenderOptions {
   std::string png;
   std::vector<std::string> include_directories;
 };
-
-// Top row first, as image::Image stores it (the executor reads back bottom row first).
-image::Image to_image(const std::vector<gl::Rgba>& pixels, int width, int height) {
-  image::Image picture(width, height);
-  for (int y = 0; y < height; ++y) {
-    for (int x = 0; x < width; ++x) {
-      const gl::Rgba& p = pixels[static_cast<std::size_t>(height - 1 - y) * static_cast<std::size_t>(width) +
-                                 static_cast<std::size_t>(x)];
-      picture.at(x, y) = {p.r, p.g, p.b, p.a};
-    }
-  }
-  return picture;
-}
 
 int error(const std::string& message) {
   std::fprintf(stderr, "mpshade render: error: %s\n", message.c_str());
@@ -84,81 +72,17 @@ nlohmann::json statistics_json(const gl::FrameStatistics& frame, const scene::Sc
             {"texture_bytes", frame.texture_bytes}}}};
 }
 
-int run_render(const RenderOptions& options) {
+int run_render(const RenderOptions& options, bool scene_flags) {
   Precision precision = *parse_precision(options.precision);
+  if (!options.scene.test_file.empty() && scene_flags)
+    return error("a test file gives the scene itself: give TESTFILE or --shader and the scene options, not both");
   auto built = build_scene(options.scene);
   if (const auto* problem = std::get_if<std::string>(&built)) return error(*problem);
-  SceneRequest& request = std::get<SceneRequest>(built);
+  scene::SceneRequest& request = std::get<scene::SceneRequest>(built);
   scene::Scene& scene = request.scene;
-  if (!request.light_shaders.empty())
-    return error("--light '" + request.light_shaders.front().path +
-                 "': light shaders are not rendered by gl12 yet (use ambient, distant: or point: lights)");
-  if (options.scene.shader_paths.empty()) return error("no --shader given: nothing to render");
+  if (options.scene.test_file.empty() && options.scene.shader_paths.empty())
+    return error("no --shader given: nothing to render");
   if (options.max_texture_mb < 0) return error("--max-texture-mb must not be negative");
-
-  CompileSettings settings;
-  settings.dialect = options.scene.dialect;
-  settings.include_directories = options.include_directories;
-  settings.precision = precision;
-  settings.uniforms.frame = scene.frame;
-  settings.uniforms.time = scene.time();
-  settings.uniforms.objectmatrix.emplace();
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j)
-      (*settings.uniforms.objectmatrix)[static_cast<std::size_t>(i) * 4 + static_cast<std::size_t>(j)] =
-          scene.objects[0].object_to_world[i][j];
-  double ambient = 0, direct = 0;
-  for (const scene::Light& light : scene.lights) (light.kind == scene::LightKind::ambient ? ambient : direct) += 1;
-  settings.uniforms.numambientlights = ambient;
-  settings.uniforms.numdirectlights = direct;
-  settings.parameters = scene.parameters;
-  // With several shaders a --param may belong to any of them; with one it must name one of its arguments.
-  settings.unknown_parameters_are_errors = options.scene.shader_paths.size() == 1;
-
-  std::vector<CompiledShader> shaders;
-  for (const std::string& path : options.scene.shader_paths) {
-    std::optional<CompiledShader> compiled = compile_shader_file(path, settings, "render");
-    if (!compiled) return exit_failure;
-    shaders.push_back(std::move(*compiled));
-  }
-  // Every texture a pass reads must exist before anything runs: the error names the pass's source line.
-  scene::TextureResolver resolver = textures::texture_resolver(scene.texture_directory);
-  for (const CompiledShader& shader : shaders) {
-    for (const pass::Pass& p : shader.selection.program.passes) {
-      std::optional<std::string> name;  // "" is a name too (bump's default), and unknown
-      pass::SourceOrigin origin;
-      if (const auto* geom = std::get_if<pass::GeomPass>(&p)) {
-        origin = geom->origin;
-        if (const auto* t = std::get_if<pass::TextureLookup>(&geom->source)) name = t->texture;
-        if (const auto* t = std::get_if<pass::ProjectiveLookup>(&geom->source)) name = t->texture;
-        if (const auto* t = std::get_if<pass::EnvironmentLookup>(&geom->source)) name = t->texture;
-      } else if (const auto* copy = std::get_if<pass::CopyPass>(&p)) {
-        origin = copy->origin;
-        if (const auto* t = std::get_if<pass::DependentRead>(&copy->operation)) name = t->texture;
-      }
-      if (!name) continue;
-      try {
-        if (!resolver(*name)) {
-          std::fprintf(stderr,
-                       "%s:%d: error: unknown texture \"%s\": neither a built-in texture nor NAME.png, NAME.exr or "
-                       "NAME.tif in the texture folder%s\n",
-                       origin.file.c_str(), origin.line, name->c_str(),
-                       scene.texture_directory.empty() ? " (no --texture-dir given)"
-                                                       : (" '" + scene.texture_directory + "'").c_str());
-          return exit_failure;
-        }
-      } catch (const std::exception& failure) {
-        std::fprintf(stderr, "%s:%d: error: %s\n", origin.file.c_str(), origin.line, failure.what());
-        return exit_failure;
-      }
-    }
-  }
-
-  std::vector<pass::ObjectProgram> objects;
-  objects.reserve(shaders.size());
-  for (CompiledShader& shader : shaders) {
-    objects.push_back(pass::ObjectProgram{0, &shader.selection.program, shader.lowered.hidden_parameter_values()});
-  }
 
   std::error_code ignored;
   if (!options.dump_directory.empty()) {
@@ -167,31 +91,38 @@ int run_render(const RenderOptions& options) {
       return error("--dump-passes '" + options.dump_directory + "': cannot create the folder");
   }
 
+  render::MultipassSettings settings;
+  settings.precision = precision;
+  settings.include_directories = options.include_directories;
+  settings.check_gl_after_every_pass = options.check_gl;
+  settings.max_texture_bytes = static_cast<long long>(options.max_texture_mb * 1024 * 1024);
+  int dumped = 0;
+  if (!options.dump_directory.empty()) {
+    settings.after_pass = [&](int pass_index, const pass::SourceOrigin& origin, const gl::RenderTarget& target) {
+      char name[96];
+      std::snprintf(name, sizeof name, "%04d_pass%03d_line%d.exr", dumped++, pass_index, origin.line);
+      image::write_exr(render::image_from_framebuffer(target.read_pixels(), target.width(), target.height()),
+                       std::filesystem::path(options.dump_directory) / name);
+    };
+  }
+
   try {
     gl::OffscreenContext context;
-    gl::PassExecutor executor(scene, resolver);
-    gl::ExecutionOptions execution;
-    execution.precision = precision;
-    execution.check_gl_after_every_pass = options.check_gl;
-    execution.max_texture_bytes = static_cast<long long>(options.max_texture_mb * 1024 * 1024);
-    int dumped = 0;
-    if (!options.dump_directory.empty()) {
-      execution.after_pass = [&](int pass_index, const pass::SourceOrigin& origin, const gl::RenderTarget& target) {
-        char name[96];
-        std::snprintf(name, sizeof name, "%04d_pass%03d_line%d.exr", dumped++, pass_index, origin.line);
-        image::write_exr(to_image(target.read_pixels(), target.width(), target.height()),
-                         std::filesystem::path(options.dump_directory) / name);
-      };
+    auto rendered = render::render_multipass(request, settings, textures::texture_resolver(scene.texture_directory));
+    if (const auto* failure = std::get_if<render::RenderFailure>(&rendered)) {
+      std::fputs(failure->messages.c_str(), stderr);
+      std::fprintf(stderr, "mpshade render: error: nothing rendered\n");
+      return exit_failure;
     }
-    gl::FrameResult frame = executor.run(objects, execution);
-    image::Image picture = to_image(frame.pixels, scene.width, scene.height);
-    image::write_exr(picture, options.output);
-    if (!options.png.empty()) image::write_png(picture, options.png);
+    const render::MultipassRendering& rendering = std::get<render::MultipassRendering>(rendered);
+    std::fputs(rendering.messages.c_str(), stderr);
+    image::write_exr(rendering.image, options.output);
+    if (!options.png.empty()) image::write_png(rendering.image, options.png);
     if (!options.stats_path.empty()) {
       std::string temporary = options.stats_path + ".tmp";
       {
         std::ofstream out(temporary);
-        out << statistics_json(frame.statistics, scene, precision).dump(2) << "\n";
+        out << statistics_json(rendering.statistics, scene, precision).dump(2) << "\n";
         if (!out) return error("--stats '" + options.stats_path + "': cannot write");
       }
       std::filesystem::rename(temporary, options.stats_path);
@@ -211,8 +142,8 @@ Command add_render_command(CLI::App& parent) {
   auto options = std::make_shared<RenderOptions>();
   CLI::App* app = parent.add_subcommand("render", "Render a scene with the multipass compiler on OpenGL (OSMesa)");
   app->footer(
-      "Compiles each --shader for gl12 and runs its passes on llvmpipe. Exit status: 0 rendered, 1 a shader or\n"
-      "scene error (nothing written), 2 usage errors.");
+      "Compiles each --shader (or the surface shaders of TESTFILE) for gl12 and runs its passes on llvmpipe.\n"
+      "Exit status: 0 rendered, 1 a shader or scene error (nothing written), 2 usage errors.");
   add_scene_options(*app, options->scene);
   app->add_option("--precision", options->precision, "Framebuffer precision: rgba8, fp16 or fp32")
       ->required()
@@ -232,7 +163,7 @@ Command add_render_command(CLI::App& parent) {
       ->allow_extra_args(false);
   app->add_option("-o", options->output, "Output image (EXR)")->required()->type_name("OUT.exr");
   app->add_option("--png", options->png, "Also write a PNG through the display transform")->type_name("OUT.png");
-  return Command{app, [options] { return run_render(*options); }};
+  return Command{app, [options, app] { return run_render(*options, scene_flags_given(*app)); }};
 }
 
 }  // namespace mpshade::cli

@@ -4,10 +4,13 @@
 #include <filesystem>
 
 #include "core/scene/scene_settings.h"
+#include "core/testfile/test_file.h"
 
 namespace mpshade::cli {
 
 void add_scene_options(CLI::App& command, SceneOptions& options) {
+  command.add_option("TESTFILE", options.test_file, "A shader test file (*.shader_test) giving shaders and scene")
+      ->type_name("TESTFILE");
   command.add_option("--shader", options.shader_paths, "Surface shader FILE (repeatable: applied in turn)");
   command.add_option("--light", options.light_specs,
                      "Light (repeatable): ambient[:R,G,B], distant:X,Y,Z[:R,G,B] (toward the light), "
@@ -30,8 +33,33 @@ const std::string* error_of(const scene::Parsed<T>& parsed) {
 }
 }  // namespace
 
-std::variant<SceneRequest, std::string> build_scene(const SceneOptions& options) {
-  SceneRequest request;
+bool scene_flags_given(const CLI::App& command) {
+  for (const char* flag : {"--shader", "--light", "--geometry", "--size", "--param", "--frame"})
+    if (command.count(flag) > 0) return true;
+  return false;
+}
+
+std::variant<scene::SceneRequest, std::string> build_scene(const SceneOptions& options) {
+  if (!options.test_file.empty()) {
+    auto read = testfile::read_test_file(options.test_file);
+    if (const auto* failure = std::get_if<testfile::ReadFailure>(&read)) {
+      std::string text = failure->render();
+      if (!text.empty() && text.back() == '\n') text.pop_back();
+      return text;
+    }
+    scene::SceneRequest request = testfile::scene_request(std::get<testfile::TestFile>(read));
+    if (!options.texture_directory.empty()) {
+      std::error_code error;
+      if (!std::filesystem::is_directory(options.texture_directory, error))
+        return "--texture-dir '" + options.texture_directory + "': not a folder";
+      request.scene.texture_directory = options.texture_directory;
+    }
+    if (!options.dialect.empty())
+      for (scene::ShaderSource& source : request.scene.objects.front().surface_shaders)
+        source.dialect = options.dialect;
+    return request;
+  }
+  scene::SceneRequest request;
   scene::Scene& scene = request.scene;
 
   auto size = scene::parse_image_size(options.size);
@@ -45,7 +73,8 @@ std::variant<SceneRequest, std::string> build_scene(const SceneOptions& options)
   scene.camera = scene::default_camera_for(kind == scene::GeometryKind::quad);
   scene::SceneObject object;
   object.geometry = kind;
-  object.surface_shader_paths = options.shader_paths;
+  for (const std::string& path : options.shader_paths)
+    object.surface_shaders.push_back(scene::ShaderSource{path, std::nullopt, options.dialect});
   scene.objects.push_back(object);
 
   for (const std::string& text : options.parameters) {
@@ -73,9 +102,9 @@ std::variant<SceneRequest, std::string> build_scene(const SceneOptions& options)
       scene.lights.push_back(std::get<scene::Light>(light));
       continue;
     }
-    LightShaderSpec shader;
+    scene::LightShaderSpec shader;
     size_t at = text.rfind('@');
-    shader.path = text.substr(0, at);
+    shader.source = scene::ShaderSource{text.substr(0, at), std::nullopt, options.dialect};
     if (at != std::string::npos) {
       auto numbers = scene::parse_numbers(std::string_view(text).substr(at + 1), 3);
       if (const std::string* error = error_of(numbers)) return "--light '" + text + "': placement after '@': " + *error;
@@ -83,8 +112,8 @@ std::variant<SceneRequest, std::string> build_scene(const SceneOptions& options)
       shader.placement = scene::Vec3{v[0], v[1], v[2]};
     }
     std::error_code error;
-    if (!std::filesystem::is_regular_file(shader.path, error))
-      return "--light '" + text + "': no light shader file '" + shader.path +
+    if (!std::filesystem::is_regular_file(shader.source.name, error))
+      return "--light '" + text + "': no light shader file '" + shader.source.name +
              "' (and not ambient[:R,G,B], distant:X,Y,Z[:R,G,B] or point:X,Y,Z[:R,G,B])";
     request.light_shaders.push_back(shader);
   }

@@ -1,6 +1,7 @@
-// The scene options every rendering subcommand shares (ref, render, and later sweep): --shader,
-// --light, --geometry, --size, --param, --frame, --texture-dir, --dialect. One declaration, one
-// validation, so `mpshade ref` and `mpshade render` always build the same scene from the same flags.
+// The scene options every rendering subcommand shares (ref, render, and later sweep): a test file
+// (TESTFILE, *.shader_test, read by core/testfile) or --shader, --light, --geometry, --size, --param,
+// --frame, --texture-dir, --dialect. One declaration, one validation, so `mpshade ref` and
+// `mpshade render` always build the same scene from the same flags or the same test file.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -14,6 +15,7 @@
 namespace mpshade::cli {
 
 struct SceneOptions {
+  std::string test_file;                  // a *.shader_test file instead of the scene flags
   std::vector<std::string> shader_paths;  // surface shaders, applied in turn
   std::vector<std::string> light_specs;   // as written: ambient…, distant:…, point:…, or a light-shader FILE
   std::string geometry = "quad";
@@ -27,20 +29,12 @@ struct SceneOptions {
 // Declares the options on `command`, storing into `options`.
 void add_scene_options(CLI::App& command, SceneOptions& options);
 
-// A light given as a file: an ISL light shader, placed by an optional "@X,Y,Z" (a point light's
-// position or a distant light's direction toward the light).
-struct LightShaderSpec {
-  std::string path;
-  std::optional<scene::Vec3> placement;
-};
-
-struct SceneRequest {
-  scene::Scene scene;
-  std::vector<LightShaderSpec> light_shaders;  // to be bound once their kind is known (front end)
-};
-
 // Validates the options and builds the scene, or returns an error message naming the option
-// ("--size '64': expected WIDTHxHEIGHT such as 64x64, got '64'").
-std::variant<SceneRequest, std::string> build_scene(const SceneOptions& options);
+// ("--size '64': expected WIDTHxHEIGHT such as 64x64, got '64'") or, for a test file, the reader's
+// file:line:col errors. A light given as a file is an ISL light shader placed by an optional "@X,Y,Z".
+std::variant<scene::SceneRequest, std::string> build_scene(const SceneOptions& options);
+
+// Whether any scene flag besides --texture-dir and --dialect was given (they conflict with a test file).
+bool scene_flags_given(const CLI::App& command);
 
 }  // namespace mpshade::cli

@@ -14,6 +14,6 @@ const std::string_view shipped_ocio_config = R\"mpshade_ocio(@MPSHADE_OCIO_CONFI
 " @ONLY)
 
 mpshade_add_library(mpshade_image
-  SOURCES image.cpp srgb.cpp image_io.cpp display_transform.cpp ${MPSHADE_OCIO_CONFIG_CPP}
+  SOURCES image.cpp srgb.cpp exr_file.cpp image_io.cpp display_transform.cpp ${MPSHADE_OCIO_CONFIG_CPP}
   DEPENDS mpshade_support
-  PRIVATE_DEPENDS OpenImageIO::OpenImageIO PkgConfig::OPENCOLORIO)
+  PRIVATE_DEPENDS OpenImageIO::OpenImageIO PkgConfig::OPENCOLORIO OpenEXR::OpenEXR)

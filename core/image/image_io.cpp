@@ -125,10 +125,6 @@ ImageFile read_image(const std::filesystem::path& path) {
   return file;
 }
 
-void write_exr(const Image& image, const std::filesystem::path& path) {
-  write_atomically(image.channel_data(), image.width(), image.height(), OIIO::TypeDesc::FLOAT, "Linear", path);
-}
-
 void write_png(const Image& image, const std::filesystem::path& path) {
   Image display = DisplayTransform::instance().apply(image);
   // Quantise ourselves (round to nearest k/255, NaN → 0) so the stored code values do not depend on

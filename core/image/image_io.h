@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/image/exr_file.h"
 #include "core/image/image.h"
 
 namespace mpshade::image {
@@ -38,8 +39,7 @@ struct ImageFile {
 // Reads any image OpenImageIO can read. Throws ImageFileError naming the file on any failure.
 ImageFile read_image(const std::filesystem::path& path);
 
-// Writes RGBA binary32 OpenEXR, values exactly as given (NaN and infinity included).
-void write_exr(const Image& image, const std::filesystem::path& path);
+// write_exr (RGBA binary32 OpenEXR) is in exr_file.h, written with the OpenEXR library itself.
 
 // Writes an 8-bit RGBA PNG of a scene-linear image through the OpenColorIO display transform
 // (display_transform.h); alpha is clamped to [0,1] and written linearly. Every PNG mpshade writes goes here.

@@ -29,4 +29,13 @@ Light point_light_at(Vec3 position, Vec3 colour) {
   return light;
 }
 
+Light place_light_shader(const LightShaderSpec& spec, LightKind kind) {
+  Light light;
+  if (spec.placement && kind == LightKind::point) light = point_light_at(*spec.placement);
+  if (spec.placement && kind == LightKind::distant) light = distant_light_toward(*spec.placement);
+  light.kind = kind;
+  light.shader = spec.source;
+  return light;
+}
+
 }  // namespace mpshade::scene

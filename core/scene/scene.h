@@ -15,12 +15,20 @@
 
 namespace mpshade::scene {
 
+// An ISL source: a file (`text` unset: `name` is its path) or text in memory named `name` (a test file's
+// sections, the corpus generator). Line numbers in diagnostics are the text's own.
+struct ShaderSource {
+  std::string name;
+  std::optional<std::string> text;
+  std::string dialect;  // "isl", "isl+", or "" for the name's (isl+ for *.islp, else isl)
+};
+
 struct SceneObject {
   GeometryKind geometry = GeometryKind::quad;
   Matrix4 object_to_world = Matrix4::identity();
   Tessellation tessellation;
   // Surface shaders applied in turn (ISL: each starts with FB holding the previous result).
-  std::vector<std::string> surface_shader_paths;
+  std::vector<ShaderSource> surface_shaders;
 };
 
 enum class LightKind { ambient, distant, point };
@@ -34,7 +42,7 @@ struct Light {
   // Colour and intensity when no light shader is given (the shader, if any, computes its own).
   Vec3 colour{1, 1, 1};
   double intensity = 1;
-  std::optional<std::string> shader_path;
+  std::optional<ShaderSource> shader;
 };
 
 struct ParameterSetting {
@@ -52,10 +60,27 @@ struct Scene {
   int frame = 0;
   double frames_per_second = 24;  // time = frame / frames_per_second
   std::string texture_directory;
-  std::optional<std::string> atmosphere_shader_path;
 
   double time() const { return frame / frames_per_second; }
 };
+
+// A light given as an ISL light shader, placed by an optional point: a point light's position or a
+// distant light's direction toward the light. Its kind is the shader's (ambientlight, distantlight,
+// pointlight), known once the front end has read it; `place_light_shader` then makes it a Light.
+struct LightShaderSpec {
+  ShaderSource source;
+  std::optional<Vec3> placement;
+};
+
+// A scene as a command line or a test file describes it: the scene and the light shaders still to be
+// placed (each becomes a light after the scene's own lights, in order).
+struct SceneRequest {
+  Scene scene;
+  std::vector<LightShaderSpec> light_shaders;
+};
+
+// The light a light shader of `kind` placed by `spec` becomes (its shader set to spec.source).
+Light place_light_shader(const LightShaderSpec& spec, LightKind kind);
 
 // A distant light whose direction toward the light is `toward_light` (need not be unit length):
 // its shadermatrix has that direction, normalised, as row 2.

@@ -82,11 +82,11 @@ case "$case_name" in
     expect_user_error "--param 'k=a,b'" --shader "$work/c.isl" --param k=a,b
     expect_user_error 'unknown texture "unknown_name"' --shader "$work/t.isl"
     expect_user_error "broken.png" --shader "$work/f.isl" --texture-dir "$work/textures"
-    expect_user_error "--shader '$work/l.isl'.*distantlight" --shader "$work/l.isl"
-    expect_user_error "--shader '$work/missing.isl'" --shader "$work/missing.isl"
+    expect_user_error "$work/l.isl.*distantlight.*--light FILE" --shader "$work/l.isl"
+    expect_user_error "$work/missing.isl" --shader "$work/missing.isl"
     expect_user_error "e.isl:1:" --shader "$work/e.isl"
     expect_user_error "--light 'ambient:x'" --shader "$work/c.isl" --light ambient:x
-    expect_user_error "--light '$work/c.isl'.*not a light shader" --shader "$work/c.isl" --light "$work/c.isl" ;;
+    expect_user_error "$work/c.isl.*not a light shader" --shader "$work/c.isl" --light "$work/c.isl" ;;
   ref-usage-errors-exit-2)
     shader c.isl 'surface c() { FB = 1; }'
     run ref -o "$work/out.exr"

@@ -1,22 +1,15 @@
-// The compile pipeline shared by compile and render (see shader_compilation.h).
-#include "cli/shader_compilation.h"
+// The one compile pipeline (see shader_compilation.h).
+#include "core/render/shader_compilation.h"
 
-#include <cstdio>
-
+#include "core/render/shader_reading.h"
 #include "core/scene/scene_settings.h"
 
-namespace mpshade::cli {
+namespace mpshade::render {
 
 namespace {
 
-void print_diagnostics(const lang::FrontEndResult& result, const char* command) {
-  std::string text = result.diagnostics->render_all();
-  if (text.empty()) return;
-  if (!result.program) {
-    std::fprintf(stderr, "mpshade %s: %s", command, text.c_str());
-  } else {
-    std::fputs(text.c_str(), stderr);
-  }
+void append_diagnostics(const lang::FrontEndResult& result, std::string& messages) {
+  messages += result.diagnostics->render_all();
 }
 
 // A --param value typed against the shader formal `declaration`: 1 number (float), 4 (color) or 16
@@ -25,7 +18,7 @@ std::optional<lang::Value> parameter_value(const scene::ParameterSetting& settin
                                            const lang::ast::VarDecl& declaration, std::string& error) {
   lang::BaseType base = declaration.declared.base;
   if (declaration.declared.is_array()) {
-    error = "array parameters cannot be set from the command line";
+    error = "array parameters cannot be set as NAME=VALUE";
     return std::nullopt;
   }
   if (base == lang::BaseType::string) return lang::Value::of_string(setting.value);
@@ -49,22 +42,43 @@ std::optional<lang::Value> parameter_value(const scene::ParameterSetting& settin
 
 }  // namespace
 
-std::optional<CompiledShader> compile_shader_file(const std::string& path, const CompileSettings& settings,
-                                                  const char* command) {
+CompileSettings compile_settings_for(const scene::Scene& scene, Precision precision) {
+  CompileSettings settings;
+  settings.precision = precision;
+  settings.uniforms.frame = scene.frame;
+  settings.uniforms.time = scene.time();
+  settings.uniforms.objectmatrix.emplace();
+  for (std::size_t i = 0; i < 4; ++i)
+    for (std::size_t j = 0; j < 4; ++j)
+      (*settings.uniforms.objectmatrix)[i * 4 + j] =
+          scene.objects.at(0).object_to_world[static_cast<int>(i)][static_cast<int>(j)];
+  double ambient = 0, direct = 0;
+  for (const scene::Light& light : scene.lights) (light.kind == scene::LightKind::ambient ? ambient : direct) += 1;
+  settings.uniforms.numambientlights = ambient;
+  settings.uniforms.numdirectlights = direct;
+  settings.parameters = scene.parameters;
+  // With several shaders a parameter may belong to any of them; with one it must name one of its arguments.
+  settings.unknown_parameters_are_errors = scene.objects.at(0).surface_shaders.size() == 1;
+  return settings;
+}
+
+std::optional<CompiledShader> compile_shader(const scene::ShaderSource& source, const CompileSettings& settings,
+                                             std::string& messages) {
   lang::FrontEndOptions options;
   if (!settings.dialect.empty()) options.dialect = lang::parse_dialect(settings.dialect);
   options.preprocess.include_directories = settings.include_directories;
   options.uniforms = settings.uniforms;
-  CompiledShader compiled{lang::parse_and_check(path, options), {}, {}};
+  CompiledShader compiled{read_shader(source, options), {}, {}};
   lang::FrontEndResult& front_end = compiled.front_end;
+  const std::string& path = source.name;
   if (!front_end.ok()) {
-    print_diagnostics(front_end, command);
+    append_diagnostics(front_end, messages);
     return std::nullopt;
   }
   const lang::ast::FunctionDef* shader = front_end.program->shader;
   if (!shader) {
-    print_diagnostics(front_end, command);
-    std::fprintf(stderr, "mpshade %s: error: %s defines no shader\n", command, path.c_str());
+    append_diagnostics(front_end, messages);
+    messages += path + ": error: defines no shader\n";
     return std::nullopt;
   }
 
@@ -76,17 +90,16 @@ std::optional<CompiledShader> compile_shader_file(const std::string& path, const
       if (parameter->name == setting.name) formal = parameter.get();
     if (!formal && !settings.unknown_parameters_are_errors) continue;
     if (!formal) {
-      print_diagnostics(front_end, command);
-      std::fprintf(stderr, "mpshade %s: error: --param %s: shader '%s' has no parameter '%s'\n", command,
-                   setting.name.c_str(), shader->name.c_str(), setting.name.c_str());
+      append_diagnostics(front_end, messages);
+      messages += path + ": error: parameter " + setting.name + ": shader '" + shader->name + "' has no parameter '" +
+                  setting.name + "'\n";
       return std::nullopt;
     }
     std::string error;
     std::optional<lang::Value> value = parameter_value(setting, *formal, error);
     if (!value) {
-      print_diagnostics(front_end, command);
-      std::fprintf(stderr, "mpshade %s: error: --param %s=%s: %s\n", command, setting.name.c_str(),
-                   setting.value.c_str(), error.c_str());
+      append_diagnostics(front_end, messages);
+      messages += path + ": error: parameter " + setting.name + "=" + setting.value + ": " + error + "\n";
       return std::nullopt;
     }
     if (formal->declared.data_class == lang::DataClass::uniform) {
@@ -98,7 +111,7 @@ std::optional<CompiledShader> compile_shader_file(const std::string& path, const
 
   std::optional<ir::LoweredShader> lowered =
       ir::lower_shader(*front_end.program, *front_end.sources, inputs, *front_end.diagnostics);
-  print_diagnostics(front_end, command);
+  append_diagnostics(front_end, messages);
   if (!lowered) return std::nullopt;
   compiled.lowered = std::move(*lowered);
   try {
@@ -109,14 +122,14 @@ std::optional<CompiledShader> compile_shader_file(const std::string& path, const
     auto statement = compiled.lowered.statement_ranges.find({origin.file, origin.line});
     if (statement != compiled.lowered.statement_ranges.end()) {
       lang::Diagnostic diagnostic{lang::Severity::error, statement->second, error.what(), {}};
-      std::fputs(front_end.diagnostics->render(diagnostic).c_str(), stderr);
+      messages += front_end.diagnostics->render(diagnostic);
     } else {
-      std::fprintf(stderr, "%s:%d: error: %s\n", origin.file.empty() ? path.c_str() : origin.file.c_str(), origin.line,
-                   error.what());
+      messages += (origin.file.empty() ? path : origin.file) + ":" + std::to_string(origin.line) +
+                  ": error: " + error.what() + "\n";
     }
     return std::nullopt;
   }
   return compiled;
 }
 
-}  // namespace mpshade::cli
+}  // namespace mpshade::render

@@ -1,0 +1,50 @@
+// A scene rendered by the multipass compiler: every surface shader compiled for gl12 (shader_compilation.h),
+// every texture a pass reads checked before anything runs, then the passes executed on the OSMesa
+// executor (core/gl/pass_executor.h) at one precision. `mpshade render`, `mpshade conform` and the
+// conformance runner render through this one function.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "core/gl/pass_executor.h"
+#include "core/image/image.h"
+#include "core/render/shader_compilation.h"
+#include "core/scene/scene.h"
+#include "core/scene/texture.h"
+
+namespace mpshade::render {
+
+struct MultipassSettings {
+  Precision precision = Precision::fp32;
+  std::vector<std::string> include_directories;
+  bool check_gl_after_every_pass = false;
+  long long max_texture_bytes = 0;  // 0: no limit
+  // Called after every pass with the framebuffer (for --dump-passes).
+  std::function<void(int pass_index, const pass::SourceOrigin&, const gl::RenderTarget&)> after_pass;
+};
+
+struct MultipassRendering {
+  image::Image image;  // top row first
+  gl::FrameStatistics statistics;
+  int pass_count = 0;    // passes the compiler emitted, over all surface shaders (the executor's pre-pass aside)
+  std::string messages;  // warnings from the compiler, if any
+};
+
+struct RenderFailure {
+  std::string messages;  // complete "file:line:col: error: ..." lines (or "NAME: error: ..."), ready to print
+};
+
+// Renders `request` (its scene's first object with every surface shader in turn). Requires a current
+// gl::OffscreenContext. Shader, texture and scene problems are a RenderFailure; driver failures throw
+// gl::GlError (an internal problem, not the user's).
+std::variant<MultipassRendering, RenderFailure> render_multipass(const scene::SceneRequest& request,
+                                                                 const MultipassSettings& settings,
+                                                                 const scene::TextureResolver& resolve_texture);
+
+// The executor's read-back (bottom row first) as an image (top row first).
+image::Image image_from_framebuffer(const std::vector<gl::Rgba>& pixels, int width, int height);
+
+}  // namespace mpshade::render

@@ -1,0 +1,12 @@
+// Front end on a scene::ShaderSource (see shader_reading.h).
+#include "core/render/shader_reading.h"
+
+namespace mpshade::render {
+
+lang::FrontEndResult read_shader(const scene::ShaderSource& source, lang::FrontEndOptions options) {
+  if (!options.dialect && !source.dialect.empty()) options.dialect = lang::parse_dialect(source.dialect);
+  if (source.text) return lang::parse_and_check_source(source.name, *source.text, options);
+  return lang::parse_and_check(source.name, options);
+}
+
+}  // namespace mpshade::render

@@ -1,0 +1,14 @@
+// Reading a shader source (a file, or text held in memory such as a test file's section) through the
+// front end with the dialect it names. The one place both the compiler pipeline and the reference
+// interpreter turn a scene::ShaderSource into a typed program, so both read the same text the same way.
+#pragma once
+
+#include "core/lang/frontend.h"
+#include "core/scene/scene.h"
+
+namespace mpshade::render {
+
+// `options.dialect`, when set, overrides the source's dialect.
+lang::FrontEndResult read_shader(const scene::ShaderSource& source, lang::FrontEndOptions options);
+
+}  // namespace mpshade::render

@@ -1,0 +1,100 @@
+// Read and place the shaders, take the surface samples, interpret (see reference_render.h).
+#include "refrender/reference_render.h"
+
+#include <optional>
+
+#include "core/gl/gbuffer.h"
+#include "core/render/shader_reading.h"
+#include "refrender/surface_samples.h"
+
+namespace mpshade::reference {
+
+namespace {
+
+// The front end on one source; nullopt after appending its errors to `messages`.
+std::optional<lang::FrontEndResult> read(const scene::ShaderSource& source, const ReferenceSettings& settings,
+                                         std::string& messages) {
+  lang::FrontEndOptions options;
+  if (!settings.dialect.empty()) options.dialect = lang::parse_dialect(settings.dialect);
+  options.preprocess.include_directories = settings.include_directories;
+  lang::FrontEndResult result = render::read_shader(source, options);
+  messages += result.diagnostics->render_all();
+  if (!result.ok()) return std::nullopt;
+  if (!result.program->shader) {
+    messages += source.name + ": error: defines no shader\n";
+    return std::nullopt;
+  }
+  return result;
+}
+
+scene::LightKind light_kind(lang::ast::ShaderKind kind) {
+  switch (kind) {
+    case lang::ast::ShaderKind::ambientlight: return scene::LightKind::ambient;
+    case lang::ast::ShaderKind::pointlight: return scene::LightKind::point;
+    default: return scene::LightKind::distant;
+  }
+}
+
+}  // namespace
+
+std::variant<ReferenceRendering, ReferenceFailure> render_reference(const scene::SceneRequest& request,
+                                                                    const ReferenceSettings& settings,
+                                                                    const scene::TextureResolver& resolve_texture) {
+  scene::Scene scene = request.scene;
+  ReferenceRendering result;
+  std::string& messages = result.messages;
+  if (scene.objects.empty() || scene.objects.front().surface_shaders.empty())
+    return ReferenceFailure{"error: no surface shader: nothing to render\n"};
+
+  // Light shaders become lights of their shader's kind, numbered after the scene's own lights.
+  std::vector<lang::FrontEndResult> light_programs;
+  LightShaders light_shaders(scene.lights.size(), nullptr);
+  for (const scene::LightShaderSpec& spec : request.light_shaders) {
+    std::optional<lang::FrontEndResult> shader = read(spec.source, settings, messages);
+    if (!shader) return ReferenceFailure{messages};
+    const lang::ast::FunctionDef& definition = *shader->program->shader;
+    if (!is_light_shader_program(*shader->program))
+      return ReferenceFailure{messages + spec.source.name + ": error: '" + definition.name + "' is a " +
+                              lang::ast::shader_kind_name(*definition.shader) +
+                              " shader, not a light shader (ambientlight, distantlight or pointlight)\n"};
+    scene.lights.push_back(scene::place_light_shader(spec, light_kind(*definition.shader)));
+    light_programs.push_back(std::move(*shader));
+  }
+  for (const lang::FrontEndResult& program : light_programs) light_shaders.push_back(&*program.program);
+
+  std::vector<lang::FrontEndResult> surfaces;
+  for (const scene::ShaderSource& source : scene.objects.front().surface_shaders) {
+    std::optional<lang::FrontEndResult> shader = read(source, settings, messages);
+    if (!shader) return ReferenceFailure{messages};
+    if (is_light_shader_program(*shader->program))
+      return ReferenceFailure{
+          messages + source.name + ": error: '" + shader->program->shader->name + "' is a " +
+          lang::ast::shader_kind_name(*shader->program->shader->shader) +
+          " shader where a surface shader belongs (give light shaders as lights: --light FILE, or a "
+          "[light-shader] section of a test file)\n"};
+    surfaces.push_back(std::move(*shader));
+  }
+
+  ObjectShaders object_shaders(1);
+  gl::AttributeSet wanted;
+  auto want = [&](const lang::TypedProgram& program) {
+    gl::AttributeSet a = required_attributes(program);
+    wanted.position |= a.position, wanted.normal |= a.normal, wanted.texcoord |= a.texcoord;
+  };
+  for (const lang::FrontEndResult& shader : surfaces) {
+    object_shaders[0].push_back(&*shader.program);
+    want(*shader.program);
+  }
+  for (const lang::FrontEndResult& light : light_programs) want(*light.program);
+
+  try {
+    SurfaceSamples samples =
+        settings.ray_cast ? ray_cast_samples(scene) : widen_gbuffer(gl::rasterize_gbuffer(scene, wanted));
+    result.rendering = interpret(scene, object_shaders, samples, resolve_texture, light_shaders);
+  } catch (const InterpreterError& error) {
+    return ReferenceFailure{messages + "error: " + error.what() + "\n"};
+  }
+  return result;
+}
+
+}  // namespace mpshade::reference
