@@ -55,10 +55,11 @@ FormatParameters parameters_of(FloatFormat format) {
 
 NumericMetrics numeric_metrics(const image::Image& reference, const image::Image& test) {
   NumericMetrics metrics;
-  double squared_sum = 0, relative_sum = 0;
+  double squared_sum = 0, relative_sum = 0, absolute_sum = 0;
   for_each_finite_pair(reference, test, [&](int x, int y, int c, double r, double t) {
     const double difference = std::abs(t - r);
     ++metrics.compared_values;
+    absolute_sum += difference;
     squared_sum += difference * difference;
     const double magnitude = std::max(std::abs(r), std::abs(t));
     relative_sum += magnitude > 0 ? difference / magnitude : 0.0;
@@ -71,6 +72,7 @@ NumericMetrics numeric_metrics(const image::Image& reference, const image::Image
   const double count = static_cast<double>(metrics.compared_values);
   const double mse = squared_sum / count;
   metrics.rmse = std::sqrt(mse);
+  metrics.mean_abs = absolute_sum / count;
   metrics.psnr = mse > 0 ? -10.0 * std::log10(mse) : std::numeric_limits<double>::infinity();
   metrics.mean_relative_error = relative_sum / count;
   return metrics;

@@ -18,6 +18,7 @@ struct NumericMetrics {
   std::size_t compared_values = 0;                        // channel values finite in both images
   double max_abs = 0;                                     // max |test − ref|
   int max_abs_x = 0, max_abs_y = 0, max_abs_channel = 0;  // where (channel 0..3 = R, G, B, A)
+  double mean_abs = 0;                                    // mean |test − ref|
   double rmse = 0;                                        // √(mean (test − ref)²)
   double psnr = 0;                                        // 10·log10(1 / mse) dB with peak 1; +∞ when mse = 0
   double mean_relative_error = 0;  // mean |test − ref| / max(|ref|, |test|), a 0/0 term counting 0

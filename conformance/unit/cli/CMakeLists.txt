@@ -36,3 +36,11 @@ foreach(case compile-paper-shaders-match-golden compile-precision-decides-the-cl
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.${case} PROPERTIES LABELS "unit;cli")
 endforeach()
+
+# mpshade conform and test files given to ref and render (issue 7).
+foreach(case conform-passing-corpus-exit-0-with-json-and-junit conform-failing-bound-exit-1-with-images-and-reproduce
+             conform-divergence-is-reported-not-failed conform-bad-inputs-exit-1-naming-file-and-option
+             conform-workers-give-the-same-results ref-and-render-take-a-test-file)
+  add_test(NAME cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/conform_test.sh $<TARGET_FILE:mpshade> ${case})
+  set_tests_properties(cli.${case} PROPERTIES LABELS "unit;cli;runner")
+endforeach()

@@ -1,14 +1,7 @@
 #!/usr/bin/env bash
 # Command-line behaviour of mpshade that users and scripts rely on: help, version, exit codes, hints.
 # Usage: cli_test.sh PATH/TO/mpshade CASE
-set -uo pipefail
-mpshade=$1
-case_name=$2
-out=$(mktemp) err=$(mktemp)
-trap 'rm -f "$out" "$err"' EXIT
-
-fail() { echo "FAIL: $*"; echo "--- stdout"; cat "$out"; echo "--- stderr"; cat "$err"; exit 1; }
-run() { "$mpshade" "$@" >"$out" 2>"$err"; status=$?; }
+source "$(dirname "$0")/test_prologue.sh" "$@"
 
 case "$case_name" in
   help-lists-subcommands)

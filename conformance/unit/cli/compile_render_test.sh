@@ -2,15 +2,7 @@
 # mpshade compile and mpshade render (issue 5): golden output, options, exit codes, files written (and
 # not written after an error). Usage: compile_render_test.sh PATH/TO/mpshade CASE  (run from the
 # repository root: the paper shaders and golden files are read from there).
-set -uo pipefail
-mpshade=$1
-case_name=$2
-work=$(mktemp -d)
-out=$work/stdout err=$work/stderr
-trap 'rm -rf "$work"' EXIT
-
-fail() { echo "FAIL: $*"; echo "--- stdout"; head -c 4000 "$out"; echo "--- stderr"; cat "$err"; exit 1; }
-run() { "$mpshade" "$@" >"$out" 2>"$err"; status=$?; }
+source "$(dirname "$0")/test_prologue.sh" "$@"
 passes() { head -1 "$out" | sed -E 's/^# mpshade passes: ([0-9]+) passes.*/\1/'; }
 
 golden=conformance/unit/select/golden

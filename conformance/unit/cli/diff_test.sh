@@ -2,15 +2,7 @@
 # mpshade diff from the command line: metrics on images made here with oiiotool (openimageio-tools, which
 # ci/setup installs), exit statuses, error messages, --json, --fail-above and --heatmap.
 # Usage: diff_test.sh PATH/TO/mpshade CASE
-set -uo pipefail
-mpshade=$1
-case_name=$2
-work=$(mktemp -d)
-out=$work/stdout err=$work/stderr
-trap 'rm -rf "$work"' EXIT
-
-fail() { echo "FAIL: $*"; echo "--- stdout"; cat "$out"; echo "--- stderr"; cat "$err"; exit 1; }
-run() { "$mpshade" "$@" >"$out" 2>"$err"; status=$?; }
+source "$(dirname "$0")/test_prologue.sh" "$@"
 # json_field OBJECT KEY: a scalar of one metric's object in the one-line JSON on stdout.
 json_field() { sed -E "s/.*\"$1\":\{([^{}]|\[[^]]*\])*\"$2\":([^,}]*).*/\2/" "$out"; }
 # near VALUE EXPECTED TOLERANCE

@@ -2,15 +2,7 @@
 # mpshade ref from the command line: images checked with oiiotool's statistics (openimageio-tools), exit
 # statuses, error messages naming the option or file, and no output file after a failure.
 # Usage: ref_test.sh PATH/TO/mpshade CASE (run from the repository root)
-set -uo pipefail
-mpshade=$1
-case_name=$2
-work=$(mktemp -d)
-out=$work/stdout err=$work/stderr
-trap 'rm -rf "$work"' EXIT
-
-fail() { echo "FAIL: $*"; echo "--- stdout"; cat "$out"; echo "--- stderr"; cat "$err"; exit 1; }
-run() { "$mpshade" "$@" >"$out" 2>"$err"; status=$?; }
+source "$(dirname "$0")/test_prologue.sh" "$@"
 # stat KIND FILE: the "Stats KIND:" line of oiiotool's statistics, the four channel values.
 stat() { oiiotool "$2" --printstats 2>/dev/null | sed -n "s/^ *Stats $1: \([-0-9. ]*\).*/\1/p" | xargs; }
 shader() { printf '%s\n' "$2" >"$work/$1"; }

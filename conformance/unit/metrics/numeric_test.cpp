@@ -32,7 +32,8 @@ TEST(NumericMetrics, IdenticalImagesGiveZero) {
 TEST(NumericMetrics, OneChangedValue) {
   // 2 × 1 pixels, 8 values of 0.5 (alpha 1); TEST has R of pixel (1, 0) at 0.75.
   // max |Δ| = 0.25 at (1, 0) R; mse = 0.0625/8 = 0.0078125; rmse = 0.0883883; psnr = −10·log10(0.0078125)
-  // = 21.072100 dB; relative error: 0.25/max(0.5, 0.75) = 1/3 on one value of 8 → 0.0416667.
+  // = 21.072100 dB; relative error: 0.25/max(0.5, 0.75) = 1/3 on one value of 8 → 0.0416667; mean abs
+  // 0.25/8 = 0.03125.
   const image::Image reference(2, 1, {0.5f, 0.5f, 0.5f, 1.0f});
   image::Image test = reference;
   test.at(1, 0).r = 0.75f;
@@ -44,6 +45,7 @@ TEST(NumericMetrics, OneChangedValue) {
   EXPECT_NEAR(metrics.rmse, 0.08838835, 1e-8);
   EXPECT_NEAR(metrics.psnr, 21.0720997, 1e-6);
   EXPECT_NEAR(metrics.mean_relative_error, 1.0 / 24.0, 1e-12);
+  EXPECT_DOUBLE_EQ(metrics.mean_abs, 0.03125);
 }
 
 // The ordered index of a binary32 value from its bit pattern: +0 → 0, upward by one per representable value.

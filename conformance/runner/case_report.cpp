@@ -1,0 +1,174 @@
+// JSON, JUnit XML and the summary table of a conformance run (see case_report.h).
+#include "conformance/runner/case_report.h"
+
+#include <array>
+#include <cstdio>
+#include <map>
+
+namespace mpshade::conformance {
+
+namespace {
+
+std::string xml_escaped(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default:
+        // XML 1.0 forbids most control characters; a shader diagnostic has none but tabs and newlines.
+        if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t') {
+          out += ' ';
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out;
+}
+
+std::optional<CaseStatus> parse_status(const std::string& name) {
+  for (CaseStatus status : {CaseStatus::pass, CaseStatus::expected_divergence, CaseStatus::fail, CaseStatus::error})
+    if (case_status_name(status) == name) return status;
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::string category_of(const std::string& test_id) { return test_id.substr(0, test_id.find('/')); }
+
+nlohmann::json case_json(const CaseResult& result) {
+  nlohmann::json json = {{"test", result.test_id},
+                         {"precision", std::string(precision_name(result.precision))},
+                         {"status", std::string(case_status_name(result.status))},
+                         {"message", result.message},
+                         {"passes", result.pass_count},
+                         {"pixels_filled", result.pixels_filled},
+                         {"reference_ms", result.reference_milliseconds},
+                         {"render_ms", result.render_milliseconds},
+                         {"gpu_ms", result.gpu_milliseconds},
+                         {"metrics_ms", result.metrics_milliseconds},
+                         {"reproduce", result.reproduce}};
+  if (result.divergence) json["divergence"] = *result.divergence;
+  if (!result.artifacts.empty()) json["artifacts"] = result.artifacts;
+  if (result.evaluation) {
+    nlohmann::json metrics = nlohmann::json::object();
+    for (const auto& [metric, value] : result.evaluation->metrics)
+      metrics[std::string(testfile::metric_name(metric))] = value;
+    json["metrics"] = metrics;
+    const metrics::NonFiniteCensus& census = result.evaluation->census;
+    json["non_finite"] = {{"reference_nan", census.reference_nan},
+                          {"reference_inf", census.reference_inf},
+                          {"result_nan", census.test_nan},
+                          {"result_inf", census.test_inf},
+                          {"failures", census.failures}};
+  }
+  return json;
+}
+
+CaseResult case_from_json(const nlohmann::json& json) {
+  CaseResult result;
+  result.test_id = json.at("test").get<std::string>();
+  result.precision = parse_precision(json.at("precision").get<std::string>()).value_or(Precision::fp32);
+  result.status = parse_status(json.at("status").get<std::string>()).value_or(CaseStatus::error);
+  result.message = json.at("message").get<std::string>();
+  result.pass_count = json.at("passes").get<int>();
+  result.pixels_filled = json.at("pixels_filled").get<long long>();
+  result.reference_milliseconds = json.at("reference_ms").get<double>();
+  result.render_milliseconds = json.at("render_ms").get<double>();
+  result.gpu_milliseconds = json.at("gpu_ms").get<double>();
+  result.metrics_milliseconds = json.at("metrics_ms").get<double>();
+  result.reproduce = json.at("reproduce").get<std::string>();
+  if (json.contains("divergence")) result.divergence = json["divergence"].get<std::string>();
+  if (json.contains("artifacts")) result.artifacts = json["artifacts"].get<std::vector<std::string>>();
+  if (json.contains("metrics")) {
+    CaseEvaluation evaluation;
+    evaluation.status = result.status;
+    for (testfile::Metric metric : testfile::all_metrics) {
+      std::string name(testfile::metric_name(metric));
+      if (json["metrics"].contains(name)) evaluation.metrics[metric] = json["metrics"][name].get<double>();
+    }
+    result.evaluation = std::move(evaluation);
+  }
+  return result;
+}
+
+std::string summary_table(const std::vector<CaseResult>& results) {
+  struct Row {
+    std::array<int, 4> counts{};  // by CaseStatus
+    double worst_flip = 0, worst_max_abs = 0;
+    std::string worst_flip_case;
+  };
+  std::map<std::pair<std::string, int>, Row> rows;  // (category, precision)
+  for (const CaseResult& result : results) {
+    for (const std::string& category : {category_of(result.test_id), std::string("(all)")}) {
+      Row& row = rows[{category, static_cast<int>(result.precision)}];
+      ++row.counts[static_cast<std::size_t>(result.status)];
+      if (!result.evaluation) continue;
+      double flip = result.evaluation->metrics.at(testfile::Metric::flip_mean);
+      double max_abs = result.evaluation->metrics.at(testfile::Metric::max_abs);
+      // Declared divergences are allowed to be far off; the worst figures are those of passing cases.
+      if (result.status != CaseStatus::pass) continue;
+      if (flip > row.worst_flip) row.worst_flip = flip, row.worst_flip_case = result.test_id;
+      row.worst_max_abs = std::max(row.worst_max_abs, max_abs);
+    }
+  }
+  std::string text;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-12s %-6s %6s %9s %6s %6s %11s %11s  %s\n", "category", "prec", "pass", "exp-div",
+                "fail", "error", "worst FLIP", "worst |Δ|", "worst FLIP case (passing cases)");
+  text += line;
+  auto add = [&](const std::pair<std::string, int>& key, const Row& row) {
+    std::snprintf(line, sizeof line, "%-12s %-6s %6d %9d %6d %6d %11.5f %11.3g  %s\n", key.first.c_str(),
+                  std::string(precision_name(static_cast<Precision>(key.second))).c_str(), row.counts[0], row.counts[1],
+                  row.counts[2], row.counts[3], row.worst_flip, row.worst_max_abs, row.worst_flip_case.c_str());
+    text += line;
+  };
+  for (const auto& [key, row] : rows)
+    if (key.first != "(all)") add(key, row);
+  for (const auto& [key, row] : rows)
+    if (key.first == "(all)") add(key, row);
+  return text;
+}
+
+std::string junit_xml(const std::vector<CaseResult>& results) {
+  std::string xml = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"mpshade conform\">\n";
+  for (Precision precision : all_precisions) {
+    std::string cases;
+    int count = 0, failures = 0, errors = 0;
+    double seconds = 0;
+    for (const CaseResult& result : results) {
+      if (result.precision != precision) continue;
+      ++count;
+      double time = (result.reference_milliseconds + result.render_milliseconds + result.metrics_milliseconds) / 1e3;
+      seconds += time;
+      std::string name = result.test_id.substr(result.test_id.find('/') + 1);
+      char attributes[64];
+      std::snprintf(attributes, sizeof attributes, "%.3f", time);
+      cases += "    <testcase classname=\"" + xml_escaped(category_of(result.test_id)) + "\" name=\"" +
+               xml_escaped(name) + "\" time=\"" + attributes + "\">";
+      if (result.status == CaseStatus::fail) {
+        ++failures;
+        cases += "<failure message=\"bound violated\">" +
+                 xml_escaped(result.message + "reproduce: " + result.reproduce) + "</failure>";
+      } else if (result.status == CaseStatus::error) {
+        ++errors;
+        cases += "<error message=\"not rendered\">" + xml_escaped(result.message) + "</error>";
+      } else if (result.status == CaseStatus::expected_divergence) {
+        cases += "<system-out>expected divergence: " + xml_escaped(result.divergence.value_or("")) + "</system-out>";
+      }
+      cases += "</testcase>\n";
+    }
+    if (count == 0) continue;
+    char header[256];
+    std::snprintf(header, sizeof header,
+                  "  <testsuite name=\"conformance.%s\" tests=\"%d\" failures=\"%d\" errors=\"%d\" time=\"%.3f\">\n",
+                  std::string(precision_name(precision)).c_str(), count, failures, errors, seconds);
+    xml += header + cases + "  </testsuite>\n";
+  }
+  return xml + "</testsuites>\n";
+}
+
+}  // namespace mpshade::conformance

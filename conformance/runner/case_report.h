@@ -1,0 +1,28 @@
+// What a conformance run reports: each case as JSON (every metric, passes, pixels filled, times), the run as
+// JUnit XML, and the summary table per category and precision (pass / expected divergence / fail / error,
+// worst FLIP and max abs) that `mpshade conform` and ./ci/main print.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "conformance/runner/case_runner.h"
+
+namespace mpshade::conformance {
+
+nlohmann::json case_json(const CaseResult& result);
+// The inverse of case_json for what the summary and JUnit need (worker processes hand results over as JSON).
+CaseResult case_from_json(const nlohmann::json& json);
+
+// A test's category: the first folder of its id ("language/add_beyond_one" → "language").
+std::string category_of(const std::string& test_id);
+
+// The summary table, one row per category × precision and a total row per precision.
+std::string summary_table(const std::vector<CaseResult>& results);
+
+// JUnit XML: one <testsuite> per precision, one <testcase> per case (classname = category); failures and
+// errors carry the message; expected divergences say so in <system-out>.
+std::string junit_xml(const std::vector<CaseResult>& results);
+
+}  // namespace mpshade::conformance

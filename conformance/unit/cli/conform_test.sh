@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# mpshade conform and the test-file forms of ref and render (issue 7): verdicts, reports, exit codes,
+# failure images, and the same results with worker processes as without.
+# Usage: conform_test.sh PATH/TO/mpshade CASE
+source "$(dirname "$0")/test_prologue.sh" "$@"
+
+# test_file NAME SHADER-BODY EXPECT-SECTIONS: a quad test whose shader is "surface s() { BODY }".
+test_file() {
+  mkdir -p "$(dirname "$work/corpus/$1")"
+  printf '[test]\npurpose: %s\n\n[scene]\nsize: 8x8\n\n[surface]\nsurface s() { %s }\n\n%b' "$1" "$2" "$3" \
+    >"$work/corpus/$1.shader_test"
+}
+exact='[expect all]\nmax-abs: 0\n'
+
+case "$case_name" in
+  conform-passing-corpus-exit-0-with-json-and-junit)
+    # 0.25 and 0.5 are exact at every precision (k/255 is not needed: 0.25·255 = 63.75, so rgba8 is
+    # checked with stored-max-abs, which accounts for the format's rounding).
+    test_file basic/quarter 'FB = 0.25;' '[expect fp16 fp32]\nmax-abs: 0\n\n[expect rgba8]\nstored-max-abs: 0\n'
+    test_file basic/sum 'FB = 0.25; FB += 0.25;' '[expect fp16 fp32]\nmax-abs: 0\n\n[expect rgba8]\nmax-abs: 0.004\n'
+    run conform --corpus "$work/corpus" --json "$work/r.json" --junit "$work/r.xml"
+    [[ $status -eq 0 ]] || fail "exited $status"
+    grep -q '^basic .* rgba8 .* 2 ' "$out" || fail "summary row for basic/rgba8 missing"
+    [[ $(jq '.cases | length' "$work/r.json") -eq 6 ]] || fail "JSON does not hold 6 cases"
+    [[ $(jq -r '[.cases[] | select(.test == "basic/sum" and .precision == "fp32")][0].metrics."max-abs"' "$work/r.json") == 0 ]] ||
+      fail "JSON max-abs of basic/sum at fp32 is not 0"
+    [[ $(jq -r '.cases[0].passes' "$work/r.json") -ge 1 ]] || fail "JSON has no pass count"
+    grep -q '<testsuite name="conformance.fp16" tests="2" failures="0"' "$work/r.xml" || fail "JUnit suite for fp16" ;;
+  conform-failing-bound-exit-1-with-images-and-reproduce)
+    # rgba8 stores 0.3 as 77/255 = 0.30196: 0.00196 from the reference, over a bound of 0.
+    test_file basic/third 'FB = 0.3;' "$exact"
+    run conform --corpus "$work/corpus" --precision rgba8 --artifacts "$work/failures"
+    [[ $status -eq 1 ]] || fail "exited $status"
+    grep -q 'fail: basic/third at rgba8' "$err" || fail "failure not reported"
+    grep -q 'max-abs 0.00196.* > 0 (bound at line' "$err" || fail "failure does not give value and bound"
+    grep -q 'reproduce: mpshade ref .*third.shader_test' "$err" || fail "no reproduce command"
+    for image in reference result flip_heatmap; do
+      [[ -s $work/failures/basic/third.rgba8/$image.exr ]] || fail "no $image.exr written"
+    done ;;
+  conform-divergence-is-reported-not-failed)
+    # fp16 keeps 0.3 as binary16 rounded toward zero: exact against store(ref), not against ref.
+    test_file iso/over 'FB = 0.3;' '[expect fp32]\nmax-abs: 1e-7\n\n[expect fp16]\nstored-max-abs: 0\n\n[expect rgba8]\ndivergence: quantised to k/255\nmax-abs: 0.002\n'
+    run conform --corpus "$work/corpus" --json "$work/r.json"
+    [[ $status -eq 0 ]] || fail "exited $status"
+    [[ $(jq -r '.cases[] | select(.precision == "rgba8") | .status' "$work/r.json") == expected-divergence ]] ||
+      fail "rgba8 not an expected divergence" ;;
+  conform-bad-inputs-exit-1-naming-file-and-option)
+    mkdir -p "$work/corpus/x"
+    printf '[test]\npurpose: p\n[scene]\nsize: huge\n' >"$work/corpus/x/broken.shader_test"
+    run conform --corpus "$work/corpus"
+    [[ $status -eq 1 ]] || fail "malformed test exited $status"
+    grep -q 'broken.shader_test:4:7: error: size: expected WIDTHxHEIGHT' "$err" || fail "malformed test: no file:line:col"
+    run conform --corpus "$work/corpus" --filter '('
+    [[ $status -eq 1 ]] && grep -q "\-\-filter '(': not a regular expression" "$err" || fail "bad --filter"
+    run conform --corpus "$work/nothing"
+    [[ $status -eq 1 ]] && grep -q "not a folder" "$err" || fail "missing corpus"
+    test_file x/Bad-Name 'FB = 0;' "$exact"
+    run conform --corpus "$work/corpus" --filter none
+    [[ $status -eq 1 ]] && grep -q "Bad-Name.shader_test: error: test file names" "$err" || fail "bad name not refused"
+    run conform --corpus "$work/corpus" -j 0
+    [[ $status -eq 2 ]] || fail "-j 0 exited $status" ;;
+  conform-workers-give-the-same-results)
+    for i in 1 2 3 4 5; do test_file many/t$i "FB = 0.$i; FB *= 0.5;" '[expect all]\nmax-abs: 0.004\n'; done
+    run conform --corpus "$work/corpus" --json "$work/one.json"
+    [[ $status -eq 0 ]] || fail "-j 1 exited $status"
+    run conform --corpus "$work/corpus" --json "$work/two.json" -j 2
+    [[ $status -eq 0 ]] || fail "-j 2 exited $status"
+    strip='[.cases[] | {test, precision, status, metrics, passes, pixels_filled}]'
+    diff <(jq "$strip" "$work/one.json") <(jq "$strip" "$work/two.json") >"$work/diff" || fail "results differ: $(cat "$work/diff")" ;;
+  ref-and-render-take-a-test-file)
+    test_file basic/half 'FB = 0.5;' "$exact"
+    run ref "$work/corpus/basic/half.shader_test" -o "$work/ref.exr"
+    [[ $status -eq 0 && -s $work/ref.exr ]] || fail "ref TESTFILE exited $status"
+    run render "$work/corpus/basic/half.shader_test" --precision fp16 -o "$work/fp16.exr"
+    [[ $status -eq 0 && -s $work/fp16.exr ]] || fail "render TESTFILE exited $status"
+    run render "$work/corpus/basic/half.shader_test" --shader x.isl --precision fp16 -o "$work/x.exr"
+    [[ $status -eq 1 ]] && grep -q "give TESTFILE or --shader" "$err" || fail "TESTFILE with --shader not refused"
+    test_file basic/typo 'FB = colr(1, 1, 1, 1);' "$exact"
+    run render "$work/corpus/basic/typo.shader_test" --precision fp16 -o "$work/y.exr"
+    [[ $status -eq 1 ]] && grep -q "typo.shader_test:8:20: error: unknown function 'colr'" "$err" ||
+      fail "shader error does not carry the test file's line"
+    [[ ! -e $work/y.exr ]] || fail "output left behind" ;;
+  *) echo "unknown case $case_name"; exit 2 ;;
+esac
+echo "PASS: $case_name"
