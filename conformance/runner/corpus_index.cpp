@@ -26,7 +26,8 @@ CorpusListing list_corpus(const std::string& root) {
   for (; !error && walk != std::filesystem::recursive_directory_iterator(); walk.increment(error)) {
     const std::filesystem::path& path = walk->path();
     if (!walk->is_regular_file(error) || !testfile::is_test_file_path(path.string())) continue;
-    std::string relative = std::filesystem::relative(path, root, error).generic_string();
+    // Lexical, not std::filesystem::relative: that resolves symbolic links with a readlink per file.
+    std::string relative = path.lexically_relative(root).generic_string();
     std::string id = relative.substr(0, relative.size() - std::string_view(".shader_test").size());
     if (id.empty() || !std::all_of(id.begin(), id.end(), is_id_character)) {
       listing.errors.push_back(path.string() +
