@@ -100,11 +100,11 @@ TEST(PovRunner, RunawaySceneIsKilledAtTheTimeout) {
   PovRenderRequest request;
   // The parser loops (POV-Ray's scene language has loops) long after the timeout.
   request.scene_text = "#version 3.7;\n#declare I = 0;\n#while (I < 1e12)\n  #declare I = I + 1;\n#end\n";
-  request.timeout = std::chrono::milliseconds(1500);
+  request.timeout = std::chrono::milliseconds(400);
   auto start = std::chrono::steady_clock::now();
   std::string error = error_of(request);
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_TRUE(contains(error, "did not finish within 1500 ms")) << error;
+  EXPECT_TRUE(contains(error, "did not finish within 400 ms")) << error;
   EXPECT_LT(seconds, 10);
 }
 

@@ -14,6 +14,7 @@
 #include "core/image/image_io.h"
 #include "core/lang/frontend.h"
 #include "core/textures/texture_files.h"
+#include "refrender/format_emulation.h"
 #include "refrender/interpreter.h"
 #include "refrender/povray/pov_runner.h"
 #include "refrender/surface_samples.h"
@@ -52,12 +53,16 @@ std::string base_expression(const SurfaceMaterial& material) {
 }
 
 // The built-in texture as an image file's picture: top row first, where the texture's rows are bottom first.
+// Every texel is rounded to a binary16 value first, because POV-Ray reads OpenEXR through the half-float
+// RGBA interface (texels of 0.8 became 0.7998: 4.4e-4 measured on plane_image_map_bilinear_perspective);
+// values binary16 holds exactly reach both renderers unchanged, so the file means the same to both.
 image::Image texture_as_image(const scene::TextureImage& texture) {
   image::Image picture(texture.width, texture.height);
+  auto half = [](float value) { return static_cast<float>(reference::binary16_toward_zero(value)); };
   for (int row = 0; row < texture.height; ++row)
     for (int column = 0; column < texture.width; ++column) {
       const scene::Texel& texel = texture.at(column, row);
-      picture.at(column, texture.height - 1 - row) = {texel[0], texel[1], texel[2], texel[3]};
+      picture.at(column, texture.height - 1 - row) = {half(texel[0]), half(texel[1]), half(texel[2]), half(texel[3])};
     }
   return picture;
 }

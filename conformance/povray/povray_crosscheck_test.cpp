@@ -116,9 +116,6 @@ struct Bounds {
 // The models coincide: what is left is POV-Ray's half-float EXR output, which rounds a value below 1 by at
 // most 2⁻¹² ≈ 2.44e-4 (the measured maximum over these scenes) and gives a mean FLIP of at most 0.0025.
 const Bounds same_model{0.005, 5e-4, "same model"};
-// The same with a bilinear image map on a perspective plane: measured 4.4e-4 (the interpolation is the same
-// formula, the residue above the output rounding is POV-Ray's own texture arithmetic).
-const Bounds same_model_bilinear{0.005, 1e-3, "same model, bilinear image map"};
 // POV-Ray's Phong highlight against ISL's Blinn specular(4·phong_size) on a sphere: measured mean FLIP 0.0065
 // and max abs 0.039 (refrender/POVRAY.md, "Phong").
 const Bounds phong_against_blinn{0.02, 0.08, "POV-Ray phong against ISL specular(4 phong_size)"};
@@ -211,11 +208,11 @@ std::vector<CrossCheckCase> cross_check_cases() {
   cases.push_back(make_case("quad_image_map_bilinear_magnified",
                             make_scene(100, 100, default_quad_camera, {shape(GeometryKind::quad)},
                                        {ambient({0.3, 0.3, 0.3}), scene::distant_light_toward({-1, 1, 2})}),
-                            {textured(Base::image_map, "grid", true, 1, 0.7)}, same_model_bilinear));
+                            {textured(Base::image_map, "grid", true, 1, 0.7)}, same_model));
   cases.push_back(make_case("plane_image_map_bilinear_perspective",
                             make_scene(128, 96, perspective({1, 3, 4}, {0, 0, 0}, 50), {shape(GeometryKind::plane)},
                                        {ambient({0.2, 0.2, 0.2}), scene::point_light_at({0, 2, 0}, {0.8, 0.8, 0.8})}),
-                            {textured(Base::image_map, "bricks", true, 1, 1)}, same_model_bilinear));
+                            {textured(Base::image_map, "bricks", true, 1, 1)}, same_model));
   cases.push_back(make_case(
       "orthographic_wide_box_sphere_and_cube",
       make_scene(128, 64, orthographic({0, 0, 5}, {0, 0, 0}, 2, 1),
@@ -348,6 +345,32 @@ TEST(PovRayKnownDifference, PhongOnAnObliquePlaneIsNotBlinn) {
   Comparison phong_plane = compare_with(c, c.scene, c.name);
   EXPECT_GT(phong_plane.mean_flip, same_model.flip) << describe(phong_plane, c);
   EXPECT_GT(phong_plane.flat_max_abs, phong_against_blinn.flat_abs) << describe(phong_plane, c);
+}
+
+// POV-Ray turns every normal toward the viewer before shading; the reference keeps the outward normal
+// (refrender/README.md: no two-sided lighting). A quad showing its back to the camera, lit from the camera's
+// side: POV-Ray lights it fully, the reference gives only the ambient term. No scene above shows a back face.
+TEST(PovRayKnownDifference, BackFacesAreLitByPovRayOnly) {
+  CrossCheckCase c =
+      make_case("quad_back_face_lit_from_the_camera_side",
+                make_scene(64, 64, default_quad_camera, {shape(GeometryKind::quad, Matrix4::rotate(0, 1, 0, 180))},
+                           {ambient({0.5, 0.5, 0.5}), scene::distant_light_toward({0, 0, 1})}),
+                {matte({0.5, 0.5, 0.5}, 0.4, 0.8)}, same_model);
+  Comparison back_face = compare_with(c, c.scene, c.name);
+  // Reference (0.4·0.5)·0.5 = 0.1, POV-Ray (0.4·0.5 + 0.8·1)·0.5 = 0.5 on every pixel.
+  EXPECT_NEAR(back_face.flat_max_abs, 0.4, 1e-3) << describe(back_face, c);
+}
+
+// isl clamps every FB write to [0, 1] (refrender/README.md, "Clamping"); POV-Ray does not clamp before its
+// float output. An ambient light of 1.5: the reference's ambient() is stored as 1, POV-Ray keeps 1.5.
+TEST(PovRayKnownDifference, OverbrightIsClampedByIslOnly) {
+  CrossCheckCase c =
+      make_case("quad_overbright_ambient",
+                make_scene(64, 64, default_quad_camera, {shape(GeometryKind::quad)}, {ambient({1.5, 1.5, 1.5})}),
+                {matte({0.5, 0.5, 0.5}, 1, 0)}, same_model);
+  Comparison overbright = compare_with(c, c.scene, c.name);
+  // Reference min(1.5, 1)·0.5 = 0.5, POV-Ray 1.5·0.5 = 0.75.
+  EXPECT_NEAR(overbright.flat_max_abs, 0.25, 1e-3) << describe(overbright, c);
 }
 
 }  // namespace

@@ -85,8 +85,8 @@ std::string light_text(const scene::Light& light, size_t index) {
     const auto& at = light.shadermatrix[3];
     return "light_source { " + vector_text({at[0], at[1], at[2]}) + " " + colour + " }\n";
   }
-  // A parallel light shines along location → point_at everywhere. The location is put far outside every
-  // shape because POV-Ray leaves points behind a parallel light's location unlit.
+  // A parallel light shines along location → point_at at every point, wherever the location is (measured:
+  // a quad behind the location is lit the same); 1000 units out keeps it outside every shape all the same.
   const auto& toward = light.shadermatrix[2];
   Vec3 direction = scene::normalize({toward[0], toward[1], toward[2]});
   return "light_source { " + vector_text(direction * 1000.0) + " " + colour + " parallel point_at <0, 0, 0> }\n";
