@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <iomanip>
+#include <numbers>
 #include <sstream>
 
 namespace mpshade::reference::povray {
@@ -58,7 +59,7 @@ std::string camera_text(const scene::Scene& scene) {
   std::ostringstream out;
   if (camera.projection == scene::Projection::perspective) {
     // The vertical field of view spans 2·tan(fov/2) at unit distance; horizontally that times the aspect.
-    double height = 2 * std::tan(camera.field_of_view_degrees * M_PI / 360.0);
+    double height = 2 * std::tan(camera.field_of_view_degrees * std::numbers::pi / 360.0);
     out << "camera {\n  perspective\n  location " << vector_text(camera.eye) << "\n  direction "
         << vector_text(axes.forward) << "\n  right " << vector_text(axes.side * (height * aspect)) << "\n  up "
         << vector_text(axes.up * height) << "\n}\n";
