@@ -1,7 +1,8 @@
 // The fp64 reference (analytic ray caster + interpreter running ISL shaders) against POV-Ray 3.7 on scenes
 // both can express: one TEST_P case per scene, each bounded by mean LDR-FLIP and by max abs over the flat
-// regions; a negative test that a wrong light direction fails the same check. Every bound below was set
-// from a measured value (refrender/POVRAY.md lists them all); `note` says where the models differ.
+// regions; negative tests that a wrong light direction fails the same check; and the known differences of
+// refrender/POVRAY.md as tests that each is there, at its measured size. Every bound below was set from a
+// measured value (POVRAY.md lists them all); `note` says where the models differ.
 #include "conformance/povray/povray_crosscheck.h"
 
 #include <gtest/gtest.h>
