@@ -39,6 +39,12 @@ scene::Light ambient(Vec3 colour) {
   return light;
 }
 
+// Intensity scales the colour on both sides (POV-Ray is given colour · intensity).
+scene::Light with_intensity(scene::Light light, double intensity) {
+  light.intensity = intensity;
+  return light;
+}
+
 scene::Camera perspective(Vec3 eye, Vec3 target, double field_of_view_degrees) {
   scene::Camera camera;
   camera.projection = scene::Projection::perspective;
@@ -154,7 +160,7 @@ std::vector<CrossCheckCase> cross_check_cases() {
       make_case("sphere_ambient_and_two_coloured_lights",
                 make_scene(96, 96, default_perspective, {shape(GeometryKind::sphere)},
                            {ambient({0.2, 0.2, 0.2}), scene::distant_light_toward({-1, 0.5, 1}, {0.8, 0.2, 0.1}),
-                            scene::distant_light_toward({1, 0.3, 0.8}, {0.1, 0.3, 0.7})}),
+                            with_intensity(scene::distant_light_toward({1, 0.3, 0.8}, {0.2, 0.6, 1.4}), 0.5)}),
                 {matte({0.9, 0.9, 0.9}, 0.3, 1)}, same_model));
   cases.push_back(make_case("sphere_blinn_exponent_10_distant_light",
                             make_scene(96, 96, default_perspective, {shape(GeometryKind::sphere)},
