@@ -33,6 +33,7 @@ int run_compile(const CompileOptions& options) {
   settings.dialect = options.dialect;
   settings.include_directories = options.include_directories;
   settings.precision = *parse_precision(options.precision);
+  settings.lut_size = options.lut_size;
   if (options.frame < 0) {
     std::fprintf(stderr, "mpshade compile: error: --frame %d: frames count from 0\n", options.frame);
     return exit_failure;
@@ -87,8 +88,8 @@ Command add_compile_command(CLI::App& parent) {
       ->type_name("DIR")
       ->allow_extra_args(false);
   app->add_option("--lut-size", options->lut_size,
-                  "Lookup-table size for isl+ math on varying values (default 256 at rgba8, 1024 otherwise; "
-                  "gl12 does not lower isl+ math yet)")
+                  "Entries of each lookup table for isl+ math on varying values (default 256 at rgba8, 1024 "
+                  "otherwise)")
       ->check(CLI::Range(2, 65536));
   app->add_option("--frame", options->frame, "Frame number (time = frame / 24)")->capture_default_str();
   app->add_option("--param", options->parameters, "Shader argument NAME=VALUE (repeatable)");

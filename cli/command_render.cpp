@@ -100,6 +100,7 @@ int run_render(const RenderOptions& options) {
   settings.dialect = options.scene.dialect;
   settings.include_directories = options.include_directories;
   settings.precision = precision;
+  settings.lut_size = options.lut_size;
   settings.uniforms.frame = scene.frame;
   settings.uniforms.time = scene.time();
   settings.uniforms.objectmatrix.emplace();
@@ -219,7 +220,8 @@ Command add_render_command(CLI::App& parent) {
       ->check(CLI::IsMember({"rgba8", "fp16", "fp32"}));
   app->add_option("--target", options->target, "Target machine")->check(CLI::IsMember({"gl12"}))->capture_default_str();
   app->add_option("--lut-size", options->lut_size,
-                  "Lookup-table size for isl+ math on varying values (gl12 does not lower isl+ math yet)")
+                  "Entries of each lookup table for isl+ math on varying values (default 256 at rgba8, 1024 "
+                  "otherwise)")
       ->check(CLI::Range(2, 65536));
   app->add_flag("--check-gl", options->check_gl, "Check for GL errors after every pass");
   app->add_option("--max-texture-mb", options->max_texture_mb,

@@ -102,7 +102,10 @@ std::optional<CompiledShader> compile_shader_file(const std::string& path, const
   if (!lowered) return std::nullopt;
   compiled.lowered = std::move(*lowered);
   try {
-    compiled.selection = select::select_gl12(compiled.lowered.shader, {settings.precision, select::CostModel::passes});
+    select::SelectionOptions selection;
+    selection.precision = settings.precision;
+    selection.lut_size = settings.lut_size;
+    compiled.selection = select::select_gl12(compiled.lowered.shader, selection);
   } catch (const select::SelectionError& error) {
     // GCC style with the statement's source line and caret when the lowering knows the statement.
     const pass::SourceOrigin& origin = error.origin();

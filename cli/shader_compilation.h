@@ -18,7 +18,8 @@ struct CompileSettings {
   std::string dialect;  // "", "isl" or "isl+"
   std::vector<std::string> include_directories;
   Precision precision = Precision::fp32;
-  lang::UniformInputs uniforms;                     // frame, time, objectmatrix, light counts
+  int lut_size = 0;              // --lut-size: entries of isl+ math tables; 0 takes select::default_lut_size(precision)
+  lang::UniformInputs uniforms;  // frame, time, objectmatrix, light counts
   std::vector<scene::ParameterSetting> parameters;  // --param NAME=VALUE, typed against the shader's formals
   bool unknown_parameters_are_errors = true;        // false: settings naming no argument are skipped
 };

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -34,13 +35,22 @@ const char* kind_meaning(Kind kind);
 using Colour = pass::Colour;
 using NodeId = int;
 
+// A Function node's meaning: channel c of the result at operand value x (the fp64 semantics of the
+// built-in, lang::evaluate_builtin, with its other arguments fixed), and the text that names it in
+// dumps and table descriptions, e.g. "sqrt(x)" or "pow(x, 2.2)".
+struct ChannelFunction {
+  std::string name;
+  std::function<double(int channel, double x)> at;
+};
+
 struct Node {
   Kind kind = Kind::Constant;
   std::vector<NodeId> operands;
   // Payload, by kind: Constant and Texture (modulation) use `colour`; Parameter, Variable and Lookup
   // use `index` (slot, variable, table); Texture, Project, Environment and DependentRead use `texture`;
   // Texture, Project and Transform use `matrix`; Transform and ScaleBias use `bias`, ScaleBias `colour`
-  // as its scale; Specular uses `exponent`; Masked uses `mask` (bit 0 red … bit 3 alpha).
+  // as its scale; Specular uses `exponent`; Masked uses `mask` (bit 0 red … bit 3 alpha); Function uses
+  // `function`.
   Colour colour{1, 1, 1, 1};
   Colour bias{0, 0, 0, 0};
   scene::Matrix4 matrix = scene::Matrix4::identity();
@@ -48,6 +58,7 @@ struct Node {
   double exponent = 0;
   int index = 0;
   unsigned mask = 0xf;
+  ChannelFunction function;
   pass::SourceOrigin origin;  // the statement that introduced this node (ShaderBuilder stamps it)
 };
 

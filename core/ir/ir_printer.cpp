@@ -68,6 +68,7 @@ std::string payload(const Node& n) {
     case Kind::Lookup: return "table " + std::to_string(n.index);
     case Kind::Transform: return matrix(n.matrix) + " bias" + colour(n.bias);
     case Kind::ScaleBias: return "scale" + colour(n.colour) + " bias" + colour(n.bias);
+    case Kind::Function: return n.function.name;
     case Kind::Masked: {
       std::string channels;
       for (int c = 0; c < 4; ++c)

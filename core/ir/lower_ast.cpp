@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <numbers>
 #include <set>
@@ -485,10 +486,85 @@ class Lowerer {
       case BuiltinFunction::runSpecular:
       case BuiltinFunction::setupLight:
         return not_lowered(std::string(signature.name) + "() (lights configured by setupLight)");
-      default:
-        return not_lowered(std::string(signature.name) + "() on varying values",
-                           " (isl+ math through lookup tables is planned)");
+      default: return varying_math(call);
     }
+  }
+
+  // isl+ math on varying colours (core/select/README.md, "isl+ math"): what blend arithmetic computes exactly
+  // (abs, clamp, mix) is built from it; smooth functions of one varying argument become Function nodes, which
+  // core/select computes through a lookup table over the argument's value range.
+  NodeId varying_math(const Call& call) {
+    const lang::BuiltinSignature& signature = *call.builtin;
+    const auto& args = call.arguments;
+    const std::string name = signature.name;
+    if (call.type.base != BaseType::color)
+      fail(call.range, name + "() on varying floats is not lowered by gl12 yet (varying floats are not; " + name +
+                           "() on a varying color is)");
+    switch (signature.function) {
+      case BuiltinFunction::abs: {  // max(x, −x): two blends, exact
+        NodeId negated = builder_.subtract(builder_.constant({0, 0, 0, 0}), varying(*args[0]));
+        return builder_.maximum(varying(*args[0]), negated);
+      }
+      case BuiltinFunction::clamp:  // min(max(x, a), b), exact
+        return builder_.minimum(builder_.maximum(varying(*args[0]), varying(*args[1])), varying(*args[2]));
+      case BuiltinFunction::mix: {  // a·(1 − t) + b·t, exact
+        NodeId one_minus_t = builder_.subtract(builder_.constant({1, 1, 1, 1}), varying(*args[2]));
+        NodeId first = builder_.multiply(varying(*args[0]), one_minus_t);
+        return builder_.add(first, builder_.multiply(varying(*args[1]), varying(*args[2])));
+      }
+      case BuiltinFunction::floor:
+      case BuiltinFunction::ceil:
+      case BuiltinFunction::round:
+      case BuiltinFunction::sign:
+      case BuiltinFunction::step:
+      case BuiltinFunction::mod:
+        fail(call.range, name +
+                             "() of a varying value is not lowered by gl12: it jumps, and a lookup table interpolates "
+                             "linearly across a jump (an error up to the jump's height). Compare instead: "
+                             "if (FB[0] > k) selects per pixel exactly");
+      default: break;
+    }
+    // One argument varies per pixel; the others are fixed into the table.
+    std::vector<std::size_t> per_pixel;
+    for (std::size_t i = 0; i < args.size(); ++i)
+      if (depends_on_pixel(*args[i])) per_pixel.push_back(i);
+    if (per_pixel.size() != 1)
+      fail(call.range, name + "() is computed by gl12 through a lookup table of one varying argument; here " +
+                           std::to_string(per_pixel.size()) + " arguments vary per pixel");
+    const std::size_t varying_argument = per_pixel.front();
+    std::vector<Value> fixed_arguments;
+    std::string text = name + "(";
+    for (std::size_t i = 0; i < args.size(); ++i) {
+      Value value = Value::of_color(0, 0, 0, 0);
+      if (i != varying_argument) {
+        value = lang::convert_value(
+            fixed(evaluate(*args[i]), args[i]->range, "parameter argument of a math table").current, BaseType::color);
+      }
+      fixed_arguments.push_back(value);
+      text += (i ? ", " : "") + (i == varying_argument ? std::string("x") : colour_text(value));
+    }
+    text += ")";
+    const lang::BuiltinSignature* table_signature = &signature;
+    ChannelFunction f{text, [table_signature, fixed_arguments, varying_argument](int channel, double x) {
+                        std::vector<Value> arguments = fixed_arguments;
+                        arguments[varying_argument] = Value::of_color(x, x, x, x);
+                        std::optional<Value> result = lang::evaluate_builtin(*table_signature, arguments);
+                        MPSHADE_ASSERT(result.has_value(), "a math built-in without a value");
+                        return result->numbers[static_cast<std::size_t>(channel)];
+                      }};
+    return builder_.function(varying(*args[varying_argument]), std::move(f));
+  }
+
+  // "2.2" for a colour whose channels agree, else "(1 2 3 4)": how a fixed argument reads in a table's name.
+  static std::string colour_text(const Value& value) {
+    auto number = [](double x) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%.9g", x);
+      return std::string(text);
+    };
+    const auto& n = value.numbers;
+    if (n[0] == n[1] && n[1] == n[2] && n[2] == n[3]) return number(n[0]);
+    return "(" + number(n[0]) + " " + number(n[1]) + " " + number(n[2]) + " " + number(n[3]) + ")";
   }
 
   // Whether an expression reads a per-pixel value (FB, a varying variable, a per-pixel built-in). A
@@ -564,6 +640,7 @@ class Lowerer {
           case BinaryOp::multiply: return builder_.multiply(varying(*binary.left), varying(*binary.right));
           case BinaryOp::divide: {
             NodeId left = varying(*binary.left);
+            if (depends_on_pixel(*binary.right)) return builder_.divide(left, varying(*binary.right));
             return builder_.multiply(left, reciprocal(*binary.right));
           }
           default: fail(expr.range, "a relation is not a value");
@@ -578,12 +655,12 @@ class Lowerer {
     }
   }
 
-  // 1 / x of a uniform or parameter divisor as a colour (division by a varying value is not lowered).
+  // 1 / x of a uniform or parameter divisor as a colour (a per-pixel divisor is a Divide node instead).
   NodeId reciprocal(const Expr& divisor) {
     const Expr* inner = &divisor;
     if (inner->kind == NodeKind::Convert && !static_cast<const Convert*>(inner)->operand->type.is_varying())
       inner = static_cast<const Convert*>(inner)->operand.get();
-    if (inner->type.is_varying()) fail(divisor.range, "gl12 does not lower division by a varying value yet");
+    MPSHADE_ASSERT(!depends_on_pixel(*inner), "a per-pixel divisor is lowered as a Divide node");
     Operand one_over = lift({evaluate(*inner)}, [](const std::vector<Value>& v) {
       Value c = lang::convert_value(v[0], BaseType::color);
       for (std::size_t i = 0; i < 4; ++i) c.numbers[i] = 1 / c.numbers[i];
@@ -802,7 +879,8 @@ class Lowerer {
       }
       case AssignOp::divide: {
         NodeId fb = builder_.framebuffer();
-        tree = builder_.multiply(fb, reciprocal(*assign.value));
+        tree = depends_on_pixel(*assign.value) ? builder_.divide(fb, varying(*assign.value))
+                                               : builder_.multiply(fb, reciprocal(*assign.value));
         break;
       }
     }

@@ -128,6 +128,14 @@ NodeId ShaderBuilder::dependent_read(NodeId a, const std::string& name) {
   return id;
 }
 
+NodeId ShaderBuilder::function(NodeId a, ChannelFunction f) {
+  NodeId id = unary(Kind::Function, a);
+  shader_.expressions[id].function = std::move(f);
+  return id;
+}
+
+NodeId ShaderBuilder::divide(NodeId a, NodeId b) { return binary(Kind::Divide, a, b); }
+
 int ShaderBuilder::add_lookup_table(pass::LookupTable table) {
   for (size_t i = 0; i < shader_.lookup_tables.size(); ++i)
     if (shader_.lookup_tables[i].function == table.function && shader_.lookup_tables[i].size == table.size)

@@ -51,6 +51,9 @@ class ShaderBuilder {
   NodeId transform(NodeId a, const scene::Matrix4& matrix, Colour bias = {0, 0, 0, 0});
   NodeId scale_bias(NodeId a, Colour scale, Colour bias);
   NodeId dependent_read(NodeId a, const std::string& name);
+  // isl+ math and division on varying values (core/select turns them into tables and arithmetic).
+  NodeId function(NodeId a, ChannelFunction f);
+  NodeId divide(NodeId a, NodeId b);
 
   // ---- tables and parameters ----
   // A lookup table; tables with the same function description and size are built once.

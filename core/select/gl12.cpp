@@ -9,6 +9,7 @@
 
 #include "core/ir/ir.h"
 #include "core/select/gl12_rules.h"
+#include "core/select/math_tables.h"
 #include "core/support/internal_error.h"
 
 namespace mpshade::select {
@@ -124,10 +125,12 @@ class Emitter {
       if (const auto* write = std::get_if<ir::FramebufferWrite>(&statement)) {
         emit_region(*write, condition);
       } else if (const auto* save = std::get_if<ir::SaveVariable>(&statement)) {
-        int texture_variable = variables_.acquire();
-        user_variables_[save->variable] = texture_variable;
-        passes().emplace_back(pass::CopyTexturePass{texture_variable, save->origin});
-        if (last_use_.of(save->variable) < 0) release_user_variable(save->variable);  // never read
+        // A variable no statement reads costs nothing (isl+ `v = e` keeps FB in one that may go unread).
+        if (last_use_.of(save->variable) >= 0) {
+          int texture_variable = variables_.acquire();
+          user_variables_[save->variable] = texture_variable;
+          passes().emplace_back(pass::CopyTexturePass{texture_variable, save->origin});
+        }
       } else if (const auto* conditional = std::get_if<ir::Conditional>(&statement)) {
         unsigned bit = nesting_bit(condition, conditional->origin);
         evaluate_relation(conditional->relation, condition, bit, conditional->origin);
@@ -398,7 +401,9 @@ class Emitter {
 }  // namespace
 
 SelectionResult select_gl12(const ir::Shader& shader, const SelectionOptions& options) {
-  return Emitter(shader, options).run();
+  // isl+ math and division have no pass of their own: tables and arithmetic first, then the cover.
+  const ir::Shader expressible = lower_math_through_tables(shader, options);
+  return Emitter(expressible, options).run();
 }
 
 }  // namespace mpshade::select

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/ir/ir.h"
+#include "core/ir/value_ranges.h"
 #include "core/pass/pass.h"
 #include "core/select/tree_matcher.h"
 #include "core/support/precision.h"
@@ -19,7 +20,18 @@ enum class CostModel { passes };
 struct SelectionOptions {
   Precision precision = Precision::fp32;
   CostModel cost_model = CostModel::passes;
+  // Entries of each lookup table that isl+ math on varying values is computed through (mpshade render and
+  // compile --lut-size); 0 takes default_lut_size(precision).
+  int lut_size = 0;
+  // What the value-range analysis may assume about the scene (core/ir/value_ranges.h): Σ colour ·
+  // intensity per channel over the ambient and over the direct lights. Unbounded when the scene is unknown.
+  pass::Colour ambient_light_sum{ir::infinite, ir::infinite, ir::infinite, ir::infinite};
+  pass::Colour direct_light_sum{ir::infinite, ir::infinite, ir::infinite, ir::infinite};
 };
+
+// The table size isl+ math gets without --lut-size: 256 at rgba8 (a finer table cannot be indexed more
+// finely than the 1/255 steps of its argument), 1024 at fp16 and fp32 (core/select/README.md, "isl+ math").
+int default_lut_size(Precision precision);
 
 // A shader the target cannot run, with the source line responsible (a user error, not a bug).
 class SelectionError : public std::runtime_error {

@@ -115,14 +115,15 @@ TEST(Gl12, DisjointLiveRangesShareATextureVariable) {
   ir::ShaderBuilder b(false);
   for (int round = 0; round < 3; ++round) {
     std::string name = "v" + std::to_string(round);
-    b.assign_framebuffer(b.diffuse(), line(10 * round + 1));
+    // Each round reads the previous round's result, so every save is live (an unread save costs nothing).
+    b.assign_framebuffer(round == 0 ? b.diffuse() : b.multiply(b.framebuffer(), b.diffuse()), line(10 * round + 1));
     b.assign_framebuffer(b.multiply(b.framebuffer(), b.texture("noise")), line(10 * round + 2));
     b.save_framebuffer(name, line(10 * round + 3));
     b.assign_framebuffer(b.specular(10), line(10 * round + 4));
     b.assign_framebuffer(b.add(b.framebuffer(), b.variable(name)), line(10 * round + 5));
   }
   SelectionResult r = compile(b.finish());
-  EXPECT_EQ(count_kind(r.program, copytex_kind), 3);
+  EXPECT_EQ(count_kind(r.program, copytex_kind), 3) << pass::format_pass_program(r.program);
   EXPECT_EQ(r.program.texture_variable_count, 1);
 }
 

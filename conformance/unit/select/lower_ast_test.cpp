@@ -241,12 +241,15 @@ TEST(LowerAst, HugeRepeatIsAnErrorNamingTheLine) {
   EXPECT_NE(c.errors.find("more than 200000 statements"), std::string::npos) << c.errors;
 }
 
-TEST(LowerAst, IslPlusMathOnVaryingValuesIsAClearError) {
-  Compiled c = compile("surface s() {\n  FB = texture(\"noise\");\n  FB = sqrt(FB);\n}", Precision::fp32, {}, "m.islp");
+TEST(LowerAst, IslPlusMathThatJumpsIsAClearError) {
+  // floor() jumps: a lookup table would blur the jump, so gl12 refuses it and says what to do instead.
+  Compiled c =
+      compile("surface s() {\n  FB = texture(\"noise\");\n  FB = floor(FB * 4);\n}", Precision::fp32, {}, "m.islp");
   EXPECT_FALSE(c.lowered);
-  EXPECT_NE(c.errors.find("m.islp:3:8: error: sqrt() on varying values is not lowered by gl12 yet"), std::string::npos)
+  EXPECT_NE(c.errors.find("m.islp:3:8: error: floor() of a varying value is not lowered by gl12: it jumps"),
+            std::string::npos)
       << c.errors;
-  EXPECT_NE(c.errors.find("not lowered by gl12 yet"), std::string::npos) << c.errors;
+  EXPECT_NE(c.errors.find("if (FB[0] > k)"), std::string::npos) << c.errors;
 }
 
 TEST(LowerAst, TooDeepVaryingNestingNamesTheLineAndTheLimit) {
