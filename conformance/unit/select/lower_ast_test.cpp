@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "conformance/support/gl_test_environment.h"
+#include "conformance/unit/select/compile_source.h"
 #include "core/gl/gbuffer.h"
 #include "core/gl/pass_executor.h"
 #include "core/lang/frontend.h"
@@ -16,38 +17,12 @@
 namespace mpshade::ir {
 namespace {
 
-struct Compiled {
-  lang::FrontEndResult front_end;
-  std::optional<LoweredShader> lowered;
-  std::optional<select::SelectionResult> selection;
-  std::string errors;
-};
+using testing::Compiled;
+using testing::program_of;
 
 Compiled compile(const std::string& source, Precision precision = Precision::fp32, const LoweringInputs& inputs = {},
                  const std::string& name = "test.isl") {
-  Compiled result{lang::parse_and_check_source(name, source, {}), {}, {}, {}};
-  if (!result.front_end.ok()) {
-    result.errors = result.front_end.diagnostics->render_all();
-    return result;
-  }
-  result.lowered =
-      lower_shader(*result.front_end.program, *result.front_end.sources, inputs, *result.front_end.diagnostics);
-  if (!result.lowered) {
-    result.errors = result.front_end.diagnostics->render_all();
-    return result;
-  }
-  try {
-    result.selection = select::select_gl12(result.lowered->shader, {precision, select::CostModel::passes});
-  } catch (const select::SelectionError& error) {
-    result.errors = error.origin().file + ":" + std::to_string(error.origin().line) + ": " + error.what();
-  }
-  return result;
-}
-
-const pass::PassProgram& program_of(const Compiled& c) {
-  EXPECT_TRUE(c.selection.has_value()) << c.errors;
-  static const pass::PassProgram empty;
-  return c.selection ? c.selection->program : empty;
+  return testing::compile_source(source, {precision, select::CostModel::passes}, inputs, name);
 }
 
 int count_kind(const pass::PassProgram& program, std::size_t kind) {
