@@ -1,15 +1,21 @@
 #!/usr/bin/env bash
 # Issue 5's acceptance check: at fp32, the multipass image of every isl surface shader of the seed papers
 # and the specification matches the fp64 reference to 1e-4 max abs, on a lit sphere and on the quad.
-# Usage: render_matches_ref.sh PATH/TO/mpshade SHADER.isl GEOMETRY [EXTRA SCENE OPTIONS...]
+# isl+ shaders whose math goes through lookup tables match within a bound given with --bound, derived from
+# the documented table errors (core/select/README.md, "isl+ math"; conformance/CMakeLists.txt says how).
+# Usage: render_matches_ref.sh [--bound B] PATH/TO/mpshade SHADER GEOMETRY [EXTRA SCENE OPTIONS...]
 # Textures the paper's shaders name (celtic, silk, noisebw.tx, park.env, …) are made here with oiiotool.
 set -uo pipefail
+bound=1e-4
+if [[ ${1:-} == --bound ]]; then
+  bound=$2
+  shift 2
+fi
 mpshade=$1
 shader=$2
 geometry=$3
 shift 3
 extra=("$@")
-bound=1e-4
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
