@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <tuple>
+#include <optional>
 
 #include "core/ir/value_ranges.h"
 #include "core/support/internal_error.h"
@@ -152,24 +152,62 @@ class MathLowering {
     return shader_.expressions.add(std::move(node));
   }
 
-  // ScaleBias(x) onto the table's [0, 1], then Lookup: a new subtree reading `x`.
+  // The constant colour of `id` if it is a Constant node.
+  const pass::Colour* constant(NodeId id) { return at(id).kind == Kind::Constant ? &at(id).colour : nullptr; }
+
+  // x = a·y + d per channel, with y a subtree of x and a, d constants: a Multiply, Add or Subtract with a
+  // Constant, or a ScaleBias. nullopt when x is none of these.
+  struct Affine {
+    NodeId y;
+    pass::Colour a, d;
+  };
+  std::optional<Affine> affine_of(NodeId x) {
+    const ir::Node& n = at(x);
+    const pass::Colour zero{0, 0, 0, 0}, one{1, 1, 1, 1};
+    if (n.kind == Kind::ScaleBias) return Affine{n.operands[0], n.colour, n.bias};
+    if (n.operands.size() != 2) return std::nullopt;
+    NodeId left = n.operands[0], right = n.operands[1];
+    if (n.kind == Kind::Multiply && constant(right)) return Affine{left, *constant(right), zero};
+    if (n.kind == Kind::Multiply && constant(left)) return Affine{right, *constant(left), zero};
+    if (n.kind == Kind::Add && constant(right)) return Affine{left, one, *constant(right)};
+    if (n.kind == Kind::Add && constant(left)) return Affine{right, one, *constant(left)};
+    if (n.kind == Kind::Subtract && constant(right)) {
+      pass::Colour negated = *constant(right);
+      for (double& v : negated) v = -v;
+      return Affine{left, one, negated};
+    }
+    if (n.kind == Kind::Subtract && constant(left)) return Affine{right, {-1, -1, -1, -1}, *constant(left)};
+    return std::nullopt;
+  }
+
+  // Range reduction onto the table's [0, 1], then Lookup: a new subtree reading `x`. The reduction is
+  // index = S·x + B per channel; where x is itself an affine function of a subtree y (texture·2 − 1), the
+  // two compose into one ScaleBias of y, often the identity, which costs no pass at all. Not at rgba8, whose
+  // stores clamp each intermediate step (clamp(2t) − 1 is not 2t − 1).
   NodeId table_read(NodeId x, const ChannelIntervals& domain, int table_index, NodeId like) {
-    bool identity = true;
-    ir::Node reduce;
-    reduce.kind = Kind::ScaleBias;
+    pass::Colour scale, bias;
     for (std::size_t c = 0; c < 4; ++c) {
       const Interval& d = domain[c];
-      if (is_point(d)) {
-        reduce.colour[c] = 0;  // every entry is the same: index 0 will do
-        reduce.bias[c] = 0;
-        continue;
-      }
-      reduce.colour[c] = 1 / (d.high - d.low);
-      reduce.bias[c] = -d.low / (d.high - d.low);
-      identity = identity && d.low == 0 && d.high == 1;
+      scale[c] = is_point(d) ? 0 : 1 / (d.high - d.low);  // a point channel's entries are all the same
+      bias[c] = is_point(d) ? 0 : -d.low / (d.high - d.low);
     }
+    while (precision_ != Precision::rgba8) {
+      std::optional<Affine> inner = affine_of(x);
+      if (!inner) break;
+      for (std::size_t c = 0; c < 4; ++c) {
+        bias[c] += scale[c] * inner->d[c];
+        scale[c] *= inner->a[c];
+      }
+      x = inner->y;
+    }
+    bool identity = true;
+    for (std::size_t c = 0; c < 4; ++c) identity = identity && (is_point(domain[c]) || (scale[c] == 1 && bias[c] == 0));
     NodeId input = x;
     if (!identity) {
+      ir::Node reduce;
+      reduce.kind = Kind::ScaleBias;
+      reduce.colour = scale;
+      reduce.bias = bias;
       reduce.operands = {x};
       input = add(std::move(reduce), like);
     }

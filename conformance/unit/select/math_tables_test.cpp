@@ -51,9 +51,8 @@ TEST(MathTables, SqrtOfATextureIsADrawAndALookup) {
 }
 
 TEST(MathTables, RangeReductionMapsTheArgumentsIntervalOntoTheTable) {
-  // texture·2 − 1 is in [−1, 1] (alpha too: the float converts to a colour by replication): the textured
-  // draw with GL_MODULATE, a subtract blend, ScaleBias(½, ½) onto [0, 1], the lookup.
-  Compiled c = compile("surface s() { FB = exp(texture(\"ramp\") * 2 - 1); }");
+  // ramp − noise is in [−1, 1]: draw, subtract blend, ScaleBias(½, ½) onto [0, 1], the lookup.
+  Compiled c = compile("surface s() { FB = exp(texture(\"ramp\") - texture(\"noise\")); }");
   const pass::PassProgram& p = program_of(c);
   ASSERT_EQ(p.passes.size(), 4u) << pass::format_pass_program(p);
   ASSERT_TRUE(is_copy<pass::ScaleBias>(p.passes[2]));
@@ -65,6 +64,23 @@ TEST(MathTables, RangeReductionMapsTheArgumentsIntervalOntoTheTable) {
   EXPECT_EQ(p.lookup_tables[0].function, "exp(x) on [-1, 1]");
   EXPECT_DOUBLE_EQ(p.lookup_tables[0].entries[1].front(), std::exp(-1.0));
   EXPECT_DOUBLE_EQ(p.lookup_tables[0].entries[1].back(), std::exp(1.0));
+}
+
+TEST(MathTables, AffineArgumentFoldsIntoTheRangeReduction) {
+  // texture·2 − 1 is in [−1, 1] (alpha too: the float converts to a colour by replication); the reduction
+  // (x + 1)/2 undoes it, so the table reads the texture itself: a draw and a lookup, no ScaleBias.
+  Compiled fp32 = compile("surface s() { FB = exp(texture(\"ramp\") * 2 - 1); }");
+  const pass::PassProgram& p = program_of(fp32);
+  ASSERT_EQ(p.passes.size(), 2u) << pass::format_pass_program(p);
+  EXPECT_TRUE(is_copy<pass::ChannelLookup>(p.passes[1]));
+  EXPECT_EQ(p.lookup_tables[0].function, "exp(x) on [-1, 1]");
+  // texture·4 + 1 in [1, 5]: the reduction (x − 1)/4 composes with it into the identity as well.
+  Compiled shifted = compile("surface s() { FB = sqrt(texture(\"ramp\") * 4 + 1); }");
+  EXPECT_EQ(program_of(shifted).passes.size(), 2u) << pass::format_pass_program(program_of(shifted));
+  // At rgba8 each intermediate store clamps, so clamp(2t) − 1 is computed as written: draw (with GL_MODULATE),
+  // subtract, lookup over [0, 1] (no reduction).
+  Compiled rgba8 = compile("surface s() { FB = exp(texture(\"ramp\") * 2 - 1); }", Precision::rgba8);
+  EXPECT_EQ(program_of(rgba8).passes.size(), 3u) << pass::format_pass_program(program_of(rgba8));
 }
 
 TEST(MathTables, TablesAreBuiltOncePerFunctionDomainAndSize) {
@@ -182,12 +198,13 @@ TEST(MathTables, AbsClampAndMixAreExactBlendArithmetic) {
 }
 
 TEST(MathTables, VaryingDivisionIsAReciprocalTableAndANewtonStep) {
-  // b = texture·½ + ½ in [½, 1]. fp32: a · (r · (2 − b · r)), r = Lookup(ScaleBias(b)), b 2 passes, r 4.
-  // r saved: 4 + 1; 2 − b·r: r (4), b saved first (2 + 1), × (1), 2 − (1) = 9; × r (1); × a (1): 16 passes.
+  // b = texture·½ + ½ in [½, 1]. fp32: a · (r · (2 − b · r)), r = Lookup(ScaleBias(b)), whose reduction
+  // (b − ½)·2 folds with b into the texture itself: r is 2 passes (draw, lookup), b 2 (draw, add).
+  // r saved: 2 + 1; 2 − b·r: r (2), b saved first (2 + 1), × (1), 2 − (1) = 7; × r (1); × a (1): 12 passes.
   const char* source = "surface s() { FB = texture(\"checker\") / (texture(\"ramp\") * .5 + .5); }";
   Compiled fp32 = compile(source);
   const pass::PassProgram& p = program_of(fp32);
-  EXPECT_EQ(p.passes.size(), 16u) << pass::format_pass_program(p);
+  EXPECT_EQ(p.passes.size(), 12u) << pass::format_pass_program(p);
   ASSERT_EQ(p.lookup_tables.size(), 1u);
   EXPECT_EQ(p.lookup_tables[0].function, "1/x on [0.5, 1]");
   EXPECT_DOUBLE_EQ(p.lookup_tables[0].entries[0].front(), 2.0);
