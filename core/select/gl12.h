@@ -52,8 +52,10 @@ struct SelectionResult {
 // The gl12 rule table for a precision and cost model (a precision changes what a clamp costs).
 RuleTable gl12_rule_table(Precision precision, CostModel cost_model);
 
-// Selects and emits the passes of a shader. Throws SelectionError for shaders gl12 cannot express
-// (varying conditionals nested deeper than the stencil bits allow, operators with no rule).
+// Selects and emits the passes of a shader, after lowering its isl+ math through lookup tables
+// (math_tables.h). Throws SelectionError for shaders gl12 cannot express (varying conditionals nested deeper
+// than the stencil bits allow, operators with no rule, a math argument or divisor whose range has no bound, a
+// function not finite over its argument's range, a divisor whose range contains 0).
 SelectionResult select_gl12(const ir::Shader& shader, const SelectionOptions& options);
 
 // Stencil bits available to varying conditionals and loops: 8 minus the executor's coverage bit.

@@ -18,7 +18,7 @@
 //                  slope; fp32 likewise with 2⁻²³ and 2⁻²⁴. Division: the Newton step's three extra stores
 //                  (fp16, fp32), or at rgba8 the rescale by 1/lo that multiplies the product's rounding; at
 //                  fp16 and fp32 the Newton step turns the table's relative error e into e², so interpolation
-//                  and filtering together become max|1/x|·e².
+//                  and filtering together become max|lo/x|·e².
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -41,7 +41,7 @@ namespace {
 constexpr int width = 1024;
 
 // One lowering to measure: name(arguments) with the varying argument where `arguments` has nullopt, over
-// [low, high]. name "1/x" is the varying division 1 / x.
+// [low, high]. name "lo/x" is the varying division low / x (at most 1, so that rgba8 holds it too).
 struct Row {
   std::string name;
   std::vector<std::optional<double>> arguments;
@@ -56,7 +56,7 @@ const std::vector<Row>& rows() {
       {"cos", {std::nullopt}, 0, 2 * M_PI},   {"tan", {std::nullopt}, -1, 1},
       {"asin", {std::nullopt}, -1, 1},        {"acos", {std::nullopt}, -1, 1},
       {"atan", {std::nullopt}, -4, 4},        {"smoothstep", {0.2, 0.8, std::nullopt}, 0, 1},
-      {"1/x", {std::nullopt}, 0.5, 1},        {"1/x", {std::nullopt}, 0.1, 1},
+      {"lo/x", {std::nullopt}, 0.5, 1},       {"lo/x", {std::nullopt}, 0.1, 1},
   };
   return all;
 }
@@ -68,7 +68,7 @@ std::string number(double x) {
 }
 
 std::string row_text(const Row& row) {
-  if (row.name == "1/x") return "1/x";
+  if (row.name == "lo/x") return "lo/x";
   std::string text = row.name + "(";
   for (std::size_t i = 0; i < row.arguments.size(); ++i) {
     char fixed[32];
@@ -80,7 +80,7 @@ std::string row_text(const Row& row) {
 
 // The fp64 oracle: the built-in's colour signature through evaluate_builtin, or IEEE division.
 double oracle(const Row& row, double x) {
-  if (row.name == "1/x") return 1 / x;
+  if (row.name == "lo/x") return row.low / x;
   const lang::BuiltinSignature* colour_signature = nullptr;
   for (const lang::BuiltinSignature* s : lang::builtin_overloads(row.name, lang::Dialect::isl_plus))
     if (s->dialect == lang::Dialect::isl_plus && s->result_base == lang::BaseType::color &&
@@ -119,11 +119,11 @@ Bound analytic_bound(const Row& row, double low, double high, int size, Precisio
   bound.filtering = step / 256;
   const bool reduced = !(low == 0 && high == 1);  // a ScaleBias pass stores the index
   const double slope = step * (size - 1);         // |df/d(index)|, index in [0, 1]
-  const bool division = row.name == "1/x";
+  const bool division = row.name == "lo/x";
   if (division && precision != Precision::rgba8) {
-    // The Newton step squares the table's relative error e = |r − 1/x|·|x| ≤ (interpolation + filtering)·max|x|:
-    // what remains is |1/x|·e² ≤ max|1/x|·e².
-    double relative = (bound.interpolation + bound.filtering) * std::max(std::fabs(low), std::fabs(high));
+    // The Newton step squares the table's relative error e ≤ (interpolation + filtering)·max|x|/lo (the
+    // entries are lo/x): what remains is |lo/x|·e² ≤ max|lo/x|·e².
+    double relative = (bound.interpolation + bound.filtering) * std::max(std::fabs(low), std::fabs(high)) / row.low;
     bound.interpolation = largest * relative * relative;
     bound.filtering = 0;
   }
@@ -171,8 +171,8 @@ void measure(Precision precision) {
     if (precision == Precision::rgba8) low = std::max(low, 0.0), high = std::min(high, 1.0);
     std::string input = "(texture(\"ramp\") * " + number(high - low) + " + " + number(low) + ")";
     std::string call;
-    if (row.name == "1/x") {
-      call = "1 / " + input;
+    if (row.name == "lo/x") {
+      call = number(row.low) + " / " + input;
     } else {
       call = row.name + "(";
       for (std::size_t i = 0; i < row.arguments.size(); ++i)
