@@ -82,7 +82,10 @@ std::string payload(const Node& n) {
 std::string relation(const Relation& r) {
   static const char* const names[] = {"never", "<", "<=", "==", ">=", ">", "!=", "always"};
   std::string value = r.parameter_slot >= 0 ? "parameter " + std::to_string(r.parameter_slot) : number(r.value);
-  return "FB[" + std::to_string(r.channel) + "] " + names[static_cast<int>(r.comparison)] + " " + value;
+  std::string text = "FB[" + std::to_string(r.channel) + "] " + names[static_cast<int>(r.comparison)] + " " + value;
+  for (const CombinedRelation& next : r.combined)
+    text = "(" + text + (next.connective == Connective::all_of ? " && " : " || ") + relation(next.relation) + ")";
+  return text;
 }
 
 void format_block(const Shader& shader, const std::vector<Statement>& block, int depth, std::string& out) {

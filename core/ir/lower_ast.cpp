@@ -777,8 +777,27 @@ class Lowerer {
     builder_.end_if();
   }
 
-  // FB[ch] op value (or value op FB[ch]), value uniform or parameter.
+  // FB[ch] op value (or value op FB[ch]), value uniform or parameter; in isl+ also chains of them joined by
+  // && and ||, combined left to right into one stencil bit ((a && b) || c; the right operand of each
+  // connective must be a single relation).
   Relation varying_relation(const Expr& condition) {
+    if (condition.kind == NodeKind::Binary && lang::ast::is_logical(static_cast<const Binary&>(condition).op)) {
+      const auto& compound = static_cast<const Binary&>(condition);
+      Relation result = varying_relation(*compound.left);
+      Relation next = varying_relation(*compound.right);
+      if (!next.combined.empty())
+        fail(compound.right->range,
+             "gl12 combines varying relations left to right into one stencil bit, so the right operand of " +
+                 std::string(lang::ast::binary_op_spelling(compound.op)) +
+                 " must be a single relation: write the compound part first, e.g. (b || c) && a for a && (b || c)");
+      Connective connective = compound.op == BinaryOp::logical_and ? Connective::all_of : Connective::any_of;
+      result.combined.push_back(CombinedRelation{connective, std::move(next)});
+      return result;
+    }
+    return single_relation(condition);
+  }
+
+  Relation single_relation(const Expr& condition) {
     auto refuse = [&]() -> Relation {
       fail(condition.range,
            "gl12 lowers a varying condition only as FB[channel] op value, with a uniform channel and a uniform "

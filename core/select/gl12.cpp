@@ -169,10 +169,27 @@ class Emitter {
   // Sets `bit` where the relation holds (and `condition` does), clears it elsewhere: a clear, then one
   // copy pass that moves FB[channel] − value + ½ into alpha, alpha-tests it against ½ and inverts the
   // (cleared) bit where the test passes. The shift keeps the alpha test's reference inside [0, 1],
-  // where glAlphaFunc clamps it, for any value.
+  // where glAlphaFunc clamps it, for any value. Each combined relation (isl+ && and ||) is one more such
+  // pass on the same bit: `&& b` runs where the bit is set and clears it where b fails (the negated
+  // comparison passes); `|| b` runs where the bit is clear and sets it where b holds.
   void evaluate_relation(const ir::Relation& relation, const Condition& condition, unsigned bit,
                          const pass::SourceOrigin& origin) {
     passes().emplace_back(pass::ClearPass{bit, origin});
+    passes().emplace_back(
+        relation_pass(relation, relation.comparison, condition.reference, condition.mask, bit, origin));
+    for (const ir::CombinedRelation& next : relation.combined) {
+      MPSHADE_ASSERT(next.relation.combined.empty(), "a combined relation that is itself compound");
+      const bool all_of = next.connective == ir::Connective::all_of;
+      passes().emplace_back(
+          relation_pass(next.relation, all_of ? negated(next.relation.comparison) : next.relation.comparison,
+                        all_of ? condition.reference | bit : condition.reference, condition.mask | bit, bit, origin));
+    }
+  }
+
+  // The copy pass that inverts `bit` where FB[channel] `comparison` value, at the pixels whose stencil is
+  // `reference` under `read_mask`.
+  static pass::CopyPass relation_pass(const ir::Relation& relation, pass::Comparison comparison, unsigned reference,
+                                      unsigned read_mask, unsigned bit, const pass::SourceOrigin& origin) {
     pass::ColourMatrix shift;
     shift.matrix = scene::Matrix4::identity();
     for (int row = 0; row < 4; ++row) shift.matrix[row][3] = row == relation.channel ? 1 : 0;
@@ -182,10 +199,32 @@ class Emitter {
       shift.bias = {0, 0, 0, 0.5 - relation.value};
     pass::PassState state;
     state.mask = {false, false, false, false};
-    state.alpha_test = {true, relation.comparison, 0.5};
-    state.stencil = {true, pass::Comparison::equal,      condition.reference,          condition.mask,
-                     bit,  pass::StencilOperation::keep, pass::StencilOperation::keep, pass::StencilOperation::invert};
-    passes().emplace_back(pass::CopyPass{shift, state, origin});
+    state.alpha_test = {true, comparison, 0.5};
+    state.stencil = {true,
+                     pass::Comparison::equal,
+                     reference,
+                     read_mask,
+                     bit,
+                     pass::StencilOperation::keep,
+                     pass::StencilOperation::keep,
+                     pass::StencilOperation::invert};
+    return pass::CopyPass{shift, state, origin};
+  }
+
+  // The comparison that passes exactly where `comparison` fails (for values that are not NaN).
+  static pass::Comparison negated(pass::Comparison comparison) {
+    using C = pass::Comparison;
+    switch (comparison) {
+      case C::never: return C::always;
+      case C::less: return C::greater_equal;
+      case C::less_equal: return C::greater;
+      case C::equal: return C::not_equal;
+      case C::greater_equal: return C::less;
+      case C::greater: return C::less_equal;
+      case C::not_equal: return C::equal;
+      case C::always: return C::never;
+    }
+    MPSHADE_UNREACHABLE("pass::Comparison");
   }
 
   void release_user_variable(int variable) {

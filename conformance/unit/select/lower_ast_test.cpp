@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include "conformance/support/gl_test_environment.h"
 #include "conformance/unit/select/compile_source.h"
 #include "core/gl/gbuffer.h"
@@ -273,18 +275,11 @@ TEST(LowerAst, VaryingWhileIsALoopWithAQuery) {
 
 // ---- a lowered shader run on both oracles against what it means ----
 
-TEST(LowerAst, LoweredShaderMeansWhatItSaysOnTheSimulatorAndOnGl) {
-  // On a 16 × 4 quad texture("ramp") is s = (x + 0.5)/16 in r, g and b. The shader computes
-  // r = s/2 + .25 (alpha .5), then where r > t sets green to 1, elsewhere blue to 1; t is a parameter, so
-  // the relation's bias is a hidden parameter the host recomputes for t = .5 and t = .6.
+// Runs `c` on a 16 × 4 quad, where texture("ramp") is s = (x + 0.5)/16 in r, g and b, on the exact simulator
+// and on GL, and compares the bottom row with expected(s) (1e-12 and 1e-6).
+void expect_means(const Compiled& c, const ParameterValues& values,
+                  const std::function<std::array<double, 4>(double s)>& expected, const std::string& what) {
   testing::gl_context();
-  Compiled c = compile(
-      "surface s(parameter float t = .5) {\n"
-      "  FB = texture(\"ramp\");\n"
-      "  FB *= .5;\n"
-      "  FB += color(.25, 0, 0, 0);\n"
-      "  if (FB[0] > t) FB.g = 1; else FB.b = 1;\n"
-      "}\n");
   const pass::PassProgram& program = program_of(c);
   ASSERT_TRUE(c.lowered);
   scene::Scene scene;
@@ -295,24 +290,92 @@ TEST(LowerAst, LoweredShaderMeansWhatItSaysOnTheSimulatorAndOnGl) {
   all.position = all.normal = all.texcoord = all.depth = true;
   gl::GBuffer g = gl::rasterize_gbuffer(scene, all, 0);
   gl::PassExecutor executor(scene, scene::builtin_texture);
-  for (double t : {0.5, 0.6}) {
-    pass::ObjectProgram object{0, &program, c.lowered->hidden_parameter_values({{"t", lang::Value::of_float(t)}})};
-    reference::SimulatedImage simulated = reference::simulate_passes(scene, {g}, {object}, scene::builtin_texture, {});
-    gl::FrameResult frame = executor.run({object}, {});
-    for (int x = 0; x < 16; ++x) {
-      double s = (x + 0.5) / 16;
-      double r = s / 2 + 0.25;
-      bool above = r > t;
-      std::array<double, 4> expected{r, above ? 1 : s / 2, above ? s / 2 : 1, 0.5};
-      const auto& exact = simulated.pixels[static_cast<std::size_t>(x)];
-      const gl::Rgba& driver = frame.pixels[static_cast<std::size_t>(x)];
-      std::array<double, 4> on_gl{driver.r, driver.g, driver.b, driver.a};
-      for (std::size_t ch = 0; ch < 4; ++ch) {
-        EXPECT_NEAR(exact[ch], expected[ch], 1e-12) << "simulator, t = " << t << ", column " << x << ", channel " << ch;
-        EXPECT_NEAR(on_gl[ch], expected[ch], 1e-6) << "GL, t = " << t << ", column " << x << ", channel " << ch;
-      }
+  pass::ObjectProgram object{0, &program, c.lowered->hidden_parameter_values(values)};
+  reference::SimulatedImage simulated = reference::simulate_passes(scene, {g}, {object}, scene::builtin_texture, {});
+  gl::FrameResult frame = executor.run({object}, {});
+  for (int x = 0; x < 16; ++x) {
+    std::array<double, 4> meant = expected((x + 0.5) / 16);
+    const auto& exact = simulated.pixels[static_cast<std::size_t>(x)];
+    const gl::Rgba& driver = frame.pixels[static_cast<std::size_t>(x)];
+    std::array<double, 4> on_gl{driver.r, driver.g, driver.b, driver.a};
+    for (std::size_t ch = 0; ch < 4; ++ch) {
+      EXPECT_NEAR(exact[ch], meant[ch], 1e-12) << "simulator, " << what << ", column " << x << ", channel " << ch;
+      EXPECT_NEAR(on_gl[ch], meant[ch], 1e-6) << "GL, " << what << ", column " << x << ", channel " << ch;
     }
   }
+}
+
+TEST(LowerAst, LoweredShaderMeansWhatItSaysOnTheSimulatorAndOnGl) {
+  // r = s/2 + .25 (alpha .5), then where r > t sets green to 1, elsewhere blue to 1; t is a parameter, so
+  // the relation's bias is a hidden parameter the host recomputes for t = .5 and t = .6.
+  Compiled c = compile(
+      "surface s(parameter float t = .5) {\n"
+      "  FB = texture(\"ramp\");\n"
+      "  FB *= .5;\n"
+      "  FB += color(.25, 0, 0, 0);\n"
+      "  if (FB[0] > t) FB.g = 1; else FB.b = 1;\n"
+      "}\n");
+  for (double t : {0.5, 0.6}) {
+    expect_means(
+        c, {{"t", lang::Value::of_float(t)}},
+        [t](double s) {
+          double r = s / 2 + 0.25;
+          bool above = r > t;
+          return std::array<double, 4>{r, above ? 1 : s / 2, above ? s / 2 : 1, 0.5};
+        },
+        "t = " + std::to_string(t));
+  }
+}
+
+TEST(LowerAst, CompoundVaryingRelationIsOneStencilBitAndOnePassPerRelation) {
+  // (a && b) || c: a clear and three relation passes on bit 0x01; then the two branches, one pass each.
+  Compiled c = compile(
+      "surface s() {\n"
+      "  FB = texture(\"ramp\");\n"
+      "  if ((FB[0] > .25 && FB[0] < .75) || FB[0] > .9) FB = color(1, 0, 0, 1); else FB *= .5;\n"
+      "}\n",
+      Precision::fp32, {}, "c.islp");
+  const pass::PassProgram& p = program_of(c);
+  EXPECT_EQ(p.passes.size(), 7u) << pass::format_pass_program(p);
+  EXPECT_EQ(p.stencil_bits_used, 0x81u);
+  EXPECT_EQ(count_kind(p, copy_kind), 3);
+  expect_means(
+      c, {},
+      [](double s) {
+        bool inside = (s > 0.25 && s < 0.75) || s > 0.9;
+        return inside ? std::array<double, 4>{1, 0, 0, 1} : std::array<double, 4>{s / 2, s / 2, s / 2, 0.5};
+      },
+      "(a && b) || c");
+}
+
+TEST(LowerAst, CompoundRelationEndsAVaryingLoop) {
+  // (r, 1 − r, b, 1) halves while r > .2 and g > .3: the relation passes run again at every iteration.
+  Compiled c = compile(
+      "surface s() {\n"
+      "  FB = texture(\"ramp\");\n"
+      "  FB = transform(matrix(1,-1,0,0, 0,0,0,0, 0,0,1,0, 0,1,0,1));\n"
+      "  while (FB[0] > .2 && FB[1] > .3) FB *= .5;\n"
+      "}\n",
+      Precision::fp32, {}, "w.islp");
+  expect_means(
+      c, {},
+      [](double s) {
+        std::array<double, 4> v{s, 1 - s, s, 1};
+        while (v[0] > 0.2 && v[1] > 0.3)
+          for (double& x : v) x *= 0.5;
+        return v;
+      },
+      "while (a && b)");
+}
+
+TEST(LowerAst, CompoundRelationOnTheRightIsAnErrorSayingHowToWriteIt) {
+  Compiled c = compile(
+      "surface s() {\n  FB = texture(\"ramp\");\n  if (FB[0] > .25 && (FB[0] < .5 || FB[1] > .75)) FB = 0;\n}\n",
+      Precision::fp32, {}, "r.islp");
+  EXPECT_NE(c.errors.find("r.islp:3:23: error: gl12 combines varying relations left to right into one stencil bit"),
+            std::string::npos)
+      << c.errors;
+  EXPECT_NE(c.errors.find("(b || c) && a"), std::string::npos) << c.errors;
 }
 
 }  // namespace
