@@ -785,11 +785,17 @@ class Lowerer {
       const auto& compound = static_cast<const Binary&>(condition);
       Relation result = varying_relation(*compound.left);
       Relation next = varying_relation(*compound.right);
-      if (!next.combined.empty())
+      if (!next.combined.empty()) {
+        std::string outer = lang::ast::binary_op_spelling(compound.op);
+        std::string inner = next.combined.front().connective == Connective::all_of ? "&&" : "||";
         fail(compound.right->range,
-             "gl12 combines varying relations left to right into one stencil bit, so the right operand of " +
-                 std::string(lang::ast::binary_op_spelling(compound.op)) +
-                 " must be a single relation: write the compound part first, e.g. (b || c) && a for a && (b || c)");
+             "gl12 combines varying relations left to right into one stencil bit, so the right "
+             "operand of " +
+                 outer +
+                 " must be a single relation: write the compound part "
+                 "first, e.g. (b " +
+                 inner + " c) " + outer + " a for a " + outer + " (b " + inner + " c)");
+      }
       Connective connective = compound.op == BinaryOp::logical_and ? Connective::all_of : Connective::any_of;
       result.combined.push_back(CombinedRelation{connective, std::move(next)});
       return result;
