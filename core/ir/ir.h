@@ -76,17 +76,19 @@ struct Expressions {
 // `combined` relations (isl+ && and ||) applied left to right to the result so far: (a && b) || c is a,
 // then && b, then || c. core/select keeps the result in one stencil bit, one pass per combined relation.
 enum class Connective { all_of /* && */, any_of /* || */ };
-struct CombinedRelation;
+struct CombinedRelation {
+  Connective connective = Connective::all_of;
+  int channel = 0;  // the fields of a single Relation, as there
+  pass::Comparison comparison = pass::Comparison::greater;
+  double value = 0;
+  int parameter_slot = -1;
+};
 struct Relation {
   int channel = 0;
   pass::Comparison comparison = pass::Comparison::greater;
   double value = 0;
   int parameter_slot = -1;
   std::vector<CombinedRelation> combined = {};
-};
-struct CombinedRelation {
-  Connective connective = Connective::all_of;
-  Relation relation;  // a single relation: its own `combined` is empty
 };
 
 struct FramebufferWrite {

@@ -79,12 +79,21 @@ std::string payload(const Node& n) {
   }
 }
 
-std::string relation(const Relation& r) {
+std::string comparison_text(int channel, pass::Comparison comparison, double value, int parameter_slot) {
   static const char* const names[] = {"never", "<", "<=", "==", ">=", ">", "!=", "always"};
-  std::string value = r.parameter_slot >= 0 ? "parameter " + std::to_string(r.parameter_slot) : number(r.value);
-  std::string text = "FB[" + std::to_string(r.channel) + "] " + names[static_cast<int>(r.comparison)] + " " + value;
-  for (const CombinedRelation& next : r.combined)
-    text = "(" + text + (next.connective == Connective::all_of ? " && " : " || ") + relation(next.relation) + ")";
+  std::string text = "FB[" + std::to_string(channel) + "] " + names[static_cast<int>(comparison)] + " ";
+  text += parameter_slot >= 0 ? "parameter " + std::to_string(parameter_slot) : number(value);
+  return text;
+}
+
+std::string relation(const Relation& r) {
+  std::string text = comparison_text(r.channel, r.comparison, r.value, r.parameter_slot);
+  for (const CombinedRelation& next : r.combined) {
+    text.insert(0, "(");
+    text += next.connective == Connective::all_of ? " && " : " || ";
+    text += comparison_text(next.channel, next.comparison, next.value, next.parameter_slot);
+    text += ")";
+  }
   return text;
 }
 

@@ -797,7 +797,8 @@ class Lowerer {
                  inner + " c) " + outer + " a for a " + outer + " (b " + inner + " c)");
       }
       Connective connective = compound.op == BinaryOp::logical_and ? Connective::all_of : Connective::any_of;
-      result.combined.push_back(CombinedRelation{connective, std::move(next)});
+      result.combined.push_back(
+          CombinedRelation{connective, next.channel, next.comparison, next.value, next.parameter_slot});
       return result;
     }
     return single_relation(condition);

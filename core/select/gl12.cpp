@@ -175,28 +175,28 @@ class Emitter {
   void evaluate_relation(const ir::Relation& relation, const Condition& condition, unsigned bit,
                          const pass::SourceOrigin& origin) {
     passes().emplace_back(pass::ClearPass{bit, origin});
-    passes().emplace_back(
-        relation_pass(relation, relation.comparison, condition.reference, condition.mask, bit, origin));
+    passes().emplace_back(relation_pass(relation.channel, relation.value, relation.parameter_slot, relation.comparison,
+                                        condition.reference, condition.mask, bit, origin));
     for (const ir::CombinedRelation& next : relation.combined) {
-      MPSHADE_ASSERT(next.relation.combined.empty(), "a combined relation that is itself compound");
       const bool all_of = next.connective == ir::Connective::all_of;
-      passes().emplace_back(
-          relation_pass(next.relation, all_of ? negated(next.relation.comparison) : next.relation.comparison,
-                        all_of ? condition.reference | bit : condition.reference, condition.mask | bit, bit, origin));
+      passes().emplace_back(relation_pass(
+          next.channel, next.value, next.parameter_slot, all_of ? negated(next.comparison) : next.comparison,
+          all_of ? condition.reference | bit : condition.reference, condition.mask | bit, bit, origin));
     }
   }
 
-  // The copy pass that inverts `bit` where FB[channel] `comparison` value, at the pixels whose stencil is
-  // `reference` under `read_mask`.
-  static pass::CopyPass relation_pass(const ir::Relation& relation, pass::Comparison comparison, unsigned reference,
-                                      unsigned read_mask, unsigned bit, const pass::SourceOrigin& origin) {
+  // The copy pass that inverts `bit` where FB[channel] `comparison` value (the hidden parameter's value when
+  // parameter_slot ≥ 0), at the pixels whose stencil is `reference` under `read_mask`.
+  static pass::CopyPass relation_pass(int channel, double value, int parameter_slot, pass::Comparison comparison,
+                                      unsigned reference, unsigned read_mask, unsigned bit,
+                                      const pass::SourceOrigin& origin) {
     pass::ColourMatrix shift;
     shift.matrix = scene::Matrix4::identity();
-    for (int row = 0; row < 4; ++row) shift.matrix[row][3] = row == relation.channel ? 1 : 0;
-    if (relation.parameter_slot >= 0)
-      shift.bias_parameter_slot = relation.parameter_slot;
+    for (int row = 0; row < 4; ++row) shift.matrix[row][3] = row == channel ? 1 : 0;
+    if (parameter_slot >= 0)
+      shift.bias_parameter_slot = parameter_slot;
     else
-      shift.bias = {0, 0, 0, 0.5 - relation.value};
+      shift.bias = {0, 0, 0, 0.5 - value};
     pass::PassState state;
     state.mask = {false, false, false, false};
     state.alpha_test = {true, comparison, 0.5};

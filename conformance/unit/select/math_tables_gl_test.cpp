@@ -102,6 +102,7 @@ struct Bound {
 
 Bound analytic_bound(const Row& row, double low, double high, int size, Precision precision) {
   std::vector<double> entries;
+  entries.reserve(static_cast<std::size_t>(size));
   for (int i = 0; i < size; ++i) entries.push_back(oracle(row, low + (high - low) * i / (size - 1)));
   Bound bound;
   double step = 0, largest = 0;
