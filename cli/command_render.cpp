@@ -93,6 +93,7 @@ int run_render(const RenderOptions& options, bool scene_flags) {
 
   render::MultipassSettings settings;
   settings.precision = precision;
+  settings.lut_size = options.lut_size;
   settings.include_directories = options.include_directories;
   settings.check_gl_after_every_pass = options.check_gl;
   settings.max_texture_bytes = static_cast<long long>(options.max_texture_mb * 1024 * 1024);
@@ -150,7 +151,8 @@ Command add_render_command(CLI::App& parent) {
       ->check(CLI::IsMember({"rgba8", "fp16", "fp32"}));
   app->add_option("--target", options->target, "Target machine")->check(CLI::IsMember({"gl12"}))->capture_default_str();
   app->add_option("--lut-size", options->lut_size,
-                  "Lookup-table size for isl+ math on varying values (gl12 does not lower isl+ math yet)")
+                  "Entries of each lookup table for isl+ math on varying values (default 256 at rgba8, 1024 "
+                  "otherwise)")
       ->check(CLI::Range(2, 65536));
   app->add_flag("--check-gl", options->check_gl, "Check for GL errors after every pass");
   app->add_option("--max-texture-mb", options->max_texture_mb,

@@ -52,10 +52,12 @@ ISL
     run compile "$work/syntax.isl"
     [[ $status -eq 1 ]] || fail "syntax error exited $status"
     grep -q 'syntax.isl:[0-9]*:[0-9]*: error:' "$err" || fail "no file:line:col error"
-    printf 'surface s() {\n  FB = texture("noise");\n  FB = sqrt(FB);\n}\n' >"$work/math.islp"
+    # isl+ math goes through a lookup table over the argument's range; log over [0, 1] has no finite table.
+    printf 'surface s() {\n  FB = texture("noise");\n  FB = log(FB);\n}\n' >"$work/math.islp"
     run compile "$work/math.islp"
-    [[ $status -eq 1 ]] || fail "isl+ math exited $status"
-    grep -q 'math.islp:3:8: error: sqrt() on varying values is not lowered by gl12 yet' "$err" || fail "no lowering error"
+    [[ $status -eq 1 ]] || fail "isl+ log over [0, 1] exited $status"
+    grep -q 'math.islp:3:3: error: log(x) is infinite at x = 0, inside the argument.s range \[0, 1\]' "$err" ||
+      fail "no lowering error naming the range"
     { echo 'surface s() {'; echo 'FB = texture("noise");'
       for i in 1 2 3 4 5 6 7 8; do echo 'if (FB[0] > .5) {'; done
       echo 'FB = 0;'; for i in 1 2 3 4 5 6 7 8; do echo '}'; done; echo '}'; } >"$work/deep.isl"
@@ -114,7 +116,7 @@ PY
     [[ $status -eq 1 ]] || fail "over the texture budget exited $status"
     grep -q 'v.isl:5: .*over the limit of 1 MB (--max-texture-mb)' "$err" || fail "budget error does not name line and limit"
     [[ ! -e "$work/b.exr" ]] || fail "an output file was left behind"
-    printf 'surface m() { FB = texture("noise"); FB = sqrt(FB); }\n' >"$work/m.islp"
+    printf 'surface m() { FB = texture("noise"); FB = log(FB); }\n' >"$work/m.islp"
     run render --shader "$work/m.islp" --precision fp32 -o "$work/m.exr"
     [[ $status -eq 1 && ! -e "$work/m.exr" ]] || fail "a shader gl12 cannot lower exited $status or wrote output"
     grep -q 'm.islp:1:' "$err" || fail "lowering error does not name the line"
