@@ -158,6 +158,7 @@ SimulatedImage simulate_passes(const scene::Scene& scene, const std::vector<gl::
   scene::Matrix4 world_to_view = scene::view_matrix(scene.camera);
   scene::Matrix4 world_to_clip = world_to_view * scene::projection_matrix(scene.camera, aspect);
 
+  std::vector<bool> visible;  // the current object's pixels (its pre-pass)
   for (size_t object_number = 0; object_number < objects.size(); ++object_number) {
     const pass::ObjectProgram& object = objects[object_number];
     const pass::PassProgram& program = *object.program;
@@ -172,9 +173,13 @@ SimulatedImage simulate_passes(const scene::Scene& scene, const std::vector<gl::
                                                    scene_object.object_to_world),
                              world_to_clip, width, height);
 
-    // The pre-pass: depth LESS against the objects drawn before; visible pixels get the coverage bit.
-    std::vector<bool> visible(pixel_count, false);
-    for (size_t p = 0; p < pixel_count; ++p) {
+    // The pre-pass: depth LESS against the objects drawn before; visible pixels get the coverage bit. As in
+    // the executor, surface shaders applied in turn to one object (consecutive programs of the same object)
+    // share the first one's pre-pass.
+    const bool same_object_as_before =
+        object_number > 0 && objects[object_number - 1].object_index == object.object_index;
+    if (!same_object_as_before) visible.assign(pixel_count, false);
+    for (size_t p = 0; p < pixel_count && !same_object_as_before; ++p) {
       m.stencil[p] &= ~gl::coverage_stencil_bit;
       if (g.object_index[p] == object.object_index && g.depth[p] < nearest_depth[p]) {
         visible[p] = true;

@@ -505,8 +505,14 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
     for (const pass::ObjectProgram& object : objects) check_texture_budget(*object.program, options, width, height);
   }
 
+  int previous_object_index = -1;
   for (const pass::ObjectProgram& object : objects) {
     MPSHADE_ASSERT(object.program != nullptr, "object without a pass program");
+    // Surface shaders applied in turn to one object are consecutive programs of the same object: only the
+    // first draws the pre-pass. (A second pre-pass would fail its LESS depth test against the first one's
+    // depth everywhere, leave the coverage bit clear, and mask out every pass of the later shader.)
+    const bool same_object_as_before = object.object_index == previous_object_index;
+    previous_object_index = object.object_index;
     MPSHADE_ASSERT(object.object_index >= 0 && static_cast<size_t>(object.object_index) < s.meshes.size(),
                    "object index out of range");
     const pass::PassProgram& program = *object.program;
@@ -534,22 +540,24 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
       result.statistics.texture_bytes += bytes_per_texel(options.precision) * table.size;
 
     // Pre-pass: nearest depth of this object, and its visible pixels marked in the coverage bit.
-    glStencilMask(coverage_stencil_bit);
-    glClear(GL_STENCIL_BUFFER_BIT);
-    pass::PassState prepass;
-    prepass.mask = {false, false, false, false};
-    prepass.depth = {true, pass::Comparison::less, true};
-    prepass.stencil = {true,
-                       pass::Comparison::always,
-                       coverage_stencil_bit,
-                       0xff,
-                       coverage_stencil_bit,
-                       pass::StencilOperation::keep,
-                       pass::StencilOperation::keep,
-                       pass::StencilOperation::replace};
-    apply_state(prepass);
-    s.use_mesh_program(s.constant);
-    mesh.draw();
+    if (!same_object_as_before) {
+      glStencilMask(coverage_stencil_bit);
+      glClear(GL_STENCIL_BUFFER_BIT);
+      pass::PassState prepass;
+      prepass.mask = {false, false, false, false};
+      prepass.depth = {true, pass::Comparison::less, true};
+      prepass.stencil = {true,
+                         pass::Comparison::always,
+                         coverage_stencil_bit,
+                         0xff,
+                         coverage_stencil_bit,
+                         pass::StencilOperation::keep,
+                         pass::StencilOperation::keep,
+                         pass::StencilOperation::replace};
+      apply_state(prepass);
+      s.use_mesh_program(s.constant);
+      mesh.draw();
+    }
 
     int iterations_left = 0;
     int loop_start = -1;
