@@ -1,1 +1,2 @@
 # corpus/: see README.md
+add_subdirectory(generator)

@@ -1,0 +1,313 @@
+// The shared machinery of the corpus generator: random source, error model, tracked shader, category
+// writer (corpus_case.h explains the error model).
+#include "corpus/generator/corpus_case.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "core/support/internal_error.h"
+
+namespace mpshade::corpus {
+
+// ------------------------------------------------------------------------------------------ Random
+
+std::uint64_t Random::next() {
+  state_ += 0x9E3779B97F4A7C15ull;
+  std::uint64_t z = state_;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+int Random::below(int bound) {
+  MPSHADE_ASSERT(bound > 0, "Random::below needs a positive bound");
+  return static_cast<int>(next() % static_cast<std::uint64_t>(bound));
+}
+
+int Random::between(int low, int high) { return low + below(high - low + 1); }
+
+double Random::uniform(double low, double high) {
+  return low + (high - low) * static_cast<double>(next() >> 11) * 0x1.0p-53;
+}
+
+bool Random::chance(double probability) { return uniform(0, 1) < probability; }
+
+double Random::dyadic(double low, double high) {
+  int steps_low = static_cast<int>(std::ceil(low * 64)), steps_high = static_cast<int>(std::floor(high * 64));
+  return between(steps_low, steps_high) / 64.0;
+}
+
+// ------------------------------------------------------------------------------------ Expectations
+
+testfile::Bound bound(testfile::Metric metric, double limit) {
+  // Two significant digits, rounded up, so the files stay readable and the bound never shrinks.
+  // Spelled as digits·10^e and read back, so the file shows 0.0021, not 0.0021000000000000003.
+  int exponent = static_cast<int>(std::floor(std::log10(limit))) - 1;
+  double digits = std::ceil(limit / std::pow(10.0, exponent) - 1e-9);
+  char text[48];
+  std::snprintf(text, sizeof text, "%.0fe%d", digits, exponent);
+  return testfile::Bound{metric, std::strtod(text, nullptr), 0};
+}
+
+testfile::Expectation expectation(std::vector<testfile::Bound> bounds, testfile::NonFiniteRule non_finite,
+                                  std::optional<std::string> divergence) {
+  testfile::Expectation result;
+  result.bounds = std::move(bounds);
+  result.non_finite = non_finite;
+  result.divergence = std::move(divergence);
+  return result;
+}
+
+std::array<std::optional<testfile::Expectation>, 3> argued_expectations(const ErrorBudget& budget) {
+  using testfile::Metric;
+  const double magnitude = std::max(1.0, budget.magnitude);
+  // fp32: the 1e-4 for a program of up to 100 store units at magnitude 1 (100 · 2⁻²⁴ ≈ 6e-6 of
+  // rounding, the rest GL's binary32 interpolation and lighting); longer programs and larger values
+  // scale it linearly, as the rounding does.
+  const double fp32 = fp32_isl_bound * magnitude * std::max(1.0, budget.units / 100);
+  // fp16: each unit is one store rounded toward zero, < 2⁻¹⁰ of the largest value, plus the fp32 part.
+  const double fp16 = budget.units * fp16_relative * magnitude + fp32;
+  // rgba8: each unit ≤ 0.5/255, the read-back ≤ 1/255, plus the fp32 part.
+  const double rgba8 = budget.units * rgba8_unit + rgba8_read_back + fp32;
+  std::array<std::optional<testfile::Expectation>, 3> result;
+  result[static_cast<size_t>(Precision::fp32)] = expectation({bound(Metric::max_abs, fp32)});
+  result[static_cast<size_t>(Precision::fp16)] = expectation({bound(Metric::max_abs, fp16)});
+  result[static_cast<size_t>(Precision::rgba8)] =
+      budget.leaves_unit_range
+          ? expectation({}, testfile::NonFiniteRule::forbid,
+                        "isl+ values outside [0,1] are clamped by every rgba8 store, the reference keeps them")
+          : expectation({bound(Metric::max_abs, rgba8)});
+  return result;
+}
+
+// ----------------------------------------------------------------------------------- TrackedShader
+
+Operand leaf(const Expression& value, double low, double high) { return Operand{value, low, high, 0}; }
+
+TrackedShader::TrackedShader(std::string name, bool isl_plus)
+    : builder_(lang::ast::ShaderKind::surface, std::move(name)), isl_plus_(isl_plus) {}
+
+Expression TrackedShader::parameter(BaseType base, const std::string& name, const Expression& value) {
+  return builder_.parameter(DataClass::parameter, base, name, value);
+}
+
+Expression TrackedShader::declare_table(BaseType base, const std::string& name,
+                                        const std::vector<Expression>& entries) {
+  if (!emitting_) return embedded::variable(name);
+  return builder_.declare_array(DataClass::uniform, base, name, entries);
+}
+
+void TrackedShader::set_framebuffer(double units, double low, double high) {
+  ++statements_;
+  if (!isl_plus_) low = std::clamp(low, 0.0, 1.0), high = std::clamp(high, 0.0, 1.0);
+  for (const OpenBranch& open : branches_) {
+    if (open.while_iterations > 0) high = std::min(high, open.while_high);
+  }
+  fb_units_ = units + stores_per_statement;
+  fb_low_ = low, fb_high_ = high;
+  magnitude_ = std::max({magnitude_, std::fabs(low), std::fabs(high)});
+  if (low < 0 || high > 1) leaves_unit_range_ = true;
+}
+
+namespace {
+Expression target_of(embedded::ShaderBuilder& builder, const std::string& mask) {
+  return mask.empty() ? builder.fb() : builder.fb_channels(mask);
+}
+double largest(double low, double high) { return std::max(std::fabs(low), std::fabs(high)); }
+}  // namespace
+
+void TrackedShader::assign(const Operand& operand, const std::string& mask) {
+  if (emitting_) builder_.assign(target_of(builder_, mask), operand.value);
+  // A mask keeps the other channels: the interval and error of both.
+  if (mask.empty()) {
+    set_framebuffer(operand.units, operand.low, operand.high);
+  } else {
+    set_framebuffer(std::max(operand.units, fb_units_), std::min(operand.low, fb_low_),
+                    std::max(operand.high, fb_high_));
+  }
+}
+
+void TrackedShader::combine(AssignOp op, const Operand& operand, const std::string& mask) {
+  if (emitting_) builder_.assign(target_of(builder_, mask), op, operand.value);
+  double low = 0, high = 0, units = 0;
+  switch (op) {
+    case AssignOp::add:
+      low = fb_low_ + operand.low, high = fb_high_ + operand.high, units = fb_units_ + operand.units;
+      break;
+    case AssignOp::subtract:
+      low = fb_low_ - operand.high, high = fb_high_ - operand.low, units = fb_units_ + operand.units;
+      break;
+    case AssignOp::multiply:
+    case AssignOp::divide: {  // divide only by a uniform value: operand holds its reciprocal's interval
+      double products[4] = {fb_low_ * operand.low, fb_low_ * operand.high, fb_high_ * operand.low,
+                            fb_high_ * operand.high};
+      low = *std::min_element(products, products + 4), high = *std::max_element(products, products + 4);
+      // δ(ab) ≤ |b|·δa + |a|·δb
+      units = largest(operand.low, operand.high) * fb_units_ + largest(fb_low_, fb_high_) * operand.units;
+      break;
+    }
+    case AssignOp::assign: MPSHADE_UNREACHABLE("combine() with '='");
+  }
+  if (!mask.empty()) low = std::min(low, fb_low_), high = std::max(high, fb_high_), units = std::max(units, fb_units_);
+  set_framebuffer(units, low, high);
+}
+
+void TrackedShader::fb_function(const std::string& name, const Operand& operand) {
+  if (emitting_) builder_.assign(builder_.fb(), embedded::call(name, {operand.value}));
+  // blend FB·(1−v)+v, over v·(1−FB.a)+FB·FB.a, under FB·(1−v.a)+v·v.a: convex mixes of [0,1] values,
+  // so the interval is the hull. Gains: ∂blend/∂FB = 1 − v ≤ 1 − low(v), ∂blend/∂v = 1 − FB ≤ 1 − low(FB);
+  // over and under as in the header comment, except that their mixing weight is bounded the same way.
+  double fb_gain = 1, operand_gain = 1;
+  if (name == "blend") fb_gain = 1 - operand.low, operand_gain = 1 - fb_low_;
+  if (name == "over") fb_gain = 2, operand_gain = 1 - fb_low_;
+  if (name == "under") fb_gain = 1 - operand.low, operand_gain = 2;
+  set_framebuffer(fb_gain * fb_units_ + operand_gain * operand.units, std::min(fb_low_, operand.low),
+                  std::max(fb_high_, operand.high));
+}
+
+void TrackedShader::transform(const Expression& matrix, double gain, double magnitude_after) {
+  if (emitting_) builder_.assign(builder_.fb(), embedded::call("transform", {matrix}));
+  set_framebuffer(gain * fb_units_, -magnitude_after, magnitude_after);
+}
+
+void TrackedShader::lookup(const Expression& table, double slope, double magnitude_after) {
+  if (emitting_) builder_.assign(builder_.fb(), embedded::call("lookup", {table}));
+  // The table's entries are stored at the framebuffer's precision too: one more unit.
+  set_framebuffer(slope * fb_units_ + 1, 0, magnitude_after);
+}
+
+Operand TrackedShader::save(const std::string& name) {
+  if (emitting_) builder_.declare(DataClass::varying, BaseType::color, name, builder_.fb());
+  ++statements_;
+  return Operand{embedded::variable(name), fb_low_, fb_high_, fb_units_ + stores_per_statement};
+}
+
+void TrackedShader::begin_if(const Expression& condition) {
+  if (emitting_) builder_.begin_if(condition);
+  branches_.push_back(OpenBranch{fb_units_, fb_low_, fb_high_});
+}
+
+void TrackedShader::begin_else() {
+  if (emitting_) builder_.begin_else();
+  OpenBranch& branch = branches_.back();
+  branch.then_units = fb_units_, branch.then_low = fb_low_, branch.then_high = fb_high_;
+  branch.in_else = true;
+  fb_units_ = branch.units_before, fb_low_ = branch.low_before, fb_high_ = branch.high_before;
+}
+
+void TrackedShader::end_if() {
+  if (emitting_) builder_.end_if();
+  OpenBranch branch = branches_.back();
+  branches_.pop_back();
+  // Without an else, the other path is the state before the if.
+  double other_units = branch.in_else ? branch.then_units : branch.units_before;
+  double other_low = branch.in_else ? branch.then_low : branch.low_before;
+  double other_high = branch.in_else ? branch.then_high : branch.high_before;
+  fb_units_ = std::max(fb_units_, other_units);
+  fb_low_ = std::min(fb_low_, other_low), fb_high_ = std::max(fb_high_, other_high);
+}
+
+void TrackedShader::begin_while(const Expression& condition, int max_iterations, double high) {
+  if (emitting_) builder_.begin_while(condition);
+  branches_.push_back(OpenBranch{fb_units_, fb_low_, fb_high_});
+  branches_.back().while_iterations = max_iterations;
+  branches_.back().while_high = high;
+}
+
+void TrackedShader::end_while() {
+  if (emitting_) builder_.end_while();
+  OpenBranch loop = branches_.back();
+  branches_.pop_back();
+  MPSHADE_ASSERT(loop.while_iterations > 0, "end_while without begin_while");
+  // The body's growth, once per iteration the generator proved the loop can take at the most.
+  double growth = fb_units_ - loop.units_before;
+  fb_units_ = loop.units_before + growth * loop.while_iterations;
+  fb_low_ = std::min(fb_low_, loop.low_before), fb_high_ = std::max(fb_high_, loop.high_before);
+}
+
+void TrackedShader::repeat(int count, const std::function<void()>& body) {
+  if (emitting_) builder_.begin_repeat(Expression(count));
+  bool was_emitting = emitting_;
+  for (int i = 0; i < std::max(count, 1); ++i) {
+    // A count of 0 still writes the body once; its budget is then thrown away.
+    double units = fb_units_, low = fb_low_, high = fb_high_;
+    body();
+    emitting_ = false;
+    if (count == 0) fb_units_ = units, fb_low_ = low, fb_high_ = high;
+  }
+  emitting_ = was_emitting;
+  if (emitting_) builder_.end_repeat();
+}
+
+ErrorBudget TrackedShader::budget() const {
+  return ErrorBudget{std::max(fb_units_, 1.0), std::max(magnitude_, 1.0), leaves_unit_range_};
+}
+
+// -------------------------------------------------------------------------------------------- Cases
+
+Case make_case(std::string slug, std::string purpose, const TrackedShader& shader, bool isl_plus, std::string geometry,
+               std::string size) {
+  Case test;
+  test.slug = std::move(slug);
+  test.file.purpose = std::move(purpose);
+  test.file.dialect = isl_plus ? "isl+" : "isl";
+  test.file.geometry = std::move(geometry);
+  test.file.size = std::move(size);
+  test.file.surfaces.push_back(testfile::ShaderSection{shader.source(), 0, std::nullopt});
+  test.file.expectations = argued_expectations(shader.budget());
+  return test;
+}
+
+void Category::add(Case test) {
+  MPSHADE_ASSERT(!test.file.purpose.empty(), "every generated test says why it exists");
+  // Every tenth case, counted from the first: fixed by the order the category adds them in.
+  test.file.quick = cases_.size() % 10 == 0;
+  cases_.push_back(std::move(test));
+}
+
+void Category::write(const std::string& root) const {
+  namespace fs = std::filesystem;
+  fs::path folder = fs::path(root) / name_;
+  fs::create_directories(folder);
+  for (const fs::directory_entry& entry : fs::directory_iterator(folder)) {
+    if (testfile::is_test_file_path(entry.path().string())) fs::remove(entry.path());
+  }
+  for (size_t i = 0; i < cases_.size(); ++i) {
+    char number[24];
+    std::snprintf(number, sizeof number, "%04zu", i);
+    fs::path path = folder / (std::string(number) + "_" + cases_[i].slug + ".shader_test");
+    std::ofstream out(path, std::ios::binary);
+    out << testfile::format_test_file(cases_[i].file);
+    MPSHADE_ASSERT(out.good(), "cannot write " + path.string());
+  }
+}
+
+// ------------------------------------------------------------------------------------------ Spelling
+
+Expression constant_colour(double r, double g, double b, double a) { return embedded::color(r, g, b, a); }
+
+Expression fb_channel(int channel) { return embedded::variable("FB")[Expression(channel)]; }
+
+std::string number_slug(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  std::string slug;
+  for (char c : std::string(text)) {
+    if (c == '.') {
+      slug += 'p';
+    } else if (c == '-') {
+      slug += 'm';
+    } else if (c == '+') {
+      continue;
+    } else {
+      slug += c;
+    }
+  }
+  return slug;
+}
+
+}  // namespace mpshade::corpus

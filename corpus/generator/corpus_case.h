@@ -1,0 +1,191 @@
+// What every category of the generated corpus shares: a deterministic random source, the error model
+// that turns a program's structure into argued per-precision bounds, a shader wrapper that builds ISL
+// with the embedded API while tracking that error model, and the category that names, marks and writes
+// the test files.
+//
+// The error model (corpus/README.md, "How bounds are chosen"). The unit of error is one framebuffer
+// store of a value v: at rgba8 ≤ 0.5/255 (round to the nearest k/255), at fp16 < 2⁻¹⁰·|v| (binary16
+// rounded toward zero keeps 11 significant bits: an ulp is at most 2⁻¹⁰ of the value), at fp32 2⁻²⁴·|v|.
+// A program's result carries at most `units` such errors, where the generator counts them from the
+// statements it writes, never from a run:
+//   - every FB statement (and every save of FB into a varying variable, a texture copy) stores its
+//     result; the compiler spends at most `stores_per_statement` rounding stores on one statement (the
+//     operation's pass and, where an operand has to be materialised first, its copy);
+//   - an operation passes on the errors of its operands multiplied by its gain (the largest partial
+//     derivative over the values it can see): 1 for + − * blend and clamps on [0,1] values, 2 for over
+//     and under (the alpha channel multiplies), the row-sum norm for transform, the slope for lookup;
+//   - a varying if or while keeps the worse of its paths (each pixel takes one).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/lang/embedded/shader_builder.h"
+#include "core/testfile/test_file.h"
+
+namespace mpshade::corpus {
+
+namespace embedded = lang::embedded;
+using embedded::Expression;
+using lang::BaseType;
+using lang::DataClass;
+using lang::ast::AssignOp;
+
+// splitmix64: fully specified, so the corpus is the same on every compiler and standard library (the
+// std distributions are not).
+class Random {
+ public:
+  explicit Random(std::uint64_t seed) : state_(seed) {}
+  std::uint64_t next();
+  int below(int bound);                     // uniform in [0, bound)
+  int between(int low, int high);           // uniform in [low, high]
+  double uniform(double low, double high);  // uniform in [low, high)
+  bool chance(double probability);
+  // A value in [low, high] on a grid of 1/64: short spellings, exact in binary16 and binary32.
+  double dyadic(double low, double high);
+  template <typename T>
+  const T& pick(const std::vector<T>& items) {
+    return items[static_cast<size_t>(below(static_cast<int>(items.size())))];
+  }
+
+ private:
+  std::uint64_t state_;
+};
+
+inline constexpr double stores_per_statement = 2;     // rounding stores one FB statement may cost
+inline constexpr double rgba8_unit = 0.5 / 255;       // one rgba8 store, round to nearest
+inline constexpr double rgba8_read_back = 1.0 / 255;  // llvmpipe's read-back of a level, as the issue states
+inline constexpr double fp16_relative = 1.0 / 1024;   // 2⁻¹⁰: one binary16 store, round toward zero
+// The issue's fp32 bound for isl: binary32 rounding (2⁻²⁴ per operation) and GL's interpolation and
+// lighting arithmetic stay far below it for the few hundred operations of a test.
+inline constexpr double fp32_isl_bound = 1e-4;
+
+// The structure-derived error of a program's result, in store units, and what the values can reach.
+struct ErrorBudget {
+  double units = 1;                // rounding stores reaching the result, weighted by gains
+  double magnitude = 1;            // bound on |value| of anything stored (1 in isl)
+  bool leaves_unit_range = false;  // isl+: some stored value lies outside [0,1] (rgba8 cannot hold it)
+};
+
+// The per-precision expectations the error model gives (formulas in corpus_case.cpp and README.md).
+std::array<std::optional<testfile::Expectation>, 3> argued_expectations(const ErrorBudget& budget);
+testfile::Bound bound(testfile::Metric metric, double limit);  // limit rounded up to two digits
+testfile::Expectation expectation(std::vector<testfile::Bound> bounds,
+                                  testfile::NonFiniteRule non_finite = testfile::NonFiniteRule::reference,
+                                  std::optional<std::string> divergence = std::nullopt);
+
+// An operand of an FB statement: its ISL expression and the error it brings.
+struct Operand {
+  Expression value;
+  double low = 0, high = 1;  // the interval its channels lie in
+  double units = 0;          // 0: computed in the pass itself (constant, texture, lighting); a variable: its units
+};
+// An operand computed in the pass, with values in [low, high].
+Operand leaf(const Expression& value, double low = 0, double high = 1);
+
+// A surface shader under construction with its error model: every statement goes through here, so the
+// budget always describes exactly the source that is written.
+class TrackedShader {
+ public:
+  TrackedShader(std::string name, bool isl_plus);
+
+  embedded::ShaderBuilder& builder() { return builder_; }
+  Expression parameter(BaseType base, const std::string& name, const Expression& value);
+  // uniform BASE NAME[] = {entries}: a lookup table (written once even inside a repeat body).
+  Expression declare_table(BaseType base, const std::string& name, const std::vector<Expression>& entries);
+
+  // FB = operand (whole or the channels of `mask`, e.g. "rgb").
+  void assign(const Operand& operand, const std::string& mask = "");
+  // FB op= operand, op one of + − * (and / by a uniform value).
+  void combine(AssignOp op, const Operand& operand, const std::string& mask = "");
+  // FB = f(FB, operand) for a built-in that reads FB: blend, over, under (gains in the header comment).
+  void fb_function(const std::string& name, const Operand& operand);
+  // FB = transform(FB, m) with the matrix's gain; FB = lookup(FB, table) with the table's slope.
+  void transform(const Expression& matrix, double gain, double magnitude_after);
+  void lookup(const Expression& table, double slope, double magnitude_after);
+  // varying color NAME = FB; returns the variable as an operand.
+  Operand save(const std::string& name);
+
+  // Control flow (varying on FB[channel] op threshold, or uniform): each path's budget is kept and the
+  // worse one wins, which is exact for a varying if and conservative for a uniform one.
+  void begin_if(const Expression& condition);
+  void begin_else();
+  void end_if();
+  // A while loop the generator proved to end within `max_iterations` at every pixel, with every value
+  // inside the loop at most `high` (the condition bounds it; a single pass through the body cannot).
+  void begin_while(const Expression& condition, int max_iterations, double high = 1);
+  void end_while();
+  // A repeat with a uniform count: `body` is written once and its budget applied `count` times.
+  void repeat(int count, const std::function<void()>& body);
+
+  int statements() const { return statements_; }
+  double fb_low() const { return fb_low_; }
+  double fb_high() const { return fb_high_; }
+  ErrorBudget budget() const;
+  std::string source() const { return builder_.source(); }
+
+ private:
+  // The FB value after a statement: its error and interval (isl clamps it to [0,1]).
+  void set_framebuffer(double units, double low, double high);
+
+  embedded::ShaderBuilder builder_;
+  bool isl_plus_;
+  bool emitting_ = true;  // false while a repeat body is replayed for the budget only
+  double fb_units_ = 0;
+  double fb_low_ = 0, fb_high_ = 0;  // FB starts as the background (0, 0, 0, 0)
+  double magnitude_ = 1;
+  bool leaves_unit_range_ = false;
+  int statements_ = 0;
+  struct OpenBranch {
+    double units_before, low_before, high_before;
+    double then_units = 0, then_low = 0, then_high = 0;
+    bool in_else = false;
+    int while_iterations = 0;  // > 0: a while loop
+    double while_high = 0;
+  };
+  std::vector<OpenBranch> branches_;
+};
+
+// One test being put together.
+struct Case {
+  std::string slug;  // file name stem, [a-z0-9_]
+  testfile::TestFile file;
+};
+
+// A test with the usual shape: one tracked surface shader, expectations from its budget.
+Case make_case(std::string slug, std::string purpose, const TrackedShader& shader, bool isl_plus,
+               std::string geometry = "quad", std::string size = "16x16");
+
+// A category folder: numbers its cases in order, marks every tenth quick, writes them.
+class Category {
+ public:
+  explicit Category(std::string name) : name_(std::move(name)) {}
+  void add(Case test);
+  const std::string& name() const { return name_; }
+  size_t size() const { return cases_.size(); }
+  // Writes ROOT/NAME/NNNN_slug.shader_test for each case after removing the folder's old test files.
+  void write(const std::string& root) const;
+
+ private:
+  std::string name_;
+  std::vector<Case> cases_;
+};
+
+// The categories, one source file each.
+void generate_language(Category& category);
+void generate_control(Category& category);
+void generate_lighting(Category& category);
+void generate_random_programs(Category& category);
+void generate_extremes(Category& category);
+void generate_stress(Category& category);
+
+// Spelling helpers shared by the categories.
+Expression constant_colour(double r, double g, double b, double a);
+Expression fb_channel(int channel);     // FB[channel]
+std::string number_slug(double value);  // 0.25 -> "0p25", for file names
+
+}  // namespace mpshade::corpus

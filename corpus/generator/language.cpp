@@ -1,0 +1,631 @@
+// corpus/language/: one construct of the language per test — every FB operator, statement, data-class
+// conversion, channel mask, built-in and relation — each in several value regimes (inside [0,1], exactly
+// 0 and 1, beyond 1 for isl+) and on several geometries.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "corpus/generator/corpus_case.h"
+
+namespace mpshade::corpus {
+
+namespace {
+
+// The regimes a constant is tried in: inside, at the ends, beyond them (isl clamps on conversion).
+const std::vector<double> value_regimes = {0, 0.25, 0.5, 1, 1.5, 3};
+const std::vector<std::string> all_geometries = {"quad", "sphere", "torus", "cube", "cylinder", "plane"};
+// Built-in textures with their value intervals (core/scene/README.md): sky's sun is 3.
+struct BuiltinTexture {
+  const char* name;
+  double high;
+};
+const std::vector<BuiltinTexture> builtin_textures = {{"ramp", 1},   {"checker", 1}, {"grid", 1},  {"noise", 1},
+                                                      {"bricks", 1}, {"sky", 3},     {"white", 1}, {"black", 1}};
+
+const char* dialect_slug(bool isl_plus) { return isl_plus ? "islp" : "isl"; }
+
+// A constant as isl sees it after the conversion to a varying colour: clamped to [0,1].
+double converted(double value, bool isl_plus) { return isl_plus ? value : std::fmin(std::fmax(value, 0.0), 1.0); }
+
+// The start of most tests: FB = texture("ramp") — on the quad R = G = B = s, A = 1.
+Operand ramp() { return leaf(embedded::texture("ramp")); }
+
+void constants(Category& category) {
+  for (bool isl_plus : {false, true}) {
+    for (double value : value_regimes) {
+      for (const char* form : {"float", "colour"}) {
+        TrackedShader shader("constant", isl_plus);
+        double shown = converted(value, isl_plus);
+        bool replicated = std::string(form) == "float";
+        Expression written = replicated ? Expression(value) : constant_colour(value, value / 2, 0, 1);
+        shader.assign(leaf(written, 0, shown));
+        std::string purpose =
+            std::string("FB = ") + (replicated ? "a float" : "a colour") + " constant " +
+            std::to_string(value).substr(0, 4) +
+            (isl_plus ? ": isl+ keeps it unclamped" : ": isl converts it to a varying colour, clamped to [0,1]");
+        category.add(
+            make_case(std::string("constant_") + form + "_" + number_slug(value) + "_" + dialect_slug(isl_plus),
+                      purpose, shader, isl_plus));
+      }
+    }
+  }
+  // The same constants on the other geometries: covered pixels only, the background stays (0,0,0,0).
+  for (const std::string& geometry : all_geometries) {
+    if (geometry == "quad") continue;
+    for (double value : value_regimes) {
+      bool isl_plus = value > 1;
+      TrackedShader shader("constant_on", isl_plus);
+      shader.assign(leaf(constant_colour(value, 0.5, 1 - std::fmin(value, 1.0), 1), 0, value));
+      category.add(
+          make_case("constant_" + number_slug(value) + "_on_" + geometry + "_" + dialect_slug(isl_plus),
+                    "FB = a constant colour on the " + geometry + ": written where the object covers the pixel", shader,
+                    isl_plus, geometry));
+    }
+  }
+}
+
+// FB op= constant for each operator, from each start value, with each operand regime.
+void operators(Category& category) {
+  struct Start {
+    const char* slug;
+    Operand value;
+  };
+  const std::vector<Start> starts = {{"ramp", ramp()},
+                                     {"zero", leaf(constant_colour(0, 0, 0, 0), 0, 0)},
+                                     {"one", leaf(constant_colour(1, 1, 1, 1), 1, 1)},
+                                     {"checker", leaf(embedded::texture("checker"))}};
+  const std::vector<std::pair<AssignOp, const char*>> ops = {{AssignOp::add, "add"},
+                                                             {AssignOp::subtract, "subtract"},
+                                                             {AssignOp::multiply, "multiply"},
+                                                             {AssignOp::divide, "divide"}};
+  for (bool isl_plus : {false, true}) {
+    for (const auto& [op, op_name] : ops) {
+      for (const Start& start : starts) {
+        for (double operand : {0.0, 0.25, 1.0, 2.0}) {
+          if (op == AssignOp::divide && operand == 0) continue;  // division by zero is an extremes test
+          if (op == AssignOp::divide && !isl_plus) continue;     // FB /= is an isl+ extension
+          TrackedShader shader("op", isl_plus);
+          shader.assign(start.value);
+          double shown = converted(operand, isl_plus);
+          // /= d is × 1/d (the lowering's own rule); isl converts d first, so d = 2 is clamped to 1.
+          double factor = op == AssignOp::divide ? 1 / (isl_plus ? operand : shown) : shown;
+          shader.combine(op, leaf(Expression(operand), std::fmin(factor, shown), std::fmax(factor, shown)));
+          std::string purpose = std::string("FB ") + lang::ast::assign_op_spelling(op) + " " +
+                                std::to_string(operand).substr(0, 4) + " from FB = " + start.slug +
+                                (isl_plus ? " (isl+: no clamp)" : " (isl: operand and result clamped to [0,1])");
+          category.add(make_case(std::string("op_") + op_name + "_" + start.slug + "_" + number_slug(operand) + "_" +
+                                     dialect_slug(isl_plus),
+                                 purpose, shader, isl_plus));
+        }
+      }
+    }
+  }
+  // The operators on every geometry, with textures that vary across the surface.
+  for (const std::string& geometry : all_geometries) {
+    for (const auto& [op, op_name] : ops) {
+      for (const char* texture : {"noise", "bricks"}) {
+        const bool isl_plus = op == AssignOp::divide;  // FB /= is an isl+ extension
+        TrackedShader shader("op_on", isl_plus);
+        shader.assign(leaf(embedded::texture(texture)));
+        shader.combine(op, isl_plus ? leaf(Expression(2), 0.5, 0.5) : leaf(constant_colour(0.5, 0.25, 0.75, 1)));
+        category.add(make_case(std::string("op_") + op_name + "_" + texture + "_on_" + geometry,
+                               std::string("FB ") + lang::ast::assign_op_spelling(op) + " a constant over texture(\"" +
+                                   texture + "\") on the " + geometry + ": per-channel arithmetic off the quad",
+                               shader, isl_plus, geometry));
+      }
+    }
+  }
+}
+
+void channel_masks(Category& category) {
+  const std::vector<std::string> masks = {"r", "g", "b", "a", "rg", "gb", "ba", "ra", "rgb", "gba", "rba"};
+  const std::vector<std::pair<AssignOp, const char*>> ops = {{AssignOp::assign, "assign"},
+                                                             {AssignOp::add, "add"},
+                                                             {AssignOp::subtract, "subtract"},
+                                                             {AssignOp::multiply, "multiply"}};
+  for (const std::string& mask : masks) {
+    for (const auto& [op, op_name] : ops) {
+      for (const char* start : {"ramp", "checker"}) {
+        TrackedShader shader("mask", false);
+        shader.assign(leaf(embedded::texture(start)));
+        Operand value = leaf(constant_colour(0.75, 0.5, 0.25, 0.125), 0.125, 0.75);
+        if (op == AssignOp::assign) {
+          shader.assign(value, mask);
+        } else {
+          shader.combine(op, value, mask);
+        }
+        category.add(make_case("mask_" + mask + "_" + op_name + "_" + start,
+                               std::string("FB.") + mask + " " + lang::ast::assign_op_spelling(op) +
+                                   " a colour over texture(\"" + start + "\"): only the masked channels change",
+                               shader, false));
+      }
+    }
+  }
+}
+
+// Uniform and parameter values used as varying colours: the conversion and isl's clamp.
+void conversions(Category& category) {
+  for (bool isl_plus : {false, true}) {
+    for (double value : {-1.0, -0.25, 0.0, 0.5, 1.0, 1.25, 8.0}) {
+      // uniform float variable → varying colour
+      {
+        TrackedShader shader("uniform_to_varying", isl_plus);
+        Expression u = shader.builder().declare(DataClass::uniform, BaseType::float_, "u", Expression(value));
+        double shown = converted(value, isl_plus);
+        shader.assign(leaf(u, shown, shown));
+        category.add(make_case("convert_uniform_float_" + number_slug(value) + "_" + dialect_slug(isl_plus),
+                               "a uniform float variable assigned to FB: replicated to four channels" +
+                                   std::string(isl_plus ? ", unclamped (isl+)" : ", clamped to [0,1] (isl)"),
+                               shader, isl_plus));
+      }
+      // parameter float set from the scene → varying colour, multiplied into a texture
+      {
+        TrackedShader shader("parameter_to_varying", isl_plus);
+        Expression p = shader.parameter(BaseType::float_, "p", Expression(0.5));
+        double shown = converted(value, isl_plus);
+        shader.assign(ramp());
+        shader.combine(AssignOp::multiply, leaf(p, std::fmin(shown, 0.0), std::fmax(shown, 0.0)));
+        Case test = make_case("convert_parameter_float_" + number_slug(value) + "_" + dialect_slug(isl_plus),
+                              "FB *= a parameter float set by the scene: parameter to varying conversion" +
+                                  std::string(isl_plus ? " (isl+)" : " with isl's clamp"),
+                              shader, isl_plus);
+        char setting[48];
+        std::snprintf(setting, sizeof setting, "p=%g", value);
+        test.file.parameters.push_back(setting);
+        category.add(std::move(test));
+      }
+      // parameter colour → FB += it
+      {
+        TrackedShader shader("parameter_colour", isl_plus);
+        Expression p = shader.parameter(BaseType::color, "c", constant_colour(value, value / 2, value / 4, 1));
+        double shown = converted(value, isl_plus);
+        shader.assign(leaf(constant_colour(0.125, 0.125, 0.125, 0.125), 0.125, 0.125));
+        shader.combine(AssignOp::add, leaf(p, std::fmin(shown / 4, 0.0), std::fmax(std::fmax(shown, 1.0), 0.0)));
+        category.add(make_case("convert_parameter_colour_" + number_slug(value) + "_" + dialect_slug(isl_plus),
+                               "FB += a parameter colour (its default): per-channel conversion" +
+                                   std::string(isl_plus ? " (isl+)" : ", each channel clamped (isl)"),
+                               shader, isl_plus));
+      }
+      // uniform float in a colour expression: float → colour replicated inside uniform arithmetic
+      {
+        TrackedShader shader("float_to_colour", isl_plus);
+        Expression c = shader.builder().declare(DataClass::uniform, BaseType::color, "c",
+                                                constant_colour(0.25, 0.5, 0.75, 1) * Expression(value));
+        double shown = converted(value, isl_plus);
+        shader.assign(leaf(c, std::fmin(shown * 0.25, 0.0), std::fmax(shown, 0.0)));
+        category.add(make_case("convert_float_times_colour_" + number_slug(value) + "_" + dialect_slug(isl_plus),
+                               "a uniform colour times a float (float → colour, replicated) assigned to FB", shader,
+                               isl_plus));
+      }
+    }
+  }
+}
+
+// The math built-ins on uniform arguments: folded at compile time, the result converted to a colour.
+void uniform_math(Category& category) {
+  struct Math {
+    const char* name;
+    int arity;
+    std::vector<std::vector<double>> regimes;  // argument lists: inside [0,1], at the ends, beyond
+  };
+  const std::vector<Math> functions = {
+      {"abs", 1, {{0.25}, {0}, {-1}, {-3}}},
+      {"acos", 1, {{0.5}, {1}, {0}, {-1}}},
+      {"asin", 1, {{0.5}, {1}, {0}, {-0.5}}},
+      {"atan", 1, {{0.5}, {0}, {4}, {-4}}},
+      {"atan", 2, {{0.5, 1}, {1, 0}, {0, 1}, {-1, -1}}},
+      {"ceil", 1, {{0.25}, {0}, {1}, {2.5}}},
+      {"clamp", 3, {{0.5, 0, 1}, {-1, 0, 1}, {2, 0, 1}, {0.75, 0.25, 0.5}}},
+      {"cos", 1, {{0.5}, {0}, {3.14159}, {10}}},
+      {"exp", 1, {{0.5}, {0}, {-1}, {2}}},
+      {"floor", 1, {{0.75}, {1}, {0}, {2.5}}},
+      {"log", 1, {{0.5}, {1}, {2.718281828}, {100}}},
+      {"max", 2, {{0.25, 0.75}, {0, 1}, {1, 0}, {2, 3}}},
+      {"min", 2, {{0.25, 0.75}, {0, 1}, {1, 0}, {2, 3}}},
+      {"mod", 2, {{0.75, 0.5}, {1, 1}, {0, 1}, {5.5, 2}}},
+      {"pow", 2, {{0.5, 2}, {0, 1}, {1, 8}, {2, 3}}},
+      {"round", 1, {{0.5}, {0.25}, {1}, {2.5}}},
+      {"sign", 1, {{0.5}, {0}, {-2}, {3}}},
+      {"sin", 1, {{0.5}, {0}, {1.5708}, {-1}}},
+      {"smoothstep", 3, {{0, 1, 0.5}, {0, 1, 0}, {0, 1, 1}, {0.25, 0.75, 2}}},
+      {"sqrt", 1, {{0.25}, {0}, {1}, {9}}},
+      {"step", 2, {{0.5, 0.75}, {0.5, 0.25}, {0, 0}, {1, 2}}},
+      {"tan", 1, {{0.5}, {0}, {1}, {-0.5}}},
+  };
+  for (const Math& function : functions) {
+    int regime_index = 0;
+    for (const std::vector<double>& arguments : function.regimes) {
+      for (bool isl_plus : {false, true}) {
+        if (isl_plus && regime_index != 3) continue;  // isl+ only where values may leave [0,1]
+        TrackedShader shader("uniform_math", isl_plus);
+        std::vector<Expression> call_arguments(arguments.begin(), arguments.end());
+        Expression value = embedded::call(function.name, call_arguments);
+        Expression u = shader.builder().declare(DataClass::uniform, BaseType::float_, "u", value);
+        // The generator does not evaluate the function: it bounds it, as the error model needs only
+        // the interval. Every argument list here gives |result| ≤ 8 (the largest: pow(2, 3), exp(2)).
+        const double high = 8;
+        shader.assign(leaf(constant_colour(0, 0, 0, 1) + u * constant_colour(1, 0.5, 0.25, 0), isl_plus ? -high : 0,
+                           isl_plus ? high : 1));
+        std::string argument_slug;
+        for (double argument : arguments) argument_slug += "_" + number_slug(argument);
+        category.add(make_case(std::string("math_") + function.name + std::to_string(function.arity) + argument_slug +
+                                   "_" + dialect_slug(isl_plus),
+                               std::string(function.name) +
+                                   "() on uniform arguments (folded at compile time) as a colour" +
+                                   (regime_index == 0  ? ", arguments inside [0,1]"
+                                    : regime_index < 3 ? ", arguments at the ends of [0,1]"
+                                                       : ", arguments beyond [0,1]"),
+                               shader, isl_plus));
+      }
+      ++regime_index;
+    }
+  }
+}
+
+// Uniform arithmetic of floats, colours and matrices, indexing, and uniform relations.
+void uniform_arithmetic(Category& category) {
+  struct Expr {
+    const char* slug;
+    const char* meaning;
+    Expression value;  // a uniform colour expression with channels in [0,1]
+  };
+  Expression c = constant_colour(0.25, 0.5, 0.75, 1);
+  Expression m = embedded::call("scale", {0.5, 0.25, 2});
+  const std::vector<Expr> expressions = {
+      {"float_sum", "uniform float +", Expression(0.25) + 0.5},
+      {"float_difference", "uniform float −", Expression(0.75) - 0.5},
+      {"float_product", "uniform float *", Expression(0.5) * 0.5},
+      {"float_quotient", "uniform float /", Expression(0.75) / 3},
+      {"float_negation", "unary − of a uniform float", -(-Expression(0.5))},
+      {"precedence", "precedence: a + b * c − d / e", Expression(0.125) + Expression(0.25) * 2 - Expression(0.5) / 4},
+      {"parentheses", "parentheses: (a + b) * c", (Expression(0.125) + 0.25) * 2},
+      {"colour_sum", "uniform colour +", c + constant_colour(0.25, 0.25, 0, 0)},
+      {"colour_difference", "uniform colour −", c - constant_colour(0.25, 0.25, 0.25, 0)},
+      {"colour_product", "uniform colour * colour", c * c},
+      {"colour_quotient", "uniform colour / float", c / 2},
+      {"colour_channel", "a colour channel c[i] as a float", Expression(c[Expression(2)])},
+      {"colour_channel_fraction", "a colour channel index is floor(i): c[1.75] is c[1]",
+       Expression(c[Expression(1.75)])},
+      {"matrix_row", "a matrix row m[i] as a colour", Expression(m[Expression(1)])},
+      {"matrix_element", "a matrix element m[i][j] is element floor(4i + j)",
+       Expression(m[Expression(0)][Expression(0)])},
+      {"matrix_element_fraction", "m[0.5][0] is element floor(2) = m[0][2] = 0 (spec V.A)",
+       Expression(m[Expression(0.5)][Expression(0)])},
+      {"matrix_product_row", "a row of a matrix product", Expression((m * m)[Expression(0)])},
+      {"matrix_sum_row", "a row of a matrix sum", Expression((m + m)[Expression(1)] * 0.5)},
+      {"matrix_difference_row", "a row of a matrix difference", Expression((m - m * 0.5)[Expression(2)] * 0.5)},
+      {"time_and_frame", "the predefined frame and time (frame 0: both 0)",
+       Expression(embedded::variable("time")) + 0.5},
+      {"pi", "the predefined pi", Expression(embedded::variable("pi")) / 4},
+  };
+  for (const Expr& entry : expressions) {
+    for (const std::string& geometry : {std::string("quad"), std::string("sphere")}) {
+      TrackedShader shader("uniform_arithmetic", false);
+      Expression u = entry.value;
+      shader.assign(ramp());
+      shader.combine(AssignOp::multiply, leaf(u));
+      category.add(make_case(std::string("uniform_") + entry.slug + "_" + geometry,
+                             std::string(entry.meaning) + " multiplied into texture(\"ramp\") on the " + geometry,
+                             shader, false, geometry));
+    }
+  }
+  // Uniform relations, each true and false, as the condition of a uniform if.
+  struct Relation {
+    const char* slug;
+    Expression condition;
+    bool holds;
+  };
+  Expression a(0.25), b(0.75);
+  const std::vector<Relation> relations = {
+      {"less_true", a < b, true},
+      {"less_false", b < a, false},
+      {"less_equal_true", a <= a, true},
+      {"less_equal_false", b <= a, false},
+      {"greater_true", b > a, true},
+      {"greater_false", a > b, false},
+      {"greater_equal_true", b >= b, true},
+      {"greater_equal_false", a >= b, false},
+      {"equal_true", a == a, true},
+      {"equal_false", a == b, false},
+      {"not_equal_true", a != b, true},
+      {"not_equal_false", a != a, false},
+      {"and_true", a < b && b > a, true},
+      {"and_false", a < b && a > b, false},
+      {"or_true", a > b || a < b, true},
+      {"or_false", a > b || b < a, false},
+      {"not_true", !(a > b), true},
+      {"not_false", !(a < b), false},
+      {"colour_equal_all", constant_colour(1, 2, 3, 4) == constant_colour(1, 2, 3, 4), true},
+      {"colour_equal_one_differs", constant_colour(1, 2, 3, 4) == constant_colour(1, 2, 3, 5), false},
+      {"colour_not_equal_any", constant_colour(1, 2, 3, 4) != constant_colour(1, 2, 3, 5), true},
+      {"string_equal", embedded::string_literal("a") == embedded::string_literal("a"), true},
+      {"string_not_equal", embedded::string_literal("a") != embedded::string_literal("a"), false},
+  };
+  for (const Relation& relation : relations) {
+    TrackedShader shader("uniform_relation", false);
+    shader.assign(leaf(constant_colour(0.25, 0.25, 0.25, 1)));
+    shader.begin_if(relation.condition);
+    shader.assign(ramp());
+    shader.begin_else();
+    shader.assign(leaf(embedded::texture("checker")));
+    shader.end_if();
+    category.add(make_case(std::string("relation_") + relation.slug,
+                           std::string("uniform if on a relation that is ") + (relation.holds ? "true" : "false") +
+                               ": the compiler takes one branch, the reference tests it per pixel",
+                           shader, false));
+  }
+}
+
+// Varying if on each relation, channel and a threshold between pixel values of the ramp.
+void varying_relations(Category& category) {
+  // On the 16-pixel quad the ramp's pixel values are (x + 0.5)/16: a threshold k/16 is 1/32 from every
+  // one, far more than the error of the one store before the test (≤ 2⁻¹⁰ at fp16, 0.5/255 at rgba8), and
+  // exact in binary16, so no pixel can take the other branch at any precision.
+  const std::vector<std::pair<const char*, int>> relations = {
+      {"greater", 0}, {"greater_equal", 1}, {"less", 2}, {"less_equal", 3}};
+  for (const auto& [slug, which] : relations) {
+    for (int channel = 0; channel < 3; ++channel) {
+      for (int k : {0, 4, 8, 12, 16}) {
+        TrackedShader shader("varying_relation", false);
+        shader.assign(ramp());  // R = G = B = s: every colour channel can be the tested one
+        double threshold = k / 16.0;
+        Expression fb = fb_channel(channel);
+        Expression condition = which == 0   ? fb > threshold
+                               : which == 1 ? fb >= threshold
+                               : which == 2 ? fb < threshold
+                                            : fb <= threshold;
+        shader.begin_if(condition);
+        shader.assign(leaf(constant_colour(1, 0.5, 0, 1)));
+        shader.begin_else();
+        shader.combine(AssignOp::multiply, leaf(constant_colour(0.5, 0.5, 1, 1)));
+        shader.end_if();
+        category.add(make_case(std::string("varying_if_") + slug + "_channel" + std::to_string(channel) + "_at_" +
+                                   std::to_string(k) + "_16",
+                               std::string("varying if (FB[") + std::to_string(channel) + "] " + slug +
+                                   " k/16) on the ramp: threshold between pixel values, at 0 and at 1 too",
+                               shader, false));
+      }
+    }
+  }
+  // The alpha channel: ramp's alpha is 1, so FB.a = ramp's red gives a channel to test.
+  for (int k : {2, 7, 9, 14}) {
+    TrackedShader shader("alpha_relation", false);
+    shader.assign(ramp());
+    shader.assign(leaf(embedded::texture("ramp")), "a");
+    shader.begin_if(fb_channel(3) > k / 16.0);
+    shader.assign(leaf(constant_colour(0, 0, 1, 1)), "rgb");
+    shader.end_if();
+    category.add(make_case("varying_if_alpha_at_" + std::to_string(k) + "_16",
+                           "varying if on FB[3] (alpha) after FB.a = texture: the alpha channel as the tested one",
+                           shader, false));
+  }
+  // A parameter threshold (a hidden parameter in the compiler).
+  for (double threshold : {0.25, 0.5, 0.75}) {
+    TrackedShader shader("parameter_relation", false);
+    Expression p = shader.parameter(BaseType::float_, "t", Expression(threshold));
+    shader.assign(ramp());
+    shader.begin_if(fb_channel(0) > p);
+    shader.assign(leaf(constant_colour(1, 1, 0, 1)));
+    shader.end_if();
+    category.add(make_case("varying_if_parameter_threshold_" + number_slug(threshold),
+                           "varying if (FB[0] > parameter t): the threshold is a parameter", shader, false));
+  }
+}
+
+void textures(Category& category) {
+  for (const BuiltinTexture& texture : builtin_textures) {
+    for (const std::string& geometry : all_geometries) {
+      for (bool isl_plus : {false, true}) {
+        if (isl_plus && texture.high <= 1) continue;  // only sky differs between the dialects
+        TrackedShader shader("texture", isl_plus);
+        shader.assign(leaf(embedded::texture(texture.name), 0, isl_plus ? texture.high : 1));
+        category.add(make_case(
+            std::string("texture_") + texture.name + "_on_" + geometry + "_" + dialect_slug(isl_plus),
+            std::string("FB = texture(\"") + texture.name + "\") with the " + geometry + "'s texture coordinates" +
+                (texture.high > 1 ? (isl_plus ? ", sun above 1 kept (isl+)" : ", sun clamped to 1 (isl)") : ""),
+            shader, isl_plus, geometry));
+      }
+    }
+  }
+  // Texture coordinate matrices (the spec's xform).
+  struct Xform {
+    const char* slug;
+    Expression matrix;
+  };
+  const std::vector<Xform> xforms = {
+      {"scale2", embedded::call("scale", {2, 2, 1})},
+      {"scale_half", embedded::call("scale", {0.5, 0.5, 1})},
+      {"translate", embedded::call("translate", {0.25, 0.5, 0})},
+      {"rotate", embedded::call("rotate", {0, 0, 1, 0.5})},
+      {"product", embedded::call("scale", {2, 1, 1}) * embedded::call("translate", {0.125, 0, 0})},
+      {"inverse", embedded::call("inverse", {embedded::call("scale", {0.5, 0.5, 1})})},
+  };
+  for (const Xform& xform : xforms) {
+    for (const char* texture : {"checker", "noise", "bricks"}) {
+      for (const std::string& geometry : {std::string("quad"), std::string("sphere")}) {
+        TrackedShader shader("texture_xform", false);
+        shader.assign(leaf(embedded::texture(texture, xform.matrix)));
+        category.add(make_case(std::string("texture_") + texture + "_xform_" + xform.slug + "_on_" + geometry,
+                               std::string("texture(\"") + texture + "\", " + xform.slug +
+                                   " matrix): coordinates transformed before the lookup, on the " + geometry,
+                               shader, false, geometry));
+      }
+    }
+  }
+}
+
+// blend, over and under with operands of several alphas.
+void compositing(Category& category) {
+  struct Operands {
+    const char* slug;
+    Operand value;
+  };
+  const std::vector<Operands> operands = {{"opaque", leaf(constant_colour(0.75, 0.5, 0.25, 1))},
+                                          {"half_alpha", leaf(constant_colour(0.75, 0.5, 0.25, 0.5))},
+                                          {"clear", leaf(constant_colour(0.75, 0.5, 0.25, 0))},
+                                          {"texture", leaf(embedded::texture("bricks"))}};
+  for (const char* function : {"blend", "over", "under"}) {
+    for (const Operands& operand : operands) {
+      for (const char* start : {"ramp", "half", "checker"}) {
+        TrackedShader shader("composite", false);
+        if (std::string(start) == "half") {
+          shader.assign(leaf(constant_colour(0.5, 0.5, 0.5, 0.5)));
+        } else {
+          shader.assign(leaf(embedded::texture(start)));
+        }
+        shader.fb_function(function, operand.value);
+        category.add(make_case(std::string(function) + "_" + operand.slug + "_over_" + start,
+                               std::string("FB = ") + function + "(FB, " + operand.slug + " colour) from " + start +
+                                   ": the compositing built-in's formula",
+                               shader, false));
+      }
+    }
+  }
+}
+
+// transform(FB, m) with matrices of several norms, in isl (clamped) and isl+.
+void transforms(Category& category) {
+  struct ColourMatrix {
+    const char* slug;
+    const char* meaning;
+    Expression matrix;
+    double gain;       // max over output channels of Σ |m[i][j]| (FB as a row vector)
+    double magnitude;  // bound on the result for FB in [0,1]
+  };
+  auto m = [](std::vector<Expression> e) { return embedded::call("matrix", e); };
+  const std::vector<ColourMatrix> matrices = {
+      {"identity", "identity", m({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}), 1, 1},
+      {"grey", "luminance to every colour channel",
+       m({0.25, 0.25, 0.25, 0, 0.5, 0.5, 0.5, 0, 0.25, 0.25, 0.25, 0, 0, 0, 0, 1}), 1, 1},
+      {"swap", "channel swap r↔b", m({0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1}), 1, 1},
+      {"alpha_to_rgb", "alpha into every channel", m({0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1}), 1, 1},
+      {"scale_half", "scale(0.5, 0.5, 0.5)", embedded::call("scale", {0.5, 0.5, 0.5}), 1, 1},
+      {"scale_two", "scale(2, 2, 2): beyond 1", embedded::call("scale", {2, 2, 2}), 2, 2},
+      {"translate", "translate: adds the last row (alpha = 1)", embedded::call("translate", {0.25, -0.25, 0.5}), 1.5,
+       1.5},
+      {"rotate", "rotate about z by 0.5 rad", embedded::call("rotate", {0, 0, 1, 0.5}), 1.36, 1.36},
+      {"negate", "negation (isl: clamps to 0)", embedded::call("scale", {-1, -1, -1}), 1, 1},
+  };
+  for (const ColourMatrix& matrix : matrices) {
+    for (bool isl_plus : {false, true}) {
+      for (const char* start : {"ramp", "bricks"}) {
+        TrackedShader shader("transform", isl_plus);
+        shader.assign(leaf(embedded::texture(start)));
+        shader.transform(matrix.matrix, matrix.gain, matrix.magnitude);
+        category.add(make_case(std::string("transform_") + matrix.slug + "_" + start + "_" + dialect_slug(isl_plus),
+                               std::string("FB = transform(FB, ") + matrix.meaning + ") on texture(\"" + start + "\")" +
+                                   (isl_plus ? " (isl+: unclamped)" : " (isl: clamped)"),
+                               shader, isl_plus));
+      }
+    }
+  }
+}
+
+// lookup(FB, table) with float and colour tables of several sizes and shapes, at the table's edges.
+void lookups(Category& category) {
+  struct Shape {
+    const char* slug;
+    double (*f)(double);
+  };
+  const std::vector<Shape> shapes = {{"identity", [](double x) { return x; }},
+                                     {"invert", [](double x) { return 1 - x; }},
+                                     {"square", [](double x) { return x * x; }},
+                                     {"step", [](double x) { return x < 0.5 ? 0.0 : 1.0; }}};
+  for (const Shape& shape : shapes) {
+    for (int size : {2, 3, 16, 256}) {
+      for (const char* start : {"ramp", "checker"}) {
+        TrackedShader shader("lookup", false);
+        std::vector<Expression> entries;
+        double slope = 0, previous = shape.f(0);
+        for (int i = 0; i < size; ++i) {
+          double value = shape.f(static_cast<double>(i) / (size - 1));
+          entries.emplace_back(value);
+          if (i > 0) slope = std::fmax(slope, std::fabs(value - previous) * (size - 1));
+          previous = value;
+        }
+        Expression table = shader.declare_table(BaseType::float_, "table", entries);
+        shader.assign(leaf(embedded::texture(start)));
+        shader.lookup(table, slope, 1);
+        category.add(make_case(std::string("lookup_") + shape.slug + "_" + std::to_string(size) + "_" + start,
+                               std::string("FB = lookup(FB, a ") + std::to_string(size) + "-entry " + shape.slug +
+                                   " float table) from " + start + ": linear between entries, 0 and 1 at the ends",
+                               shader, false));
+      }
+    }
+  }
+  // Colour tables: each channel looks up its own channel of the entries.
+  for (int size : {2, 4, 8}) {
+    TrackedShader shader("lookup_colour", false);
+    std::vector<Expression> entries;
+    for (int i = 0; i < size; ++i) {
+      double t = static_cast<double>(i) / (size - 1);
+      entries.push_back(constant_colour(t, 1 - t, t * t, 1));
+    }
+    Expression table = shader.declare_table(BaseType::color, "table", entries);
+    shader.assign(ramp());
+    shader.lookup(table, 2, 1);  // the steepest channel, t², rises by at most 2·Δt per entry step
+    category.add(make_case("lookup_colour_table_" + std::to_string(size),
+                           "FB = lookup(FB, a colour table): each channel indexes its own channel of the entries",
+                           shader, false));
+  }
+}
+
+// Statements and declarations that are not FB operators: blocks, several names, functions, tables.
+void statements(Category& category) {
+  {
+    TrackedShader shader("block", false);
+    shader.builder().declare(DataClass::uniform, BaseType::float_, "k", Expression(0.5));
+    shader.assign(ramp());
+    shader.combine(AssignOp::multiply, leaf(embedded::variable("k")));
+    category.add(make_case("statement_uniform_declaration",
+                           "a uniform local declared with a value and used in FB *=", shader, false));
+  }
+  for (int uses = 1; uses <= 4; ++uses) {
+    TrackedShader shader("user_function", false);
+    embedded::ShaderBuilder& builder = shader.builder();
+    Expression k = builder.declare(DataClass::uniform, BaseType::float_, "k", Expression(1));
+    for (int i = 0; i < uses; ++i) builder.assign(k, k * 0.5);
+    shader.assign(ramp());
+    shader.combine(AssignOp::add, leaf(k, 0, 0.5));
+    category.add(make_case("statement_uniform_assignment_" + std::to_string(uses),
+                           "a uniform variable assigned " + std::to_string(uses) + " times (k = k * 0.5) before use",
+                           shader, false));
+  }
+  for (double value : {0.0, 0.25, 1.0}) {
+    TrackedShader shader("saved", false);
+    shader.assign(ramp());
+    Operand saved = shader.save("saved");
+    shader.assign(leaf(Expression(value), value, value));
+    shader.combine(AssignOp::add, saved);
+    category.add(make_case("statement_varying_variable_" + number_slug(value),
+                           "varying color v = FB saved, FB overwritten, FB += v: a varying variable is restored",
+                           shader, false));
+  }
+  for (int count = 0; count <= 4; ++count) {
+    TrackedShader shader("repeat", false);
+    shader.assign(leaf(constant_colour(1, 1, 1, 1), 1, 1));
+    shader.repeat(count, [&] { shader.combine(AssignOp::multiply, leaf(Expression(0.75), 0.75, 0.75)); });
+    category.add(make_case(
+        "statement_repeat_" + std::to_string(count),
+        "repeat (" + std::to_string(count) + ") FB *= 0.75: a uniform repeat unrolled, zero runs none", shader, false));
+  }
+}
+
+}  // namespace
+
+void generate_language(Category& category) {
+  constants(category);
+  operators(category);
+  channel_masks(category);
+  conversions(category);
+  uniform_math(category);
+  uniform_arithmetic(category);
+  varying_relations(category);
+  textures(category);
+  compositing(category);
+  transforms(category);
+  lookups(category);
+  statements(category);
+}
+
+}  // namespace mpshade::corpus

@@ -1,0 +1,203 @@
+// corpus/lighting/: the lighting built-ins ambient(), diffuse(), specular(e) over every light kind
+// (ambient, distant, point) and count 1–8, with colours, and the texture built-ins texture(),
+// project(), environment() with matrices, on sphere, torus, cube, cylinder, plane and quad (48×48).
+//
+// Lighting terms are computed per fragment in binary32 (refrender/README.md, "Lighting") and stored
+// once: 0 units of their own plus the statement's store, so the error model treats them as leaves. The
+// sums are clamped to [0,1] by isl; their interval before that is [0, Σ light colours].
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "corpus/generator/corpus_case.h"
+
+namespace mpshade::corpus {
+
+namespace {
+
+const std::vector<std::string> geometries = {"sphere", "torus", "cube", "cylinder", "plane", "quad"};
+const char* const lighting_size = "48x48";
+
+// A deterministic light of a kind, its colour summing with the others to at most `share` per channel.
+std::string light_setting(const std::string& kind, Random& random, double share) {
+  char text[128];
+  double r = share * random.dyadic(0.25, 1), g = share * random.dyadic(0.25, 1), b = share * random.dyadic(0.25, 1);
+  if (kind == "ambient") {
+    std::snprintf(text, sizeof text, "ambient:%g,%g,%g", r, g, b);
+  } else {
+    // Directions and positions in front of the objects (the camera is at +z), never behind them all.
+    double x = random.dyadic(-2, 2), y = random.dyadic(-2, 2), z = random.dyadic(0.5, 3);
+    std::snprintf(text, sizeof text, "%s:%g,%g,%g:%g,%g,%g", kind.c_str(), x, y, z, r, g, b);
+  }
+  return text;
+}
+
+void light_kinds_and_counts(Category& category) {
+  Random random(0x11'6447);
+  struct Mix {
+    const char* slug;
+    std::vector<std::string> kinds;  // cycled through for the count
+  };
+  const std::vector<Mix> mixes = {{"distant", {"distant"}},
+                                  {"point", {"point"}},
+                                  {"ambient_distant", {"ambient", "distant"}},
+                                  {"mixed", {"distant", "point", "ambient"}}};
+  for (int count = 1; count <= 8; ++count) {
+    for (const Mix& mix : mixes) {
+      for (size_t g = 0; g < geometries.size(); ++g) {
+        // Not every combination: two geometries per (count, mix), rotating, so every geometry meets every count.
+        if ((static_cast<size_t>(count) + g) % 3 != 0) continue;
+        const std::string& geometry = geometries[g];
+        std::vector<std::string> lights;
+        for (int i = 0; i < count; ++i) {
+          lights.push_back(light_setting(mix.kinds[static_cast<size_t>(i) % mix.kinds.size()], random, 1.5 / count));
+        }
+        TrackedShader shader("lit", false);
+        shader.assign(leaf(embedded::diffuse()));
+        shader.combine(AssignOp::add, leaf(embedded::call("ambient")));
+        shader.combine(AssignOp::multiply, leaf(constant_colour(0.9, 0.8, 0.7, 1)));
+        Case test = make_case("lights_" + std::to_string(count) + "_" + mix.slug + "_on_" + geometry,
+                              "diffuse() + ambient() with " + std::to_string(count) + " " + mix.slug +
+                                  " light(s) on the " + geometry + ": each kind summed, isl clamps the sum",
+                              shader, false, geometry, lighting_size);
+        test.file.lights = lights;
+        category.add(std::move(test));
+      }
+    }
+  }
+}
+
+void lighting_terms(Category& category) {
+  Random random(0x7E'4315);
+  for (const std::string& geometry : geometries) {
+    // specular(e) for several exponents, alone and added to a diffuse base.
+    for (double exponent : {0.0, 1.0, 2.0, 8.0, 20.0, 64.0, 128.0}) {
+      for (bool with_diffuse : {false, true}) {
+        TrackedShader shader("specular", false);
+        if (with_diffuse) {
+          shader.assign(leaf(embedded::diffuse()));
+          shader.combine(AssignOp::multiply, leaf(constant_colour(0.5, 0.4, 0.3, 1)));
+          shader.combine(AssignOp::add, leaf(embedded::specular(exponent)));
+        } else {
+          shader.assign(leaf(embedded::specular(exponent)));
+        }
+        Case test =
+            make_case("specular_" + number_slug(exponent) + (with_diffuse ? "_plus_diffuse" : "") + "_on_" + geometry,
+                      "specular(" + number_slug(exponent) + ")" + (with_diffuse ? " over a diffuse base" : "") +
+                          " on the " + geometry + ": Blinn-Phong highlight, 0^0 = 1",
+                      shader, false, geometry, lighting_size);
+        test.file.lights = {light_setting("distant", random, 0.8), light_setting("point", random, 0.5)};
+        category.add(std::move(test));
+      }
+    }
+    // ambient() alone with one to three ambient lights (constant over the object).
+    for (int count = 1; count <= 3; ++count) {
+      TrackedShader shader("ambient", false);
+      shader.assign(leaf(embedded::call("ambient")));
+      Case test = make_case("ambient_" + std::to_string(count) + "_on_" + geometry,
+                            "ambient() with " + std::to_string(count) + " ambient lights on the " + geometry +
+                                ": their colours summed, no direction",
+                            shader, false, geometry, lighting_size);
+      for (int i = 0; i < count; ++i) test.file.lights.push_back(light_setting("ambient", random, 1.0 / count));
+      category.add(std::move(test));
+    }
+    // Coloured diffuse: a light colour times a surface colour, and a light behind the object.
+    for (int variant = 0; variant < 3; ++variant) {
+      TrackedShader shader("coloured", false);
+      shader.assign(leaf(embedded::diffuse()));
+      shader.combine(AssignOp::multiply, leaf(constant_colour(0.25 * (variant + 1), 0.9, 0.5, 1)));
+      Case test = make_case("diffuse_coloured_" + std::to_string(variant) + "_on_" + geometry,
+                            "diffuse() from a coloured light times a surface colour on the " + geometry, shader, false,
+                            geometry, lighting_size);
+      test.file.lights = {variant == 2 ? std::string("distant:0,0,-1:1,1,1") : light_setting("distant", random, 1)};
+      if (variant == 2)
+        test.file.purpose = "diffuse() from a light behind the " + geometry + ": max(0, N·L) is 0 where it faces away";
+      category.add(std::move(test));
+    }
+  }
+}
+
+void texture_mapping(Category& category) {
+  Random random(0x7E'C5);
+  struct Xform {
+    const char* slug;
+    Expression matrix;
+  };
+  const std::vector<Xform> xforms = {
+      {"identity", embedded::call("scale", {1, 1, 1})},
+      {"scale", embedded::call("scale", {0.5, 0.5, 0.5})},
+      {"translate", embedded::call("translate", {0.5, 0.5, 0})},
+      {"rotate", embedded::call("rotate", {0, 0, 1, 0.7})},
+      {"scale_translate", embedded::call("scale", {0.25, 0.25, 1}) * embedded::call("translate", {0.5, 0.5, 0})},
+  };
+  const std::vector<std::string> textures = {"checker", "grid", "noise", "bricks", "ramp"};
+  for (const std::string& geometry : geometries) {
+    // texture(name, xform) lit by one distant light.
+    for (size_t i = 0; i < xforms.size(); ++i) {
+      const std::string& texture = textures[i % textures.size()];
+      TrackedShader shader("textured", false);
+      shader.assign(leaf(embedded::texture(texture, xforms[i].matrix)));
+      shader.combine(AssignOp::multiply, leaf(embedded::diffuse()));
+      Case test = make_case("texture_" + texture + "_" + xforms[i].slug + "_lit_on_" + geometry,
+                            "texture(\"" + texture + "\", " + xforms[i].slug + ") * diffuse() on the " + geometry,
+                            shader, false, geometry, lighting_size);
+      test.file.lights = {light_setting("distant", random, 1)};
+      category.add(std::move(test));
+    }
+    // project(name, xform): parallel projection of the world position down z.
+    for (size_t i = 0; i < xforms.size(); ++i) {
+      const std::string& texture = textures[(i + 2) % textures.size()];
+      TrackedShader shader("projected", false);
+      shader.assign(leaf(embedded::call("project", {embedded::string_literal(texture), xforms[i].matrix})));
+      category.add(make_case("project_" + texture + "_" + xforms[i].slug + "_on_" + geometry,
+                             "project(\"" + texture + "\", " + xforms[i].slug + ") on the " + geometry +
+                                 ": texture coordinates from the position",
+                             shader, false, geometry, lighting_size));
+    }
+    {
+      TrackedShader shader("projected_plain", false);
+      shader.assign(leaf(embedded::call("project", {embedded::string_literal("checker")})));
+      category.add(make_case("project_checker_plain_on_" + geometry,
+                             "project(\"checker\") without a matrix on the " + geometry, shader, false, geometry,
+                             lighting_size));
+    }
+    // environment(name): a sphere map of the reflected view vector; sky's sun above 1 in isl+.
+    for (bool isl_plus : {false, true}) {
+      for (const char* texture : {"sky", "checker"}) {
+        TrackedShader shader("environment", isl_plus);
+        double high = std::string(texture) == "sky" && isl_plus ? 3 : 1;
+        shader.assign(leaf(embedded::call("environment", {embedded::string_literal(texture)}), 0, high));
+        category.add(
+            make_case(std::string("environment_") + texture + "_on_" + geometry + (isl_plus ? "_islp" : "_isl"),
+                      std::string("environment(\"") + texture + "\") on the " + geometry +
+                          (high > 1 ? ": the sun's 3 kept by isl+" : ": sphere-map coordinates per pixel"),
+                      shader, isl_plus, geometry, lighting_size));
+      }
+    }
+    // A lit, textured, highlighted material: the paper's typical shader.
+    for (int variant = 0; variant < 2; ++variant) {
+      TrackedShader shader("material", false);
+      shader.assign(leaf(embedded::diffuse()));
+      shader.combine(AssignOp::add, leaf(embedded::call("ambient")));
+      shader.combine(AssignOp::multiply, leaf(embedded::texture(variant == 0 ? "bricks" : "noise")));
+      shader.combine(AssignOp::add, leaf(embedded::specular(variant == 0 ? 16 : 40)));
+      Case test = make_case(
+          "material_" + std::to_string(variant) + "_on_" + geometry,
+          "(diffuse() + ambient()) * texture + specular(e) on the " + geometry + ": the paper's plastic material",
+          shader, false, geometry, lighting_size);
+      test.file.lights = {light_setting("distant", random, 0.8), light_setting("point", random, 0.6),
+                          light_setting("ambient", random, 0.2)};
+      category.add(std::move(test));
+    }
+  }
+}
+
+}  // namespace
+
+void generate_lighting(Category& category) {
+  light_kinds_and_counts(category);
+  lighting_terms(category);
+  texture_mapping(category);
+}
+
+}  // namespace mpshade::corpus
