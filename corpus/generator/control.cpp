@@ -20,10 +20,13 @@ namespace {
 // s and t as texture coordinates swapped: texture("ramp", swap_st) gives R = G = B = t.
 Expression swap_st() { return embedded::call("matrix", {0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}); }
 
-// FB.r = s, FB.g = t (both ramps), FB.b = 0.5, FB.a = 1.
+// FB.r = s, FB.g = t (both ramps), FB.b = 0.5, FB.a = 1. isl writes a texture only to all of FB, so t
+// goes through a varying variable: two stores before any test, far below the 1/64 margin.
 void two_ramps(TrackedShader& shader) {
-  shader.assign(leaf(embedded::texture("ramp")));
-  shader.assign(leaf(embedded::texture("ramp", swap_st())), "g");
+  shader.assign(drawn(embedded::texture("ramp", swap_st())));
+  Operand t_ramp = shader.save("t_ramp");
+  shader.assign(drawn(embedded::texture("ramp")));
+  shader.assign(t_ramp, "g");
   shader.assign(leaf(constant_colour(0.5, 0.5, 0.5, 1)), "b");
 }
 
@@ -134,7 +137,7 @@ void uniform_control(Category& category) {
       TrackedShader shader("uniform_if", false);
       Expression u = parameter ? shader.parameter(BaseType::float_, "u", Expression(0.5))
                                : shader.builder().declare(DataClass::uniform, BaseType::float_, "u", Expression(value));
-      shader.assign(leaf(embedded::texture("ramp")));
+      shader.assign(drawn(embedded::texture("ramp")));
       shader.begin_if(u > 0.5);
       shader.combine(AssignOp::multiply, leaf(constant_colour(1, 0.5, 0.5, 1), 0.5, 1));
       shader.begin_else();
@@ -181,7 +184,7 @@ void uniform_control(Category& category) {
   // Uniform repeat: counts 0 to 12, nested, around a varying if.
   for (int count = 0; count <= 12; ++count) {
     TrackedShader shader("repeat", false);
-    shader.assign(leaf(embedded::texture("ramp")));
+    shader.assign(drawn(embedded::texture("ramp")));
     shader.repeat(count, [&] { shader.combine(AssignOp::add, leaf(Expression(0.0625), 0.0625, 0.0625)); });
     category.add(make_case("repeat_add_" + std::to_string(count),
                            "repeat (" + std::to_string(count) + ") FB += 1/16 from the ramp: unrolled, clamped at 1",
@@ -259,7 +262,7 @@ void varying_loops(Category& category) {
         LoopShape shape = shrinking_loop(ramp_values(width), factor, threshold);
         if (shape.margin < needed_margin) continue;
         TrackedShader shader("shrink_loop", true);
-        shader.assign(leaf(embedded::texture("ramp")));
+        shader.assign(drawn(embedded::texture("ramp")));
         shader.begin_while(fb_channel(0) > threshold, shape.max_iterations);
         shader.combine(AssignOp::multiply, leaf(constant_colour(factor, factor, factor, 1), factor, 1), "");
         shader.end_while();
@@ -278,7 +281,7 @@ void varying_loops(Category& category) {
   // 15 · 0.5/255 < 1/32 keeps rgba8's accumulated rounding inside the margin.
   for (int k = 1; k <= 15; ++k) {
     TrackedShader shader("grow_loop", true);
-    shader.assign(leaf(embedded::texture("ramp")));
+    shader.assign(drawn(embedded::texture("ramp")));
     shader.begin_while(fb_channel(0) < k / 16.0, k, (k + 1) / 16.0);
     shader.combine(AssignOp::add, leaf(constant_colour(0.0625, 0, 0, 0), 0, 0.0625), "r");
     shader.end_while();
@@ -290,7 +293,7 @@ void varying_loops(Category& category) {
   // adding ≤ 0.5 level at rgba8: 14 · 0.5/255 < 1/32, the margin between odd/32 values and k/16.
   for (int k = 2; k <= 15; ++k) {
     TrackedShader shader("step_down_loop", true);
-    shader.assign(leaf(embedded::texture("ramp")));
+    shader.assign(drawn(embedded::texture("ramp")));
     shader.begin_while(fb_channel(0) > k / 16.0, 16 - k);
     shader.combine(AssignOp::subtract, leaf(constant_colour(0.0625, 0, 0, 0), 0, 0.0625), "r");
     shader.end_while();

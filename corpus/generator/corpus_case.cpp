@@ -86,10 +86,12 @@ std::array<std::optional<testfile::Expectation>, 3> argued_expectations(const Er
 
 // ----------------------------------------------------------------------------------- TrackedShader
 
-Operand leaf(const Expression& value, double low, double high) { return Operand{value, low, high, 0}; }
+Operand leaf(const Expression& value, double low, double high) { return Operand{value, low, high, 0, false}; }
+Operand drawn(const Expression& value, double low, double high) { return Operand{value, low, high, 0, true}; }
 
 TrackedShader::TrackedShader(std::string name, bool isl_plus)
-    : builder_(lang::ast::ShaderKind::surface, std::move(name)), isl_plus_(isl_plus) {}
+    // The suffix keeps a shader named after what it tests ("texture", "repeat") clear of built-ins and keywords.
+    : builder_(lang::ast::ShaderKind::surface, std::move(name) + "_test"), isl_plus_(isl_plus) {}
 
 Expression TrackedShader::parameter(BaseType base, const std::string& name, const Expression& value) {
   return builder_.parameter(DataClass::parameter, base, name, value);
@@ -121,6 +123,7 @@ double largest(double low, double high) { return std::max(std::fabs(low), std::f
 }  // namespace
 
 void TrackedShader::assign(const Operand& operand, const std::string& mask) {
+  MPSHADE_ASSERT(mask.empty() || !operand.drawn, "isl assigns a geometry-pass built-in to all of FB only");
   if (emitting_) builder_.assign(target_of(builder_, mask), operand.value);
   // A mask keeps the other channels: the interval and error of both.
   if (mask.empty()) {
@@ -132,6 +135,7 @@ void TrackedShader::assign(const Operand& operand, const std::string& mask) {
 }
 
 void TrackedShader::combine(AssignOp op, const Operand& operand, const std::string& mask) {
+  MPSHADE_ASSERT(mask.empty() || !operand.drawn, "isl combines a geometry-pass built-in into all of FB only");
   if (emitting_) builder_.assign(target_of(builder_, mask), op, operand.value);
   double low = 0, high = 0, units = 0;
   switch (op) {
@@ -183,7 +187,7 @@ void TrackedShader::lookup(const Expression& table, double slope, double magnitu
 Operand TrackedShader::save(const std::string& name) {
   if (emitting_) builder_.declare(DataClass::varying, BaseType::color, name, builder_.fb());
   ++statements_;
-  return Operand{embedded::variable(name), fb_low_, fb_high_, fb_units_ + stores_per_statement};
+  return Operand{embedded::variable(name), fb_low_, fb_high_, fb_units_ + stores_per_statement, false};
 }
 
 void TrackedShader::begin_if(const Expression& condition) {
@@ -284,6 +288,39 @@ void Category::write(const std::string& root) const {
     out << testfile::format_test_file(cases_[i].file);
     MPSHADE_ASSERT(out.good(), "cannot write " + path.string());
   }
+}
+
+// -------------------------------------------------------------------------------------- Spec math
+
+double spec_math(const std::string& name, const std::vector<double>& a) {
+  auto x = [&](size_t i) { return a.at(i); };
+  if (name == "abs") return std::fabs(x(0));
+  if (name == "acos") return std::acos(x(0));
+  if (name == "asin") return std::asin(x(0));
+  if (name == "atan") return a.size() == 2 ? std::atan2(x(0), x(1)) : std::atan(x(0));
+  if (name == "ceil") return std::ceil(x(0));
+  if (name == "clamp") return std::fmin(std::fmax(x(0), x(1)), x(2));
+  if (name == "cos") return std::cos(x(0));
+  if (name == "exp") return std::exp(x(0));
+  if (name == "floor") return std::floor(x(0));
+  if (name == "log") return std::log(x(0));
+  if (name == "max") return std::fmax(x(0), x(1));
+  if (name == "min") return std::fmin(x(0), x(1));
+  if (name == "mod") return x(0) - x(1) * std::floor(x(0) / x(1));
+  if (name == "pow") return std::pow(x(0), x(1));
+  if (name == "round") return std::round(x(0));
+  if (name == "sign") return x(0) > 0 ? 1 : x(0) < 0 ? -1 : 0;
+  if (name == "sin") return std::sin(x(0));
+  if (name == "smoothstep") {
+    if (x(2) < x(0)) return 0;
+    if (x(2) >= x(1)) return 1;
+    double t = (x(2) - x(0)) / (x(1) - x(0));
+    return t * t * (3 - 2 * t);
+  }
+  if (name == "sqrt") return std::sqrt(x(0));
+  if (name == "step") return x(1) < x(0) ? 0 : 1;
+  if (name == "tan") return std::tan(x(0));
+  MPSHADE_UNREACHABLE("spec_math: not a math built-in: " + name);
 }
 
 // ------------------------------------------------------------------------------------------ Spelling

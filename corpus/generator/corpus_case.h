@@ -83,9 +83,12 @@ struct Operand {
   Expression value;
   double low = 0, high = 1;  // the interval its channels lie in
   double units = 0;          // 0: computed in the pass itself (constant, texture, lighting); a variable: its units
+  bool drawn = false;        // a geometry-pass built-in (texture, lighting): isl assigns it to all of FB only
 };
-// An operand computed in the pass, with values in [low, high].
+// An operand computed in the pass, with values in [low, high]: a constant or a variable's value.
 Operand leaf(const Expression& value, double low = 0, double high = 1);
+// A geometry-pass built-in (texture, project, environment, ambient, diffuse, specular) as an operand.
+Operand drawn(const Expression& value, double low = 0, double high = 1);
 
 // A surface shader under construction with its error model: every statement goes through here, so the
 // budget always describes exactly the source that is written.
@@ -182,6 +185,10 @@ void generate_lighting(Category& category);
 void generate_random_programs(Category& category);
 void generate_extremes(Category& category);
 void generate_stress(Category& category);
+
+// The spec's definition of a math built-in (spec VIII) on numbers, written here from the spec's words so
+// that the generator's intervals and NaN/Inf expectations do not come from the code under test.
+double spec_math(const std::string& name, const std::vector<double>& arguments);
 
 // Spelling helpers shared by the categories.
 Expression constant_colour(double r, double g, double b, double a);

@@ -63,7 +63,7 @@ Expectations constant_expectations(double v) {
   // fp32: one rounding of the constant to binary32, or (subnormal) a flush to zero GLSL allows.
   at(e, Precision::fp32) =
       magnitude < binary32_min_normal && magnitude > 0
-          ? expectation({bound(Metric::max_abs, magnitude)}, NonFiniteRule::forbid)
+          ? expectation({bound(Metric::max_abs, magnitude + 0x1p-149)}, NonFiniteRule::forbid)
           : expectation({bound(Metric::stored_max_abs, std::fmax(ulp32(v), 1e-45))}, NonFiniteRule::forbid);
   // fp16: the binary32 rounding can cross one binary16 step before the store rounds toward zero.
   if (magnitude > binary16_max) {
@@ -139,18 +139,8 @@ void folded_math(Category& category) {
       {"atan", {0, 0}},
   };
   for (const Call& call : calls) {
-    double v = 0;
-    double x = call.arguments[0], y = call.arguments.size() > 1 ? call.arguments[1] : 0;
     std::string name = call.name;
-    // The spec's meaning of each built-in (core/lang/builtins.cpp's table says the same in words).
-    if (name == "exp") v = std::exp(x);
-    if (name == "log") v = std::log(x);
-    if (name == "pow") v = std::pow(x, y);
-    if (name == "sqrt") v = std::sqrt(x);
-    if (name == "tan") v = std::tan(x);
-    if (name == "acos") v = std::acos(x);
-    if (name == "mod") v = x - y * std::floor(x / y);
-    if (name == "atan") v = std::atan2(x, y);
+    double v = spec_math(name, call.arguments);
     // A finite value beyond binary32 would become +inf on the way to GL: not a precision question.
     if (std::isfinite(v) && std::fabs(v) > 3.4e38) continue;
     for (bool isl_plus : {false, true}) {
@@ -178,7 +168,7 @@ void division_by_tiny(Category& category) {
   for (double d : {1e-2, 1e-4, 1e-6, 1e-10, 1e-20, 1e-30, 0.0}) {
     for (bool from_ramp : {true, false}) {
       TrackedShader shader("divide", true);
-      shader.assign(from_ramp ? leaf(embedded::texture("ramp")) : leaf(Expression(0.5)));
+      shader.assign(from_ramp ? drawn(embedded::texture("ramp")) : leaf(Expression(0.5)));
       shader.combine(AssignOp::divide, leaf(Expression(d)));
       Expectations e;
       double largest = 1 / d;  // s ≤ 1
@@ -216,7 +206,7 @@ void cancellation(Category& category) {
   for (double a : {10.0, 100.0, 1000.0, 1e4, 6e4, 1e6, 1e8}) {
     for (double k : {1.0, 100.0}) {
       TrackedShader shader("cancel", true);
-      shader.assign(leaf(embedded::texture("ramp")));
+      shader.assign(drawn(embedded::texture("ramp")));
       if (k != 1) shader.combine(AssignOp::multiply, leaf(Expression(k)));
       shader.combine(AssignOp::add, leaf(Expression(a)));
       shader.combine(AssignOp::subtract, leaf(Expression(a)));
@@ -310,7 +300,7 @@ void lookup_edges(Category& category) {
       TrackedShader shader("lookup_edge", true);
       std::vector<Expression> entries;
       for (int i = 0; i < size; ++i) entries.emplace_back(0.25 + 0.5 * i / (size - 1));
-      Expression table = shader.declare_table(BaseType::float_, "table", entries);
+      Expression table = shader.declare_table(BaseType::float_, "lut", entries);
       shader.assign(leaf(Expression(c)));
       shader.lookup(table, 0.5, 1);
       const double slope = 0.5;

@@ -28,7 +28,7 @@ const char* dialect_slug(bool isl_plus) { return isl_plus ? "islp" : "isl"; }
 double converted(double value, bool isl_plus) { return isl_plus ? value : std::fmin(std::fmax(value, 0.0), 1.0); }
 
 // The start of most tests: FB = texture("ramp") — on the quad R = G = B = s, A = 1.
-Operand ramp() { return leaf(embedded::texture("ramp")); }
+Operand ramp() { return drawn(embedded::texture("ramp")); }
 
 void constants(Category& category) {
   for (bool isl_plus : {false, true}) {
@@ -73,7 +73,7 @@ void operators(Category& category) {
   const std::vector<Start> starts = {{"ramp", ramp()},
                                      {"zero", leaf(constant_colour(0, 0, 0, 0), 0, 0)},
                                      {"one", leaf(constant_colour(1, 1, 1, 1), 1, 1)},
-                                     {"checker", leaf(embedded::texture("checker"))}};
+                                     {"checker", drawn(embedded::texture("checker"))}};
   const std::vector<std::pair<AssignOp, const char*>> ops = {{AssignOp::add, "add"},
                                                              {AssignOp::subtract, "subtract"},
                                                              {AssignOp::multiply, "multiply"},
@@ -106,7 +106,7 @@ void operators(Category& category) {
       for (const char* texture : {"noise", "bricks"}) {
         const bool isl_plus = op == AssignOp::divide;  // FB /= is an isl+ extension
         TrackedShader shader("op_on", isl_plus);
-        shader.assign(leaf(embedded::texture(texture)));
+        shader.assign(drawn(embedded::texture(texture)));
         shader.combine(op, isl_plus ? leaf(Expression(2), 0.5, 0.5) : leaf(constant_colour(0.5, 0.25, 0.75, 1)));
         category.add(make_case(std::string("op_") + op_name + "_" + texture + "_on_" + geometry,
                                std::string("FB ") + lang::ast::assign_op_spelling(op) + " a constant over texture(\"" +
@@ -127,7 +127,7 @@ void channel_masks(Category& category) {
     for (const auto& [op, op_name] : ops) {
       for (const char* start : {"ramp", "checker"}) {
         TrackedShader shader("mask", false);
-        shader.assign(leaf(embedded::texture(start)));
+        shader.assign(drawn(embedded::texture(start)));
         Operand value = leaf(constant_colour(0.75, 0.5, 0.25, 0.125), 0.125, 0.75);
         if (op == AssignOp::assign) {
           shader.assign(value, mask);
@@ -241,10 +241,10 @@ void uniform_math(Category& category) {
         std::vector<Expression> call_arguments(arguments.begin(), arguments.end());
         Expression value = embedded::call(function.name, call_arguments);
         Expression u = shader.builder().declare(DataClass::uniform, BaseType::float_, "u", value);
-        // The generator does not evaluate the function: it bounds it, as the error model needs only
-        // the interval. Every argument list here gives |result| ≤ 8 (the largest: pow(2, 3), exp(2)).
-        const double high = 8;
-        shader.assign(leaf(constant_colour(0, 0, 0, 1) + u * constant_colour(1, 0.5, 0.25, 0), isl_plus ? -high : 0,
+        // The channels are (v, v/2, v/4, 1) for the function's value v, clamped in isl.
+        double v = spec_math(function.name, arguments);
+        double low = std::fmin(v, 0.0), high = std::fmax(v, 1.0);
+        shader.assign(leaf(constant_colour(0, 0, 0, 1) + u * constant_colour(1, 0.5, 0.25, 0), isl_plus ? low : 0,
                            isl_plus ? high : 1));
         std::string argument_slug;
         for (double argument : arguments) argument_slug += "_" + number_slug(argument);
@@ -347,7 +347,7 @@ void uniform_arithmetic(Category& category) {
     shader.begin_if(relation.condition);
     shader.assign(ramp());
     shader.begin_else();
-    shader.assign(leaf(embedded::texture("checker")));
+    shader.assign(drawn(embedded::texture("checker")));
     shader.end_if();
     category.add(make_case(std::string("relation_") + relation.slug,
                            std::string("uniform if on a relation that is ") + (relation.holds ? "true" : "false") +
@@ -387,11 +387,11 @@ void varying_relations(Category& category) {
       }
     }
   }
-  // The alpha channel: ramp's alpha is 1, so FB.a = ramp's red gives a channel to test.
+  // The alpha channel: ramp's alpha is 1, so a colour matrix copies red into alpha to give a channel to test.
   for (int k : {2, 7, 9, 14}) {
     TrackedShader shader("alpha_relation", false);
     shader.assign(ramp());
-    shader.assign(leaf(embedded::texture("ramp")), "a");
+    shader.transform(embedded::call("matrix", {1, 0, 0, 1, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0}), 1, 1);
     shader.begin_if(fb_channel(3) > k / 16.0);
     shader.assign(leaf(constant_colour(0, 0, 1, 1)), "rgb");
     shader.end_if();
@@ -418,7 +418,7 @@ void textures(Category& category) {
       for (bool isl_plus : {false, true}) {
         if (isl_plus && texture.high <= 1) continue;  // only sky differs between the dialects
         TrackedShader shader("texture", isl_plus);
-        shader.assign(leaf(embedded::texture(texture.name), 0, isl_plus ? texture.high : 1));
+        shader.assign(drawn(embedded::texture(texture.name), 0, isl_plus ? texture.high : 1));
         category.add(make_case(
             std::string("texture_") + texture.name + "_on_" + geometry + "_" + dialect_slug(isl_plus),
             std::string("FB = texture(\"") + texture.name + "\") with the " + geometry + "'s texture coordinates" +
@@ -444,7 +444,7 @@ void textures(Category& category) {
     for (const char* texture : {"checker", "noise", "bricks"}) {
       for (const std::string& geometry : {std::string("quad"), std::string("sphere")}) {
         TrackedShader shader("texture_xform", false);
-        shader.assign(leaf(embedded::texture(texture, xform.matrix)));
+        shader.assign(drawn(embedded::texture(texture, xform.matrix)));
         category.add(make_case(std::string("texture_") + texture + "_xform_" + xform.slug + "_on_" + geometry,
                                std::string("texture(\"") + texture + "\", " + xform.slug +
                                    " matrix): coordinates transformed before the lookup, on the " + geometry,
@@ -463,7 +463,7 @@ void compositing(Category& category) {
   const std::vector<Operands> operands = {{"opaque", leaf(constant_colour(0.75, 0.5, 0.25, 1))},
                                           {"half_alpha", leaf(constant_colour(0.75, 0.5, 0.25, 0.5))},
                                           {"clear", leaf(constant_colour(0.75, 0.5, 0.25, 0))},
-                                          {"texture", leaf(embedded::texture("bricks"))}};
+                                          {"texture", drawn(embedded::texture("bricks"))}};
   for (const char* function : {"blend", "over", "under"}) {
     for (const Operands& operand : operands) {
       for (const char* start : {"ramp", "half", "checker"}) {
@@ -471,7 +471,7 @@ void compositing(Category& category) {
         if (std::string(start) == "half") {
           shader.assign(leaf(constant_colour(0.5, 0.5, 0.5, 0.5)));
         } else {
-          shader.assign(leaf(embedded::texture(start)));
+          shader.assign(drawn(embedded::texture(start)));
         }
         shader.fb_function(function, operand.value);
         category.add(make_case(std::string(function) + "_" + operand.slug + "_over_" + start,
@@ -510,7 +510,7 @@ void transforms(Category& category) {
     for (bool isl_plus : {false, true}) {
       for (const char* start : {"ramp", "bricks"}) {
         TrackedShader shader("transform", isl_plus);
-        shader.assign(leaf(embedded::texture(start)));
+        shader.assign(drawn(embedded::texture(start)));
         shader.transform(matrix.matrix, matrix.gain, matrix.magnitude);
         category.add(make_case(std::string("transform_") + matrix.slug + "_" + start + "_" + dialect_slug(isl_plus),
                                std::string("FB = transform(FB, ") + matrix.meaning + ") on texture(\"" + start + "\")" +
@@ -543,8 +543,8 @@ void lookups(Category& category) {
           if (i > 0) slope = std::fmax(slope, std::fabs(value - previous) * (size - 1));
           previous = value;
         }
-        Expression table = shader.declare_table(BaseType::float_, "table", entries);
-        shader.assign(leaf(embedded::texture(start)));
+        Expression table = shader.declare_table(BaseType::float_, "lut", entries);
+        shader.assign(drawn(embedded::texture(start)));
         shader.lookup(table, slope, 1);
         category.add(make_case(std::string("lookup_") + shape.slug + "_" + std::to_string(size) + "_" + start,
                                std::string("FB = lookup(FB, a ") + std::to_string(size) + "-entry " + shape.slug +
@@ -561,7 +561,7 @@ void lookups(Category& category) {
       double t = static_cast<double>(i) / (size - 1);
       entries.push_back(constant_colour(t, 1 - t, t * t, 1));
     }
-    Expression table = shader.declare_table(BaseType::color, "table", entries);
+    Expression table = shader.declare_table(BaseType::color, "lut", entries);
     shader.assign(ramp());
     shader.lookup(table, 2, 1);  // the steepest channel, t², rises by at most 2·Δt per entry step
     category.add(make_case("lookup_colour_table_" + std::to_string(size),

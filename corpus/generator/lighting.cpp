@@ -53,8 +53,8 @@ void light_kinds_and_counts(Category& category) {
           lights.push_back(light_setting(mix.kinds[static_cast<size_t>(i) % mix.kinds.size()], random, 1.5 / count));
         }
         TrackedShader shader("lit", false);
-        shader.assign(leaf(embedded::diffuse()));
-        shader.combine(AssignOp::add, leaf(embedded::call("ambient")));
+        shader.assign(drawn(embedded::diffuse()));
+        shader.combine(AssignOp::add, drawn(embedded::call("ambient")));
         shader.combine(AssignOp::multiply, leaf(constant_colour(0.9, 0.8, 0.7, 1)));
         Case test = make_case("lights_" + std::to_string(count) + "_" + mix.slug + "_on_" + geometry,
                               "diffuse() + ambient() with " + std::to_string(count) + " " + mix.slug +
@@ -75,11 +75,11 @@ void lighting_terms(Category& category) {
       for (bool with_diffuse : {false, true}) {
         TrackedShader shader("specular", false);
         if (with_diffuse) {
-          shader.assign(leaf(embedded::diffuse()));
+          shader.assign(drawn(embedded::diffuse()));
           shader.combine(AssignOp::multiply, leaf(constant_colour(0.5, 0.4, 0.3, 1)));
-          shader.combine(AssignOp::add, leaf(embedded::specular(exponent)));
+          shader.combine(AssignOp::add, drawn(embedded::specular(exponent)));
         } else {
-          shader.assign(leaf(embedded::specular(exponent)));
+          shader.assign(drawn(embedded::specular(exponent)));
         }
         Case test =
             make_case("specular_" + number_slug(exponent) + (with_diffuse ? "_plus_diffuse" : "") + "_on_" + geometry,
@@ -93,7 +93,7 @@ void lighting_terms(Category& category) {
     // ambient() alone with one to three ambient lights (constant over the object).
     for (int count = 1; count <= 3; ++count) {
       TrackedShader shader("ambient", false);
-      shader.assign(leaf(embedded::call("ambient")));
+      shader.assign(drawn(embedded::call("ambient")));
       Case test = make_case("ambient_" + std::to_string(count) + "_on_" + geometry,
                             "ambient() with " + std::to_string(count) + " ambient lights on the " + geometry +
                                 ": their colours summed, no direction",
@@ -104,7 +104,7 @@ void lighting_terms(Category& category) {
     // Coloured diffuse: a light colour times a surface colour, and a light behind the object.
     for (int variant = 0; variant < 3; ++variant) {
       TrackedShader shader("coloured", false);
-      shader.assign(leaf(embedded::diffuse()));
+      shader.assign(drawn(embedded::diffuse()));
       shader.combine(AssignOp::multiply, leaf(constant_colour(0.25 * (variant + 1), 0.9, 0.5, 1)));
       Case test = make_case("diffuse_coloured_" + std::to_string(variant) + "_on_" + geometry,
                             "diffuse() from a coloured light times a surface colour on the " + geometry, shader, false,
@@ -136,8 +136,8 @@ void texture_mapping(Category& category) {
     for (size_t i = 0; i < xforms.size(); ++i) {
       const std::string& texture = textures[i % textures.size()];
       TrackedShader shader("textured", false);
-      shader.assign(leaf(embedded::texture(texture, xforms[i].matrix)));
-      shader.combine(AssignOp::multiply, leaf(embedded::diffuse()));
+      shader.assign(drawn(embedded::texture(texture, xforms[i].matrix)));
+      shader.combine(AssignOp::multiply, drawn(embedded::diffuse()));
       Case test = make_case("texture_" + texture + "_" + xforms[i].slug + "_lit_on_" + geometry,
                             "texture(\"" + texture + "\", " + xforms[i].slug + ") * diffuse() on the " + geometry,
                             shader, false, geometry, lighting_size);
@@ -148,7 +148,7 @@ void texture_mapping(Category& category) {
     for (size_t i = 0; i < xforms.size(); ++i) {
       const std::string& texture = textures[(i + 2) % textures.size()];
       TrackedShader shader("projected", false);
-      shader.assign(leaf(embedded::call("project", {embedded::string_literal(texture), xforms[i].matrix})));
+      shader.assign(drawn(embedded::call("project", {embedded::string_literal(texture), xforms[i].matrix})));
       category.add(make_case("project_" + texture + "_" + xforms[i].slug + "_on_" + geometry,
                              "project(\"" + texture + "\", " + xforms[i].slug + ") on the " + geometry +
                                  ": texture coordinates from the position",
@@ -156,7 +156,7 @@ void texture_mapping(Category& category) {
     }
     {
       TrackedShader shader("projected_plain", false);
-      shader.assign(leaf(embedded::call("project", {embedded::string_literal("checker")})));
+      shader.assign(drawn(embedded::call("project", {embedded::string_literal("checker")})));
       category.add(make_case("project_checker_plain_on_" + geometry,
                              "project(\"checker\") without a matrix on the " + geometry, shader, false, geometry,
                              lighting_size));
@@ -166,7 +166,7 @@ void texture_mapping(Category& category) {
       for (const char* texture : {"sky", "checker"}) {
         TrackedShader shader("environment", isl_plus);
         double high = std::string(texture) == "sky" && isl_plus ? 3 : 1;
-        shader.assign(leaf(embedded::call("environment", {embedded::string_literal(texture)}), 0, high));
+        shader.assign(drawn(embedded::call("environment", {embedded::string_literal(texture)}), 0, high));
         category.add(
             make_case(std::string("environment_") + texture + "_on_" + geometry + (isl_plus ? "_islp" : "_isl"),
                       std::string("environment(\"") + texture + "\") on the " + geometry +
@@ -177,10 +177,10 @@ void texture_mapping(Category& category) {
     // A lit, textured, highlighted material: the paper's typical shader.
     for (int variant = 0; variant < 2; ++variant) {
       TrackedShader shader("material", false);
-      shader.assign(leaf(embedded::diffuse()));
-      shader.combine(AssignOp::add, leaf(embedded::call("ambient")));
-      shader.combine(AssignOp::multiply, leaf(embedded::texture(variant == 0 ? "bricks" : "noise")));
-      shader.combine(AssignOp::add, leaf(embedded::specular(variant == 0 ? 16 : 40)));
+      shader.assign(drawn(embedded::diffuse()));
+      shader.combine(AssignOp::add, drawn(embedded::call("ambient")));
+      shader.combine(AssignOp::multiply, drawn(embedded::texture(variant == 0 ? "bricks" : "noise")));
+      shader.combine(AssignOp::add, drawn(embedded::specular(variant == 0 ? 16 : 40)));
       Case test = make_case(
           "material_" + std::to_string(variant) + "_on_" + geometry,
           "(diffuse() + ambient()) * texture + specular(e) on the " + geometry + ": the paper's plastic material",

@@ -49,18 +49,18 @@ Operand random_leaf(Context& context) {
   std::vector<Operand> visible;
   for (const auto& scope : context.scopes) visible.insert(visible.end(), scope.begin(), scope.end());
   if (kind < 3) return leaf(random_colour(random, 0, 1));
-  if (kind < 5) return leaf(embedded::texture(random.pick(textures)));
+  if (kind < 5) return drawn(embedded::texture(random.pick(textures)));
   if (kind == 5) {
     Expression matrix = embedded::call("scale", {random.dyadic(0.5, 2), random.dyadic(0.5, 2), 1}) *
                         embedded::call("translate", {random.dyadic(0, 1), random.dyadic(0, 1), 0});
-    return leaf(embedded::texture(random.pick(textures), matrix));
+    return drawn(embedded::texture(random.pick(textures), matrix));
   }
   if (kind < 8) {
     if (!visible.empty()) return random.pick(visible);
     return leaf(Expression(random.dyadic(0, 1)));
   }
-  if (kind == 8) return leaf(embedded::diffuse());
-  return leaf(embedded::specular(random.pick(std::vector<double>{2, 8, 20})));
+  if (kind == 8) return drawn(embedded::diffuse());
+  return drawn(embedded::specular(random.pick(std::vector<double>{2, 8, 20})));
 }
 
 void random_statements(Context& context, int budget);
@@ -69,7 +69,10 @@ void random_statements(Context& context, int budget);
 void random_statement(Context& context) {
   Random& random = context.random;
   TrackedShader& shader = context.shader;
-  std::string mask = random.chance(0.3) ? random.pick(masks) : "";
+  // A mask applies to constants and variables only (isl writes a drawn built-in to all of FB); it is
+  // chosen here and dropped below for a drawn operand, so the random stream does not depend on it.
+  std::string chosen_mask = random.chance(0.3) ? random.pick(masks) : "";
+  auto mask_for = [&](const Operand& operand) { return operand.drawn ? std::string() : chosen_mask; };
   // isl+ values may grow without the clamps: above 2, shrink before anything else.
   if (context.isl_plus && (shader.fb_high() > 2 || shader.fb_low() < -1)) {
     shader.combine(AssignOp::multiply, leaf(Expression(0.25), 0.25, 0.25));
@@ -78,7 +81,8 @@ void random_statement(Context& context) {
   }
   int kind = random.below(100);
   if (kind < 18) {
-    shader.assign(random_leaf(context), mask);
+    Operand operand = random_leaf(context);
+    shader.assign(operand, mask_for(operand));
   } else if (kind < 50) {
     static const std::vector<AssignOp> ops = {AssignOp::add, AssignOp::subtract, AssignOp::multiply};
     AssignOp op = random.pick(ops);
@@ -87,15 +91,15 @@ void random_statement(Context& context) {
       // Small addends keep isl values off the clamps half the time, so the clamp is not all they test.
       if (random.chance(0.5)) operand = leaf(random_colour(random, 0, 0.25), 0, 0.25);
     }
-    shader.combine(op, operand, mask);
+    shader.combine(op, operand, mask_for(operand));
   } else if (kind >= 56 && kind < 75 && context.isl_plus) {
     // blend, over, under, transform and lookup have the gains of corpus_case.h only on [0,1] values.
-    shader.combine(AssignOp::multiply, leaf(random_colour(random, 0, 1)), mask);
+    shader.combine(AssignOp::multiply, leaf(random_colour(random, 0, 1)), chosen_mask);
   } else if (kind < 56) {
     if (context.isl_plus) {
-      shader.combine(AssignOp::divide, leaf(Expression(2), 0.5, 0.5), mask);
+      shader.combine(AssignOp::divide, leaf(Expression(2), 0.5, 0.5), chosen_mask);
     } else {
-      shader.combine(AssignOp::multiply, leaf(Expression(0.5), 0.5, 0.5), mask);  // isl has no FB /=
+      shader.combine(AssignOp::multiply, leaf(Expression(0.5), 0.5, 0.5), chosen_mask);  // isl has no FB /=
     }
   } else if (kind < 66) {
     static const std::vector<std::string> functions = {"blend", "over", "under"};
@@ -162,9 +166,9 @@ void random_statement(Context& context) {
     bool along_t = random.chance(0.5);
     if (along_t) {
       shader.assign(
-          leaf(embedded::texture("ramp", embedded::call("matrix", {0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}))));
+          drawn(embedded::texture("ramp", embedded::call("matrix", {0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}))));
     } else {
-      shader.assign(leaf(embedded::texture("ramp")));
+      shader.assign(drawn(embedded::texture("ramp")));
     }
     double threshold = random.between(1, 15) / 16.0;
     shader.begin_if(random.chance(0.5) ? fb_channel(0) > threshold : fb_channel(0) <= threshold);
@@ -185,7 +189,8 @@ void random_statement(Context& context) {
     context.operations += 2;
     return;
   } else {
-    shader.assign(random_leaf(context), mask);
+    Operand operand = random_leaf(context);
+    shader.assign(operand, mask_for(operand));
   }
   ++context.operations;
 }

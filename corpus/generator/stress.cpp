@@ -19,7 +19,7 @@ void long_chains(Category& category) {
   for (int length : {100, 150, 200, 300, 400}) {
     for (int pattern = 0; pattern < 3; ++pattern) {
       TrackedShader shader("chain", false);
-      shader.assign(leaf(embedded::texture("noise")));
+      shader.assign(drawn(embedded::texture("noise")));
       for (int i = 0; i < length; ++i) {
         switch ((i + pattern) % 4) {
           case 0:
@@ -30,10 +30,10 @@ void long_chains(Category& category) {
           case 1: shader.combine(AssignOp::multiply, leaf(Expression(random.dyadic(0.5, 0.75)), 0.5, 0.75)); break;
           case 2:
             shader.combine(AssignOp::add,
-                           pattern == 2 ? leaf(embedded::texture("bricks")) : leaf(Expression(0.125), 0.125, 0.125));
+                           pattern == 2 ? drawn(embedded::texture("bricks")) : leaf(Expression(0.125), 0.125, 0.125));
             break;
           default:
-            shader.combine(AssignOp::multiply, leaf(embedded::texture("checker", embedded::call("scale", {2, 2, 1}))));
+            shader.combine(AssignOp::multiply, drawn(embedded::texture("checker", embedded::call("scale", {2, 2, 1}))));
             break;
         }
       }
@@ -50,11 +50,14 @@ void deep_nesting(Category& category) {
   Random random(0xDEE9);
   for (int variant = 0; variant < 6; ++variant) {
     TrackedShader shader("deep", false);
-    shader.assign(leaf(embedded::texture("ramp")));
+    // s in r, t in g (through a variable: isl writes a texture only to all of FB).
     shader.assign(
-        leaf(embedded::texture("ramp", embedded::call("matrix", {0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}))),
-        "g");
+        drawn(embedded::texture("ramp", embedded::call("matrix", {0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}))));
+    Operand t_ramp = shader.save("t_ramp");
+    shader.assign(drawn(embedded::texture("ramp")));
+    shader.assign(t_ramp, "g");
     shader.assign(leaf(constant_colour(0, 0, 0.5, 1)), "ba");
+    Operand s_ramp = shader.save("s_ramp");
     // Seven levels, each with work before and after the inner if and an else of its own; tests on s
     // and t (never written) against k/16: no pixel can change branch (control.cpp explains the margin).
     for (int level = 0; level < 7; ++level) {
@@ -67,7 +70,7 @@ void deep_nesting(Category& category) {
       if ((variant + level) % 2 == 0) {
         shader.begin_else();
         shader.fb_function("blend", leaf(constant_colour(0.5, 0.5, 0.25, 1)));
-        shader.assign(leaf(embedded::texture("ramp")), "r");
+        shader.assign(s_ramp, "r");
       }
       shader.end_if();
     }
@@ -83,7 +86,7 @@ void many_variables(Category& category) {
     std::vector<Operand> saved;
     const std::vector<std::string> textures = {"ramp", "checker", "noise", "bricks", "grid"};
     for (int i = 0; i < count; ++i) {
-      shader.assign(leaf(embedded::texture(textures[static_cast<size_t>(i) % textures.size()])));
+      shader.assign(drawn(embedded::texture(textures[static_cast<size_t>(i) % textures.size()])));
       shader.combine(AssignOp::multiply, leaf(Expression(0.5 + 0.5 * i / count), 0.5, 1));
       saved.push_back(shader.save("v" + std::to_string(i)));
     }
@@ -101,11 +104,11 @@ void many_variables(Category& category) {
 void heavy_lighting(Category& category) {
   for (int variant = 0; variant < 3; ++variant) {
     TrackedShader shader("lights8", false);
-    shader.assign(leaf(embedded::diffuse()));
+    shader.assign(drawn(embedded::diffuse()));
     for (int i = 0; i < 40; ++i) {
       shader.combine(AssignOp::multiply, leaf(constant_colour(0.9, 0.9, 0.9, 1), 0.9, 1));
-      shader.combine(AssignOp::add, leaf(embedded::specular(4 + 4 * i)));
-      shader.fb_function("blend", leaf(embedded::call("ambient")));
+      shader.combine(AssignOp::add, drawn(embedded::specular(4 + 4 * i)));
+      shader.fb_function("blend", drawn(embedded::call("ambient")));
     }
     Case test = make_case("eight_lights_120_statements_" + std::to_string(variant),
                           "eight lights, 120 lighting statements: diffuse, specular(e) and ambient again and again",
@@ -127,9 +130,9 @@ void heavy_lighting(Category& category) {
 void large_images(Category& category) {
   {
     TrackedShader shader("large_lit", false);
-    shader.assign(leaf(embedded::diffuse()));
-    shader.combine(AssignOp::multiply, leaf(embedded::texture("bricks")));
-    shader.combine(AssignOp::add, leaf(embedded::specular(30)));
+    shader.assign(drawn(embedded::diffuse()));
+    shader.combine(AssignOp::multiply, drawn(embedded::texture("bricks")));
+    shader.combine(AssignOp::add, drawn(embedded::specular(30)));
     Case test = make_case("large_1024_lit_sphere", "a lit, textured sphere at 1024×1024: per-pixel work at scale",
                           shader, false, "sphere", "1024x1024");
     test.file.lights = {"distant:1,1,2:0.9,0.9,0.8", "ambient:0.1,0.1,0.1"};
@@ -137,7 +140,7 @@ void large_images(Category& category) {
   }
   {
     TrackedShader shader("large_nested", false);
-    shader.assign(leaf(embedded::texture("ramp")));
+    shader.assign(drawn(embedded::texture("ramp")));
     // Thresholds k/16 are at least 1/2048 from the pixel values (x + 0.5)/1024: far more than one store.
     for (int level = 0; level < 7; ++level) {
       shader.begin_if(fb_channel(0) > (level + 1) / 16.0);
@@ -151,10 +154,10 @@ void large_images(Category& category) {
     TrackedShader shader("large_lookup", false);
     std::vector<Expression> entries;
     for (int i = 0; i < 256; ++i) entries.emplace_back(static_cast<double>(255 - i) / 255);
-    Expression table = shader.declare_table(BaseType::float_, "table", entries);
-    shader.assign(leaf(embedded::texture("noise")));
+    Expression table = shader.declare_table(BaseType::float_, "lut", entries);
+    shader.assign(drawn(embedded::texture("noise")));
     shader.lookup(table, 1, 1);
-    shader.combine(AssignOp::multiply, leaf(embedded::texture("grid")));
+    shader.combine(AssignOp::multiply, drawn(embedded::texture("grid")));
     category.add(make_case("large_1024_lookup", "a 256-entry lookup table and a texture product at 1024×1024", shader,
                            false, "quad", "1024x1024"));
   }
