@@ -161,6 +161,7 @@ void TrackedShader::combine(AssignOp op, const Operand& operand, const std::stri
 }
 
 void TrackedShader::fb_function(const std::string& name, const Operand& operand) {
+  MPSHADE_ASSERT(!operand.drawn, "isl composites FB with FB, a variable or a uniform value only");
   if (emitting_) builder_.assign(builder_.fb(), embedded::call(name, {operand.value}));
   // blend FB·(1−v)+v, over v·(1−FB.a)+FB·FB.a, under FB·(1−v.a)+v·v.a: convex mixes of [0,1] values,
   // so the interval is the hull. Gains: ∂blend/∂FB = 1 − v ≤ 1 − low(v), ∂blend/∂v = 1 − FB ≤ 1 − low(FB);

@@ -465,17 +465,23 @@ void compositing(Category& category) {
                                           {"clear", leaf(constant_colour(0.75, 0.5, 0.25, 0))},
                                           {"texture", drawn(embedded::texture("bricks"))}};
   for (const char* function : {"blend", "over", "under"}) {
-    for (const Operands& operand : operands) {
+    for (const Operands& given : operands) {
       for (const char* start : {"ramp", "half", "checker"}) {
         TrackedShader shader("composite", false);
+        // isl takes FB, a variable or a uniform value as the operand: a texture goes through a variable.
+        Operand operand = given.value;
+        if (operand.drawn) {
+          shader.assign(operand);
+          operand = shader.save("layer");
+        }
         if (std::string(start) == "half") {
           shader.assign(leaf(constant_colour(0.5, 0.5, 0.5, 0.5)));
         } else {
           shader.assign(drawn(embedded::texture(start)));
         }
-        shader.fb_function(function, operand.value);
-        category.add(make_case(std::string(function) + "_" + operand.slug + "_over_" + start,
-                               std::string("FB = ") + function + "(FB, " + operand.slug + " colour) from " + start +
+        shader.fb_function(function, operand);
+        category.add(make_case(std::string(function) + "_" + given.slug + "_over_" + start,
+                               std::string("FB = ") + function + "(FB, " + given.slug + " colour) from " + start +
                                    ": the compositing built-in's formula",
                                shader, false));
       }

@@ -103,7 +103,10 @@ void random_statement(Context& context) {
     }
   } else if (kind < 66) {
     static const std::vector<std::string> functions = {"blend", "over", "under"};
-    shader.fb_function(random.pick(functions), random_leaf(context));
+    // isl composites FB with a variable or a uniform value, not a drawn built-in.
+    Operand operand = random_leaf(context);
+    if (operand.drawn) operand = leaf(random_colour(random, 0, 1));
+    shader.fb_function(random.pick(functions), operand);
   } else if (kind < 71) {
     // A colour matrix with gain ≤ 1: each output channel a convex mix of the inputs.
     double a = random.dyadic(0, 1), b = 1 - a;

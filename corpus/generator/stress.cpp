@@ -108,15 +108,16 @@ void heavy_lighting(Category& category) {
     for (int i = 0; i < 40; ++i) {
       shader.combine(AssignOp::multiply, leaf(constant_colour(0.9, 0.9, 0.9, 1), 0.9, 1));
       shader.combine(AssignOp::add, drawn(embedded::specular(4 + 4 * i)));
-      shader.fb_function("blend", drawn(embedded::call("ambient")));
+      shader.fb_function("blend", leaf(constant_colour(0.1, 0.1, 0.1, 0.25), 0.1, 0.25));
     }
-    Case test = make_case("eight_lights_120_statements_" + std::to_string(variant),
-                          "eight lights, 120 lighting statements: diffuse, specular(e) and ambient again and again",
-                          shader, false,
-                          variant == 0   ? "sphere"
-                          : variant == 1 ? "torus"
-                                         : "cube",
-                          "32x32");
+    Case test =
+        make_case("eight_lights_120_statements_" + std::to_string(variant),
+                  "eight lights, 120 statements: diffuse, specular(e) of rising exponents and blends, again and again",
+                  shader, false,
+                  variant == 0   ? "sphere"
+                  : variant == 1 ? "torus"
+                                 : "cube",
+                  "32x32");
     for (int i = 0; i < 8; ++i) {
       test.file.lights.push_back(i % 4 == 3 ? "ambient:0.05,0.05,0.05"
                                             : (i % 2 ? "point:" : "distant:") + std::to_string(i - 4) + ",2," +
@@ -153,12 +154,14 @@ void large_images(Category& category) {
   {
     TrackedShader shader("large_lookup", false);
     std::vector<Expression> entries;
-    for (int i = 0; i < 256; ++i) entries.emplace_back(static_cast<double>(255 - i) / 255);
+    // 16 entries: the reference builds the table at every pixel, and a 256-entry one at 1024×1024 took
+    // 23 s there (measured), a tenth of the corpus's time budget.
+    for (int i = 0; i < 16; ++i) entries.emplace_back(static_cast<double>(15 - i) / 15);
     Expression table = shader.declare_table(BaseType::float_, "lut", entries);
     shader.assign(drawn(embedded::texture("noise")));
     shader.lookup(table, 1, 1);
     shader.combine(AssignOp::multiply, drawn(embedded::texture("grid")));
-    category.add(make_case("large_1024_lookup", "a 256-entry lookup table and a texture product at 1024×1024", shader,
+    category.add(make_case("large_1024_lookup", "a 16-entry lookup table and a texture product at 1024×1024", shader,
                            false, "quad", "1024x1024"));
   }
 }
