@@ -294,7 +294,7 @@ void varying_loops(Category& category) {
   for (int k = 2; k <= 15; ++k) {
     TrackedShader shader("step_down_loop", true);
     shader.assign(drawn(embedded::texture("ramp")));
-    shader.begin_while(fb_channel(0) > k / 16.0, 16 - k);
+    shader.begin_while(fb_channel(0) > k / 16.0, 16 - k, 1, (k - 1) / 16.0);  // never below (k − 1)/16
     shader.combine(AssignOp::subtract, leaf(constant_colour(0.0625, 0, 0, 0), 0, 0.0625), "r");
     shader.end_while();
     category.add(make_case("while_step_down_above_" + std::to_string(k) + "_16",

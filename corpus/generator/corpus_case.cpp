@@ -107,7 +107,7 @@ void TrackedShader::set_framebuffer(double units, double low, double high) {
   ++statements_;
   if (!isl_plus_) low = std::clamp(low, 0.0, 1.0), high = std::clamp(high, 0.0, 1.0);
   for (const OpenBranch& open : branches_) {
-    if (open.while_iterations > 0) high = std::min(high, open.while_high);
+    if (open.while_iterations > 0) high = std::min(high, open.while_high), low = std::max(low, open.while_low);
   }
   fb_units_ = units + stores_per_statement;
   fb_low_ = low, fb_high_ = high;
@@ -216,11 +216,12 @@ void TrackedShader::end_if() {
   fb_low_ = std::min(fb_low_, other_low), fb_high_ = std::max(fb_high_, other_high);
 }
 
-void TrackedShader::begin_while(const Expression& condition, int max_iterations, double high) {
+void TrackedShader::begin_while(const Expression& condition, int max_iterations, double high, double low) {
   if (emitting_) builder_.begin_while(condition);
   branches_.push_back(OpenBranch{fb_units_, fb_low_, fb_high_});
   branches_.back().while_iterations = max_iterations;
   branches_.back().while_high = high;
+  branches_.back().while_low = low;
 }
 
 void TrackedShader::end_while() {

@@ -119,8 +119,8 @@ class TrackedShader {
   void begin_else();
   void end_if();
   // A while loop the generator proved to end within `max_iterations` at every pixel, with every value
-  // inside the loop at most `high` (the condition bounds it; a single pass through the body cannot).
-  void begin_while(const Expression& condition, int max_iterations, double high = 1);
+  // inside the loop in [low, high] (the condition bounds it; a single pass through the body cannot).
+  void begin_while(const Expression& condition, int max_iterations, double high = 1, double low = 0);
   void end_while();
   // A repeat with a uniform count: `body` is written once and its budget applied `count` times.
   void repeat(int count, const std::function<void()>& body);
@@ -148,7 +148,7 @@ class TrackedShader {
     double then_units = 0, then_low = 0, then_high = 0;
     bool in_else = false;
     int while_iterations = 0;  // > 0: a while loop
-    double while_high = 0;
+    double while_high = 0, while_low = 0;
   };
   std::vector<OpenBranch> branches_;
 };

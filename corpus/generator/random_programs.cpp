@@ -35,7 +35,13 @@ struct Context {
   int depth = 0;       // varying if nesting
   int next_variable = 0;
   std::vector<std::vector<Operand>> scopes;  // varying variables visible here, innermost last
+  bool simple_only = false;                  // a repeat body: one operation per statement, so its count is exact
 };
+
+// No program executes more operations than this (a repeat's body counts once per iteration).
+constexpr int operation_limit = 200;
+// A compound statement (if, varying if) executes at most this many operations.
+constexpr int compound_operations = 16;
 
 Expression random_colour(Random& random, double low, double high) {
   return constant_colour(random.dyadic(low, high), random.dyadic(low, high), random.dyadic(low, high),
@@ -131,7 +137,8 @@ void random_statement(Context& context) {
   } else if (kind < 83) {
     Operand saved = shader.save("v" + std::to_string(context.next_variable++));
     context.scopes.back().push_back(saved);
-  } else if (kind < 88) {
+  } else if (kind < 88 && !context.simple_only &&
+             context.operations + 4 * 3 <= operation_limit) {  // at most 4 iterations of 3 statements
     int count = random.between(2, 4);
     int body = random.between(1, 3);
     // The body is drawn from its own copy of the random state, so each replay of it for the error
@@ -148,14 +155,15 @@ void random_statement(Context& context) {
                     context.operations,
                     context.depth,
                     context.next_variable,
-                    context.scopes};
+                    context.scopes,
+                    true};
       inner.scopes.emplace_back();  // a repeat body declares nothing visible afterwards
       random_statements(inner, body);
       context.operations = inner.operations;  // once per execution of the body
       context.next_variable = std::max(context.next_variable, inner.next_variable);
     });
     return;
-  } else if (kind < 92) {
+  } else if (kind < 92 && !context.simple_only && context.operations + compound_operations <= operation_limit) {
     bool holds = random.chance(0.5);
     shader.begin_if(holds ? Expression(1) > 0.5 : Expression(0) > 0.5);
     context.scopes.emplace_back();
@@ -163,7 +171,8 @@ void random_statement(Context& context) {
     context.scopes.pop_back();
     shader.end_if();
     return;
-  } else if (context.varying_ifs && context.depth < 3) {
+  } else if (context.varying_ifs && context.depth < 3 && !context.simple_only &&
+             context.operations + compound_operations <= operation_limit) {
     // save FB, draw a ramp, test it, restore FB in each branch.
     Operand keep = shader.save("keep" + std::to_string(context.next_variable++));
     bool along_t = random.chance(0.5);
@@ -215,7 +224,7 @@ void generate_random_programs(Category& category) {
     // 5 to 200 operations, log-uniform: many short programs, some long ones.
     int operations = static_cast<int>(std::round(5 * std::pow(40.0, random.uniform(0, 1))));
     TrackedShader shader("generated" + std::to_string(i), isl_plus);
-    Context context{random, shader, isl_plus, lit, on_quad, 0, 0, 0, {}};
+    Context context{random, shader, isl_plus, lit, on_quad, 0, 0, 0, {}, false};
     context.scopes.emplace_back();
     shader.assign(random_leaf(context));  // FB starts from a leaf, not the background
     ++context.operations;
