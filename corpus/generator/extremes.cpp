@@ -214,7 +214,11 @@ void cancellation(Category& category) {
       Expectations e;
       // a + k·s rounds once (≤ 1 ulp at a + k), a − a is exact (Sterbenz), ÷ k divides the error.
       double fp32 = ulp32(a + k) / k + 0x1p-22;
-      at(e, Precision::fp32) = expectation({bound(Metric::max_abs, fp32)}, NonFiniteRule::forbid);
+      at(e, Precision::fp32) =
+          fp32 > 0.05 ? expectation({bound(Metric::max_abs, fp32)}, NonFiniteRule::forbid,
+                                    "binary32's step at " + spelled(a + k) + " is " + spelled(ulp32(a + k)) +
+                                        ": a + s − a keeps s only to that resolution")
+                      : expectation({bound(Metric::max_abs, fp32)}, NonFiniteRule::forbid);
       if (a + k > binary16_max) {
         at(e, Precision::fp16) =
             expectation({}, NonFiniteRule::forbid, "a + s saturates at 65504 in binary16: a + s − a loses s entirely");

@@ -192,12 +192,40 @@ void texture_mapping(Category& category) {
   }
 }
 
+// Lighting sums above 1 used as a factor: FB *= diffuse() where the lights add up to more than 1. The
+// reference multiplies by the sum and clamps the product (isl clamps every FB write); the expectation is
+// the usual one, so a compiler that clamps the lighting term before multiplying fails here.
+void sums_above_one(Category& category) {
+  struct Term {
+    const char* slug;
+    Operand value;
+  };
+  const std::vector<Term> terms = {{"diffuse", drawn(embedded::diffuse(), 0, 1.5)},
+                                   {"specular", drawn(embedded::specular(4), 0, 1.5)},
+                                   {"ambient", drawn(embedded::call("ambient"), 0, 1.5)}};
+  for (const Term& term : terms) {
+    for (const std::string& geometry : {std::string("quad"), std::string("sphere")}) {
+      TrackedShader shader("sum_factor", false);
+      shader.assign(leaf(Expression(0.5), 0.5, 0.5));
+      shader.combine(AssignOp::multiply, term.value);
+      Case test = make_case(std::string("factor_") + term.slug + "_sum_1p5_on_" + geometry,
+                            std::string("FB = 0.5; FB *= ") + term.slug +
+                                "() with lights summing to 1.5: the product 0.75 is in [0,1], only a clamp of the "
+                                "lighting term before the multiply would change it",
+                            shader, false, geometry, lighting_size);
+      test.file.lights = {"distant:0,0,1:1,1,1", "distant:0,0,1:0.5,0.5,0.5", "ambient:1,1,1", "ambient:0.5,0.5,0.5"};
+      category.add(std::move(test));
+    }
+  }
+}
+
 }  // namespace
 
 void generate_lighting(Category& category) {
   light_kinds_and_counts(category);
   lighting_terms(category);
   texture_mapping(category);
+  sums_above_one(category);
 }
 
 }  // namespace mpshade::corpus
