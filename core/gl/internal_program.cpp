@@ -57,4 +57,14 @@ void InternalProgram::use() const { glUseProgram(program_); }
 
 int InternalProgram::uniform(const char* name) const { return glGetUniformLocation(program_, name); }
 
+LazyProgram::LazyProgram(std::string name, std::string vertex_source, std::string fragment_source)
+    : name_(std::move(name)), vertex_source_(std::move(vertex_source)), fragment_source_(std::move(fragment_source)) {}
+
+LazyProgram::~LazyProgram() = default;
+
+const InternalProgram& LazyProgram::operator*() const {
+  if (!program_) program_ = std::make_unique<InternalProgram>(name_, vertex_source_, fragment_source_);
+  return *program_;
+}
+
 }  // namespace mpshade::gl

@@ -2,6 +2,7 @@
 // operations of the pass ISA). Its source is ours, so a compile or link failure is an internal error.
 #pragma once
 
+#include <memory>
 #include <string>
 
 namespace mpshade::gl {
@@ -22,6 +23,23 @@ class InternalProgram {
  private:
   std::string name_;
   unsigned program_ = 0;
+};
+
+// An internal program compiled on first use. An executor needs only the programs its passes use, and each
+// compile costs milliseconds in llvmpipe; a conformance case is a short process that uses two or three.
+class LazyProgram {
+ public:
+  LazyProgram(std::string name, std::string vertex_source, std::string fragment_source);
+  ~LazyProgram();
+  LazyProgram(const LazyProgram&) = delete;
+  LazyProgram& operator=(const LazyProgram&) = delete;
+
+  const InternalProgram& operator*() const;
+  const InternalProgram* operator->() const { return &**this; }
+
+ private:
+  std::string name_, vertex_source_, fragment_source_;
+  mutable std::unique_ptr<InternalProgram> program_;
 };
 
 }  // namespace mpshade::gl

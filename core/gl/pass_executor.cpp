@@ -355,18 +355,18 @@ struct PassExecutor::State {
   std::vector<scene::ScreenRectangle> rectangles;
   std::map<std::string, std::unique_ptr<TextureObject>> textures;
 
-  InternalProgram constant{"constant", mesh_vertex_source, constant_fragment()};
-  InternalProgram constant_rectangle{"constant (bounding box)", rectangle_vertex_source, constant_fragment()};
-  InternalProgram texture{"texture", mesh_vertex_source, texture_fragment()};
-  InternalProgram project{"project", mesh_vertex_source, project_fragment()};
-  InternalProgram environment{"environment", mesh_vertex_source, environment_fragment()};
-  InternalProgram lighting{"lighting", mesh_vertex_source, lighting_fragment()};
-  InternalProgram restore{"restore", mesh_vertex_source, restore_fragment()};
-  InternalProgram restore_rectangle{"restore (bounding box)", rectangle_vertex_source, restore_fragment()};
-  InternalProgram colour_matrix{"colour matrix", rectangle_vertex_source, colour_matrix_fragment()};
-  InternalProgram lookup{"lookup table", rectangle_vertex_source, lookup_fragment()};
-  InternalProgram dependent_read{"dependent read", rectangle_vertex_source, dependent_read_fragment()};
-  InternalProgram scale_bias{"scale and bias", rectangle_vertex_source, scale_bias_fragment()};
+  LazyProgram constant{"constant", mesh_vertex_source, constant_fragment()};
+  LazyProgram constant_rectangle{"constant (bounding box)", rectangle_vertex_source, constant_fragment()};
+  LazyProgram texture{"texture", mesh_vertex_source, texture_fragment()};
+  LazyProgram project{"project", mesh_vertex_source, project_fragment()};
+  LazyProgram environment{"environment", mesh_vertex_source, environment_fragment()};
+  LazyProgram lighting{"lighting", mesh_vertex_source, lighting_fragment()};
+  LazyProgram restore{"restore", mesh_vertex_source, restore_fragment()};
+  LazyProgram restore_rectangle{"restore (bounding box)", rectangle_vertex_source, restore_fragment()};
+  LazyProgram colour_matrix{"colour matrix", rectangle_vertex_source, colour_matrix_fragment()};
+  LazyProgram lookup{"lookup table", rectangle_vertex_source, lookup_fragment()};
+  LazyProgram dependent_read{"dependent read", rectangle_vertex_source, dependent_read_fragment()};
+  LazyProgram scale_bias{"scale and bias", rectangle_vertex_source, scale_bias_fragment()};
   GLuint empty_vertex_array = 0;
 
   State(const scene::Scene& scene_in, scene::TextureResolver resolver)
@@ -555,7 +555,7 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
                          pass::StencilOperation::keep,
                          pass::StencilOperation::replace};
       apply_state(prepass);
-      s.use_mesh_program(s.constant);
+      s.use_mesh_program(*s.constant);
       mesh.draw();
     }
 
@@ -574,7 +574,7 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
         apply_state(geom->state);
         bool rectangle = geom->coverage == pass::Coverage::bounding_box_under_stencil;
         if (const auto* constant = std::get_if<pass::ConstantColour>(&geom->source)) {
-          const InternalProgram& p = rectangle ? s.constant_rectangle : s.constant;
+          const InternalProgram& p = rectangle ? *s.constant_rectangle : *s.constant;
           rectangle ? p.use() : s.use_mesh_program(p);
           pass::Colour value = constant->value;
           if (constant->parameter_slot >= 0) {
@@ -588,7 +588,7 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
           MPSHADE_ASSERT(
               restore->texture_variable >= 0 && static_cast<size_t>(restore->texture_variable) < variables.size(),
               "restore of an unallocated texture variable");
-          const InternalProgram& p = rectangle ? s.restore_rectangle : s.restore;
+          const InternalProgram& p = rectangle ? *s.restore_rectangle : *s.restore;
           rectangle ? p.use() : s.use_mesh_program(p);
           glActiveTexture(GL_TEXTURE0);
           glBindTexture(GL_TEXTURE_2D, variables[static_cast<size_t>(restore->texture_variable)]);
@@ -597,34 +597,34 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
         } else {
           MPSHADE_ASSERT(!rectangle, "a bounding-box pass needs a source without geometric attributes");
           if (const auto* lookup = std::get_if<pass::TextureLookup>(&geom->source)) {
-            s.use_mesh_program(s.texture);
+            s.use_mesh_program(*s.texture);
             s.texture_named(lookup->texture, index).bind(0);
-            glUniform1i(s.texture.uniform("image"), 0);
-            upload_matrix(s.texture, "coordinate_matrix", lookup->coordinate_matrix);
-            upload_colour(s.texture, "modulate", lookup->modulate);
+            glUniform1i(s.texture->uniform("image"), 0);
+            upload_matrix(*s.texture, "coordinate_matrix", lookup->coordinate_matrix);
+            upload_colour(*s.texture, "modulate", lookup->modulate);
             mesh.draw();
           } else if (const auto* projective = std::get_if<pass::ProjectiveLookup>(&geom->source)) {
-            s.use_mesh_program(s.project);
+            s.use_mesh_program(*s.project);
             s.texture_named(projective->texture, index).bind(0);
-            glUniform1i(s.project.uniform("image"), 0);
-            upload_matrix(s.project, "projection_matrix", projective->projection_matrix);
+            glUniform1i(s.project->uniform("image"), 0);
+            upload_matrix(*s.project, "projection_matrix", projective->projection_matrix);
             mesh.draw();
           } else if (const auto* environment = std::get_if<pass::EnvironmentLookup>(&geom->source)) {
-            s.use_mesh_program(s.environment);
+            s.use_mesh_program(*s.environment);
             s.texture_named(environment->texture, index).bind(0);
-            glUniform1i(s.environment.uniform("image"), 0);
-            upload_matrix(s.environment, "world_to_view", s.world_to_view);
-            glUniform1i(s.environment.uniform("orthographic"),
+            glUniform1i(s.environment->uniform("image"), 0);
+            upload_matrix(*s.environment, "world_to_view", s.world_to_view);
+            glUniform1i(s.environment->uniform("orthographic"),
                         s.scene.camera.projection == scene::Projection::orthographic);
             mesh.draw();
           } else if (const auto* lighting = std::get_if<pass::Lighting>(&geom->source)) {
             if (lighting->term == pass::LightingTerm::ambient) {
               // Ambient light does not vary over the surface: its sum is a constant colour.
-              s.use_mesh_program(s.constant);
-              upload_colour(s.constant, "value", s.ambient_sum());
+              s.use_mesh_program(*s.constant);
+              upload_colour(*s.constant, "value", s.ambient_sum());
             } else {
-              s.use_mesh_program(s.lighting);
-              s.upload_lights(s.lighting, *lighting);
+              s.use_mesh_program(*s.lighting);
+              s.upload_lights(*s.lighting, *lighting);
             }
             mesh.draw();
           }
@@ -639,7 +639,7 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
         apply_state(copy->state);
         const InternalProgram* p = nullptr;
         if (const auto* m = std::get_if<pass::ColourMatrix>(&copy->operation)) {
-          p = &s.colour_matrix;
+          p = &*s.colour_matrix;
           p->use();
           upload_matrix(*p, "matrix", m->matrix);
           if (m->bias_parameter_slot >= 0) {
@@ -651,7 +651,7 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
           }
         } else if (const auto* l = std::get_if<pass::ChannelLookup>(&copy->operation)) {
           MPSHADE_ASSERT(l->table >= 0 && static_cast<size_t>(l->table) < tables.size(), "lookup of an unknown table");
-          p = &s.lookup;
+          p = &*s.lookup;
           p->use();
           glActiveTexture(GL_TEXTURE1);
           glBindTexture(GL_TEXTURE_2D, tables[static_cast<size_t>(l->table)]);
@@ -659,12 +659,12 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
           glUniform1f(p->uniform("table_size"),
                       static_cast<float>(program.lookup_tables[static_cast<size_t>(l->table)].size));
         } else if (const auto* d = std::get_if<pass::DependentRead>(&copy->operation)) {
-          p = &s.dependent_read;
+          p = &*s.dependent_read;
           p->use();
           s.texture_named(d->texture, index).bind(1);
           glUniform1i(p->uniform("image"), 1);
         } else if (const auto* sb = std::get_if<pass::ScaleBias>(&copy->operation)) {
-          p = &s.scale_bias;
+          p = &*s.scale_bias;
           p->use();
           upload_colour(*p, "scale", sb->scale);
           upload_colour(*p, "bias", sb->bias);
@@ -690,8 +690,8 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
         counting.alpha_test.enabled = false;
         counting.depth.enabled = false;
         apply_state(counting);
-        s.constant_rectangle.use();
-        s.draw_rectangle(s.constant_rectangle, box);
+        s.constant_rectangle->use();
+        s.draw_rectangle(*s.constant_rectangle, box);
       } else if (const auto* clear = std::get_if<pass::ClearPass>(&current)) {
         origin = clear->origin;
         glEnable(GL_SCISSOR_TEST);
