@@ -60,10 +60,10 @@ ISL
     run compile "$work/syntax.isl"
     [[ $status -eq 1 ]] || fail "syntax error exited $status"
     grep -q 'syntax.isl:[0-9]*:[0-9]*: error:' "$err" || fail "no file:line:col error"
-    printf 'surface s() {\n  FB = texture("noise");\n  FB = sqrt(FB);\n}\n' >"$work/math.islp"
+    printf 'surface s(parameter color k = 1) {\n  FB = texture("noise") * k;\n  FB = sqrt(FB);\n}\n' >"$work/math.islp"
     run compile "$work/math.islp"
-    [[ $status -eq 1 ]] || fail "isl+ math exited $status"
-    grep -q 'math.islp:3:8: error: sqrt() on varying values is not lowered by gl12 yet' "$err" || fail "no lowering error"
+    [[ $status -eq 1 ]] || fail "isl+ math on an unbounded value exited $status"
+    grep -q 'math.islp:3:3: error: sqrt(x) of a varying value: .* unbounded' "$err" || fail "no range error" 
     { echo 'surface s() {'; echo 'FB = texture("noise");'
       for i in 1 2 3 4 5 6 7 8; do echo 'if (FB[0] > .5) {'; done
       echo 'FB = 0;'; for i in 1 2 3 4 5 6 7 8; do echo '}'; done; echo '}'; } >"$work/deep.isl"
@@ -73,6 +73,27 @@ ISL
     run compile "$work/missing.isl"
     [[ $status -eq 1 ]] || fail "missing file exited $status"
     [[ ! -s "$out" ]] || fail "a failed compile printed passes" ;;
+  compile-lut-size-sets-the-tables)
+    printf 'surface s() { FB = sqrt(texture("noise")); }\n' >"$work/lut.islp"
+    run compile "$work/lut.islp" --lut-size 64
+    [[ $status -eq 0 ]] || fail "compile --lut-size 64 exited $status"
+    grep -q '^table 0 size=64 sqrt(x) on \[0, 1\]' "$out" || fail "--lut-size 64 does not size the table"
+    run compile "$work/lut.islp" --precision rgba8
+    grep -q '^table 0 size=256 ' "$out" || fail "rgba8 default is not 256"
+    run compile "$work/lut.islp" --precision fp16
+    grep -q '^table 0 size=1024 ' "$out" || fail "fp16 default is not 1024"
+    for size in 16 32; do
+      run render --shader "$work/lut.islp" --precision fp32 --lut-size $size --size 8x8 -o "$work/lut$size.exr" \
+        --stats "$work/lut$size.json"
+      [[ $status -eq 0 ]] || fail "render --lut-size $size exited $status"
+    done
+    # 16 more RGBA32F entries are 16 · 16 bytes more texture memory, all else equal.
+    python3 - "$work/lut16.json" "$work/lut32.json" <<'PY' || fail "--lut-size does not reach the rendered table"
+import json, sys
+small, large = (json.load(open(path))["frame"]["texture_bytes"] for path in sys.argv[1:3])
+assert large - small == 16 * 16, (small, large)
+PY
+    ;;
   compile-usage-errors-exit-2)
     run compile
     [[ $status -eq 2 ]] || fail "no FILE exited $status"
@@ -122,7 +143,7 @@ PY
     [[ $status -eq 1 ]] || fail "over the texture budget exited $status"
     grep -q 'v.isl:5: .*over the limit of 1 MB (--max-texture-mb)' "$err" || fail "budget error does not name line and limit"
     [[ ! -e "$work/b.exr" ]] || fail "an output file was left behind"
-    printf 'surface m() { FB = texture("noise"); FB = sqrt(FB); }\n' >"$work/m.islp"
+    printf 'surface m() { FB = texture("noise"); FB = floor(FB * 4); }\n' >"$work/m.islp"
     run render --shader "$work/m.islp" --precision fp32 -o "$work/m.exr"
     [[ $status -eq 1 && ! -e "$work/m.exr" ]] || fail "a shader gl12 cannot lower exited $status or wrote output"
     grep -q 'm.islp:1:' "$err" || fail "lowering error does not name the line"

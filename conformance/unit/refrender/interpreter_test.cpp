@@ -511,7 +511,7 @@ TEST(Interpreter, EveryCorpusShaderRenders) {
     EXPECT_EQ(image.nan_pixels, 0);
     ++rendered;
   }
-  EXPECT_EQ(rendered, 11);  // the 11 shader files of corpus/shaders, one of them a light shader (leaves)
+  EXPECT_EQ(rendered, 15);  // the 15 shader files of corpus/shaders, one of them a light shader (leaves)
   std::filesystem::remove_all(folder);
 }
 
