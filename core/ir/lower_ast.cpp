@@ -522,7 +522,22 @@ class Lowerer {
                              "() of a varying value is not lowered by gl12: it jumps, and a lookup table interpolates "
                              "linearly across a jump (an error up to the jump's height). Compare instead: "
                              "if (FB[0] > k) selects per pixel exactly");
-      default: break;
+      case BuiltinFunction::sqrt:
+      case BuiltinFunction::exp:
+      case BuiltinFunction::log:
+      case BuiltinFunction::sin:
+      case BuiltinFunction::cos:
+      case BuiltinFunction::tan:
+      case BuiltinFunction::asin:
+      case BuiltinFunction::acos:
+      case BuiltinFunction::atan:
+      case BuiltinFunction::pow:
+      case BuiltinFunction::smoothstep: break;  // per channel and smooth: a table
+      default:
+        // dot, length, normalize and noise mix the channels: a per-channel table cannot compute them.
+        fail(call.range, name +
+                             "() of a varying value is not lowered by gl12 yet: it combines channels, and a lookup "
+                             "table maps each channel on its own");
     }
     // One argument varies per pixel; the others are fixed into the table.
     std::vector<std::size_t> per_pixel;

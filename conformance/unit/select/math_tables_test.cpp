@@ -229,6 +229,16 @@ TEST(MathTables, DivisorWhoseRangeContainsZeroIsAnError) {
   EXPECT_TRUE(compile("surface s() { FB = texture(\"noise\"); FB /= max(texture(\"ramp\"), .01); }").selection);
 }
 
+TEST(MathTables, FunctionsThatCombineChannelsAreAnError) {
+  // normalize() divides by the length of rgb: no per-channel table computes it.
+  Compiled c = compile("surface s() {\n  FB = normalize(texture(\"ramp\") * 2 - 1);\n}");
+  EXPECT_FALSE(c.lowered);
+  EXPECT_NE(c.errors.find("m.islp:2:8: error: normalize() of a varying value is not lowered by gl12 yet: it "
+                          "combines channels"),
+            std::string::npos)
+      << c.errors;
+}
+
 TEST(MathTables, TwoVaryingArgumentsOfATableFunctionAreAnError) {
   Compiled c = compile("surface s() {\n  FB = pow(texture(\"ramp\"), texture(\"noise\"));\n}");
   EXPECT_NE(c.errors.find("m.islp:2:8: error: pow() is computed by gl12 through a lookup table of one varying "
