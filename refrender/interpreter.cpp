@@ -378,7 +378,18 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
     Value left = dispatch(*e.left);
     Value right = dispatch(*e.right);
     if (ast::is_comparison(e.op)) return Value::of_relation(compare(e.op, left, right));
-    return arithmetic(e.op, std::move(left), std::move(right));
+    return varying_result(e, arithmetic(e.op, std::move(left), std::move(right)));
+  }
+
+  // isl: "the primary varying data type is limited to the range [0,1]; results outside this range are
+  // clamped" (spec, section I.B; and VII.A for varying colours). So every varying result — an arithmetic
+  // result, a built-in's value such as diffuse() under lights summing to more than 1 — is clamped where it
+  // is produced, not only when it is written to FB. isl+ never clamps.
+  Value varying_result(const ast::Expr& e, Value value) const {
+    if (dialect_ != lang::Dialect::isl || !e.type.is_varying() || value.is_array) return value;
+    if (value.base != BaseType::color && value.base != BaseType::float_) return value;
+    for (int i = 0, n = width_of(value.base); i < n; ++i) value.numbers[i] = clamp01(value.numbers[i]);
+    return value;
   }
 
   Value visit(const ast::Index& e) {
@@ -415,7 +426,7 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
     std::vector<Value> arguments;
     arguments.reserve(e.arguments.size());
     for (const auto& argument : e.arguments) arguments.push_back(dispatch(*argument));
-    return call_builtin(*e.builtin, arguments);
+    return varying_result(e, call_builtin(*e.builtin, arguments));
   }
 
   Value visit(const ast::Aggregate& e) {
