@@ -174,9 +174,23 @@ void TrackedShader::fb_function(const std::string& name, const Operand& operand)
                   std::max(fb_high_, operand.high));
 }
 
-void TrackedShader::transform(const Expression& matrix, double gain, double magnitude_after) {
+void TrackedShader::transform(const Expression& matrix, const std::array<double, 16>& rows) {
   if (emitting_) builder_.assign(builder_.fb(), embedded::call("transform", {matrix}));
-  set_framebuffer(gain * fb_units_, -magnitude_after, magnitude_after);
+  // Output channel j is Σᵢ FBᵢ·m[i][j] with every FBᵢ in [fb_low, fb_high].
+  double gain = 0, low = 0, high = 0;
+  for (int j = 0; j < 4; ++j) {
+    double column_gain = 0, column_low = 0, column_high = 0;
+    for (int i = 0; i < 4; ++i) {
+      double m = rows[static_cast<size_t>(i * 4 + j)];
+      column_gain += std::fabs(m);
+      column_low += std::min(m * fb_low_, m * fb_high_);
+      column_high += std::max(m * fb_low_, m * fb_high_);
+    }
+    gain = std::max(gain, column_gain);
+    low = j == 0 ? column_low : std::min(low, column_low);
+    high = j == 0 ? column_high : std::max(high, column_high);
+  }
+  set_framebuffer(gain * fb_units_, low, high);
 }
 
 void TrackedShader::lookup(const Expression& table, double slope, double magnitude_after) {

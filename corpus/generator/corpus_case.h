@@ -107,8 +107,10 @@ class TrackedShader {
   void combine(AssignOp op, const Operand& operand, const std::string& mask = "");
   // FB = f(FB, operand) for a built-in that reads FB: blend, over, under (gains in the header comment).
   void fb_function(const std::string& name, const Operand& operand);
-  // FB = transform(FB, m) with the matrix's gain; FB = lookup(FB, table) with the table's slope.
-  void transform(const Expression& matrix, double gain, double magnitude_after);
+  // FB = transform(FB, m): `matrix` spells m (matrix(...), scale(...), ...), `rows` is its value, row-major,
+  // from which the gain (the largest column sum of |m|: FB is a row vector) and the interval follow.
+  void transform(const Expression& matrix, const std::array<double, 16>& rows);
+  // FB = lookup(FB, table) with the table's slope.
   void lookup(const Expression& table, double slope, double magnitude_after);
   // varying color NAME = FB; returns the variable as an operand.
   Operand save(const std::string& name);

@@ -269,9 +269,12 @@ void accumulation(Category& category) {
     } else {
       double fp16 = n * std::fmin(chain.addend, ulp16(final_value)) + n * ulp32(chain.addend) + ulp16(chain.start);
       std::string reason = "binary16 rounds each of the " + std::to_string(chain.count) +
-                           " additions toward zero: the sum drifts below the reference by up to " + spelled(fp16);
+                           " additions toward zero and the addend is below one step of the sum: it drifts below "
+                           "the reference by up to " +
+                           spelled(fp16);
+      // A divergence only where the addend is below one step of the sum: then the loss is certain.
       at(e, Precision::fp16) =
-          fp16 > 0.01 * std::fmax(final_value, 1e-30) && fp16 > 1e-4
+          chain.addend < ulp16(final_value)
               ? expectation({bound(Metric::max_abs, fp16)}, NonFiniteRule::forbid, reason)
               : expectation({bound(Metric::max_abs, std::fmax(fp16, 1e-7))}, NonFiniteRule::forbid);
     }
@@ -281,8 +284,9 @@ void accumulation(Category& category) {
       at(e, Precision::rgba8) = expectation({}, NonFiniteRule::forbid, "rgba8 clamps the sum to 1");
     } else {
       double rgba8 = n * rgba8_unit + rgba8_read_back;
+      // A divergence only where the addend is below half a level: then every addition is lost.
       at(e, Precision::rgba8) =
-          rgba8 > 0.02
+          chain.addend < rgba8_unit
               ? expectation({bound(Metric::max_abs, std::fmin(rgba8, 1 + rgba8_read_back))}, NonFiniteRule::forbid,
                             "rgba8 rounds each of the " + std::to_string(chain.count) +
                                 " sums to the nearest k/255: an addend below half a level is lost")

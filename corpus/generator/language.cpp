@@ -1,6 +1,7 @@
 // corpus/language/: one construct of the language per test — every FB operator, statement, data-class
 // conversion, channel mask, built-in and relation — each in several value regimes (inside [0,1], exactly
 // 0 and 1, beyond 1 for isl+) and on several geometries.
+#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -391,7 +392,9 @@ void varying_relations(Category& category) {
   for (int k : {2, 7, 9, 14}) {
     TrackedShader shader("alpha_relation", false);
     shader.assign(ramp());
-    shader.transform(embedded::call("matrix", {1, 0, 0, 1, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0}), 1, 1);
+    const std::array<double, 16> red_to_alpha = {1, 0, 0, 1, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0};
+    shader.transform(embedded::call("matrix", std::vector<Expression>(red_to_alpha.begin(), red_to_alpha.end())),
+                     red_to_alpha);
     shader.begin_if(fb_channel(3) > k / 16.0);
     shader.assign(leaf(constant_colour(0, 0, 1, 1)), "rgb");
     shader.end_if();
@@ -495,29 +498,51 @@ void transforms(Category& category) {
     const char* slug;
     const char* meaning;
     Expression matrix;
-    double gain;       // max over output channels of Σ |m[i][j]| (FB as a row vector)
-    double magnitude;  // bound on the result for FB in [0,1]
+    std::array<double, 16> rows;  // its value (core/scene/README.md: row vectors, translation in the last row)
   };
-  auto m = [](std::vector<Expression> e) { return embedded::call("matrix", e); };
+  auto m = [](const std::array<double, 16>& rows) {
+    return embedded::call("matrix", std::vector<Expression>(rows.begin(), rows.end()));
+  };
+  const std::array<double, 16> grey = {0.25, 0.25, 0.25, 0, 0.5, 0.5, 0.5, 0, 0.25, 0.25, 0.25, 0, 0, 0, 0, 1};
+  const std::array<double, 16> swap = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1};
+  const std::array<double, 16> alpha = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1};
+  const double c = std::cos(0.5), s = std::sin(0.5);
   const std::vector<ColourMatrix> matrices = {
-      {"identity", "identity", m({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}), 1, 1},
-      {"grey", "luminance to every colour channel",
-       m({0.25, 0.25, 0.25, 0, 0.5, 0.5, 0.5, 0, 0.25, 0.25, 0.25, 0, 0, 0, 0, 1}), 1, 1},
-      {"swap", "channel swap r↔b", m({0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1}), 1, 1},
-      {"alpha_to_rgb", "alpha into every channel", m({0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1}), 1, 1},
-      {"scale_half", "scale(0.5, 0.5, 0.5)", embedded::call("scale", {0.5, 0.5, 0.5}), 1, 1},
-      {"scale_two", "scale(2, 2, 2): beyond 1", embedded::call("scale", {2, 2, 2}), 2, 2},
-      {"translate", "translate: adds the last row (alpha = 1)", embedded::call("translate", {0.25, -0.25, 0.5}), 1.5,
-       1.5},
-      {"rotate", "rotate about z by 0.5 rad", embedded::call("rotate", {0, 0, 1, 0.5}), 1.36, 1.36},
-      {"negate", "negation (isl: clamps to 0)", embedded::call("scale", {-1, -1, -1}), 1, 1},
+      {"identity",
+       "identity",
+       m({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}),
+       {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}},
+      {"grey", "luminance to every colour channel", m(grey), grey},
+      {"swap", "channel swap r↔b", m(swap), swap},
+      {"alpha_to_rgb", "alpha into every channel", m(alpha), alpha},
+      {"scale_half",
+       "scale(0.5, 0.5, 0.5)",
+       embedded::call("scale", {0.5, 0.5, 0.5}),
+       {0.5, 0, 0, 0, 0, 0.5, 0, 0, 0, 0, 0.5, 0, 0, 0, 0, 1}},
+      {"scale_two",
+       "scale(2, 2, 2): beyond 1",
+       embedded::call("scale", {2, 2, 2}),
+       {2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 1}},
+      {"translate",
+       "translate: adds the last row (alpha = 1)",
+       embedded::call("translate", {0.25, -0.25, 0.5}),
+       {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0.25, -0.25, 0.5, 1}},
+      // rotate(x, y, z, r) for row vectors (core/lang/README.md decision 19): about z, (1,0,0) → (c, s, 0).
+      {"rotate",
+       "rotate about z by 0.5 rad",
+       embedded::call("rotate", {0, 0, 1, 0.5}),
+       {c, s, 0, 0, -s, c, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}},
+      {"negate",
+       "negation (isl: clamps to 0)",
+       embedded::call("scale", {-1, -1, -1}),
+       {-1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1}},
   };
   for (const ColourMatrix& matrix : matrices) {
     for (bool isl_plus : {false, true}) {
       for (const char* start : {"ramp", "bricks"}) {
         TrackedShader shader("transform", isl_plus);
         shader.assign(drawn(embedded::texture(start)));
-        shader.transform(matrix.matrix, matrix.gain, matrix.magnitude);
+        shader.transform(matrix.matrix, matrix.rows);
         category.add(make_case(std::string("transform_") + matrix.slug + "_" + start + "_" + dialect_slug(isl_plus),
                                std::string("FB = transform(FB, ") + matrix.meaning + ") on texture(\"" + start + "\")" +
                                    (isl_plus ? " (isl+: unclamped)" : " (isl: clamped)"),

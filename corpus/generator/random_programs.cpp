@@ -8,6 +8,7 @@
 // the accumulated error. Varying conditions always test a freshly drawn ramp (s or t) against k/16
 // after saving FB, and each branch restores it first: the tested value is one store from exact and at
 // least 1/64 from the threshold, so no pixel changes branch at any precision.
+#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -116,8 +117,8 @@ void random_statement(Context& context) {
   } else if (kind < 71) {
     // A colour matrix with gain ≤ 1: each output channel a convex mix of the inputs.
     double a = random.dyadic(0, 1), b = 1 - a;
-    Expression matrix = embedded::call("matrix", {a, b, 0, 0, b, a, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1});
-    shader.transform(matrix, 1, 1);
+    const std::array<double, 16> rows = {a, b, 0, 0, b, a, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    shader.transform(embedded::call("matrix", std::vector<Expression>(rows.begin(), rows.end())), rows);
   } else if (kind < 75) {
     // A monotone lookup table of 4–16 entries with slope ≤ 1.5.
     int size = random.between(4, 16);

@@ -107,6 +107,16 @@ TEST(Embedded, NegativeNumbersBecomeNegation) {
   EXPECT_TRUE(result.ok()) << result.diagnostics->render_all();
 }
 
+TEST(Embedded, WholeNumbersAreSpelledInFull) {
+  ShaderBuilder shader(ast::ShaderKind::surface, "w");
+  shader.assign(shader.fb(), color(20, 100, 65504, 1e20));
+  std::string source = shader.source();
+  // %g's shortest spelling of 20 is "2e+01"; below 1e15 a whole number is written out.
+  EXPECT_NE(source.find("FB = color(20, 100, 65504, 1e+20);"), std::string::npos) << source;
+  FrontEndResult result = testing::run(source);
+  EXPECT_TRUE(result.ok()) << result.diagnostics->render_all();
+}
+
 TEST(Embedded, FunctionsAndGlobals) {
   ShaderBuilder file;
   file.declare(DataClass::uniform, BaseType::float_, "gain", 2);

@@ -24,6 +24,11 @@ std::string spelling_of(double number) {
   }
   std::string spelled = text;
   // ISL has no "1e+20" sign-less forms problem: "DeSD" allows a sign, so %g output parses as is.
+  // Whole numbers below 1e15 read better in full: 20, not the equally short "2e+01".
+  if (spelled.find('e') != std::string::npos && number < 1e15 && number == std::floor(number)) {
+    std::snprintf(text, sizeof text, "%.0f", number);
+    spelled = text;
+  }
   return spelled;
 }
 
