@@ -150,7 +150,7 @@ void uniform_control(Category& category) {
       if (parameter) {
         char setting[32];
         std::snprintf(setting, sizeof setting, "u=%g", value);
-        test.file.parameters.push_back(setting);
+        test.file.parameters.emplace_back(setting);
       }
       category.add(std::move(test));
     }
@@ -223,6 +223,7 @@ void uniform_control(Category& category) {
 // Pixel values of the ramp on a W-wide quad.
 std::vector<double> ramp_values(int width) {
   std::vector<double> values;
+  values.reserve(static_cast<size_t>(width));
   for (int x = 0; x < width; ++x) values.push_back((x + 0.5) / width);
   return values;
 }

@@ -181,7 +181,7 @@ void TrackedShader::transform(const Expression& matrix, const std::array<double,
   for (int j = 0; j < 4; ++j) {
     double column_gain = 0, column_low = 0, column_high = 0;
     for (int i = 0; i < 4; ++i) {
-      double m = rows[static_cast<size_t>(i * 4 + j)];
+      double m = rows[static_cast<size_t>(i) * 4 + static_cast<size_t>(j)];
       column_gain += std::fabs(m);
       column_low += std::min(m * fb_low_, m * fb_high_);
       column_high += std::max(m * fb_low_, m * fb_high_);
@@ -344,6 +344,15 @@ double spec_math(const std::string& name, const std::vector<double>& a) {
 Expression constant_colour(double r, double g, double b, double a) { return embedded::color(r, g, b, a); }
 
 Expression fb_channel(int channel) { return embedded::variable("FB")[Expression(channel)]; }
+
+std::string joined(std::initializer_list<std::string_view> parts) {
+  size_t size = 0;
+  for (std::string_view part : parts) size += part.size();
+  std::string text;
+  text.reserve(size);
+  for (std::string_view part : parts) text += part;
+  return text;
+}
 
 std::string number_slug(double value) {
   char text[32];

@@ -20,8 +20,10 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <initializer_list>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/lang/embedded/shader_builder.h"
@@ -194,7 +196,8 @@ double spec_math(const std::string& name, const std::vector<double>& arguments);
 
 // Spelling helpers shared by the categories.
 Expression constant_colour(double r, double g, double b, double a);
-Expression fb_channel(int channel);     // FB[channel]
-std::string number_slug(double value);  // 0.25 -> "0p25", for file names
+Expression fb_channel(int channel);                                 // FB[channel]
+std::string number_slug(double value);                              // 0.25 -> "0p25", for file names
+std::string joined(std::initializer_list<std::string_view> parts);  // one allocation for a slug or purpose
 
 }  // namespace mpshade::corpus

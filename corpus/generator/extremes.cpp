@@ -156,8 +156,8 @@ void folded_math(Category& category) {
       std::string slug = name;
       for (double argument : call.arguments) slug += "_" + number_slug(argument);
       category.add(case_with("math_" + slug + (isl_plus ? "_islp" : "_isl"),
-                             name + "(" + argument_text + ") = " + spelled(v) + " folded, stored at each precision" +
-                                 (isl_plus ? "" : " after isl's clamp"),
+                             joined({name, "(", argument_text, ") = ", spelled(v), " folded, stored at each precision",
+                                     isl_plus ? "" : " after isl's clamp"}),
                              shader.source(), isl_plus, constant_expectations(shown)));
     }
   }
@@ -307,6 +307,7 @@ void lookup_edges(Category& category) {
     for (int size : {2, 256}) {
       TrackedShader shader("lookup_edge", true);
       std::vector<Expression> entries;
+      entries.reserve(static_cast<size_t>(size));
       for (int i = 0; i < size; ++i) entries.emplace_back(0.25 + 0.5 * i / (size - 1));
       Expression table = shader.declare_table(BaseType::float_, "lut", entries);
       shader.assign(leaf(Expression(c)));

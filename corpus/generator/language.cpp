@@ -172,7 +172,7 @@ void conversions(Category& category) {
                               shader, isl_plus);
         char setting[48];
         std::snprintf(setting, sizeof setting, "p=%g", value);
-        test.file.parameters.push_back(setting);
+        test.file.parameters.emplace_back(setting);
         category.add(std::move(test));
       }
       // parameter colour → FB += it

@@ -49,6 +49,7 @@ void light_kinds_and_counts(Category& category) {
         if ((static_cast<size_t>(count) + g) % 3 != 0) continue;
         const std::string& geometry = geometries[g];
         std::vector<std::string> lights;
+        lights.reserve(static_cast<size_t>(count));
         for (int i = 0; i < count; ++i) {
           lights.push_back(light_setting(mix.kinds[static_cast<size_t>(i) % mix.kinds.size()], random, 1.5 / count));
         }
@@ -138,8 +139,8 @@ void texture_mapping(Category& category) {
       TrackedShader shader("textured", false);
       shader.assign(drawn(embedded::texture(texture, xforms[i].matrix)));
       shader.combine(AssignOp::multiply, drawn(embedded::diffuse()));
-      Case test = make_case("texture_" + texture + "_" + xforms[i].slug + "_lit_on_" + geometry,
-                            "texture(\"" + texture + "\", " + xforms[i].slug + ") * diffuse() on the " + geometry,
+      Case test = make_case(joined({"texture_", texture, "_", xforms[i].slug, "_lit_on_", geometry}),
+                            joined({"texture(\"", texture, "\", ", xforms[i].slug, ") * diffuse() on the ", geometry}),
                             shader, false, geometry, lighting_size);
       test.file.lights = {light_setting("distant", random, 1)};
       category.add(std::move(test));
@@ -149,9 +150,9 @@ void texture_mapping(Category& category) {
       const std::string& texture = textures[(i + 2) % textures.size()];
       TrackedShader shader("projected", false);
       shader.assign(drawn(embedded::call("project", {embedded::string_literal(texture), xforms[i].matrix})));
-      category.add(make_case("project_" + texture + "_" + xforms[i].slug + "_on_" + geometry,
-                             "project(\"" + texture + "\", " + xforms[i].slug + ") on the " + geometry +
-                                 ": texture coordinates from the position",
+      category.add(make_case(joined({"project_", texture, "_", xforms[i].slug, "_on_", geometry}),
+                             joined({"project(\"", texture, "\", ", xforms[i].slug, ") on the ", geometry,
+                                     ": texture coordinates from the position"}),
                              shader, false, geometry, lighting_size));
     }
     {

@@ -234,8 +234,8 @@ void generate_random_programs(Category& category) {
     if (lit) {
       lights.push_back("distant:" + std::to_string(random.between(-2, 2)) + "," +
                        std::to_string(random.between(-2, 2)) + ",2:0.8,0.8,0.7");
-      if (random.chance(0.5)) lights.push_back("point:1,2,3:0.4,0.3,0.5");
-      if (random.chance(0.5)) lights.push_back("ambient:0.1,0.1,0.15");
+      if (random.chance(0.5)) lights.emplace_back("point:1,2,3:0.4,0.3,0.5");
+      if (random.chance(0.5)) lights.emplace_back("ambient:0.1,0.1,0.15");
     }
     Case test = make_case("program_" + std::to_string(context.operations) + "ops_" + geometry,
                           "seeded random program " + std::to_string(i) + " (seed " + std::to_string(seed_base + i) +

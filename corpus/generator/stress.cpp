@@ -156,6 +156,7 @@ void large_images(Category& category) {
     std::vector<Expression> entries;
     // 16 entries: the reference builds the table at every pixel, and a 256-entry one at 1024×1024 took
     // 23 s there (measured), a tenth of the corpus's time budget.
+    entries.reserve(16);
     for (int i = 0; i < 16; ++i) entries.emplace_back(static_cast<double>(15 - i) / 15);
     Expression table = shader.declare_table(BaseType::float_, "lut", entries);
     shader.assign(drawn(embedded::texture("noise")));
