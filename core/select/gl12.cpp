@@ -9,6 +9,7 @@
 
 #include "core/ir/ir.h"
 #include "core/select/gl12_rules.h"
+#include "core/select/math_tables.h"
 #include "core/support/internal_error.h"
 
 namespace mpshade::select {
@@ -124,10 +125,12 @@ class Emitter {
       if (const auto* write = std::get_if<ir::FramebufferWrite>(&statement)) {
         emit_region(*write, condition);
       } else if (const auto* save = std::get_if<ir::SaveVariable>(&statement)) {
-        int texture_variable = variables_.acquire();
-        user_variables_[save->variable] = texture_variable;
-        passes().emplace_back(pass::CopyTexturePass{texture_variable, save->origin});
-        if (last_use_.of(save->variable) < 0) release_user_variable(save->variable);  // never read
+        // A variable no statement reads costs nothing (isl+ `v = e` keeps FB in one that may go unread).
+        if (last_use_.of(save->variable) >= 0) {
+          int texture_variable = variables_.acquire();
+          user_variables_[save->variable] = texture_variable;
+          passes().emplace_back(pass::CopyTexturePass{texture_variable, save->origin});
+        }
       } else if (const auto* conditional = std::get_if<ir::Conditional>(&statement)) {
         unsigned bit = nesting_bit(condition, conditional->origin);
         evaluate_relation(conditional->relation, condition, bit, conditional->origin);
@@ -166,23 +169,62 @@ class Emitter {
   // Sets `bit` where the relation holds (and `condition` does), clears it elsewhere: a clear, then one
   // copy pass that moves FB[channel] − value + ½ into alpha, alpha-tests it against ½ and inverts the
   // (cleared) bit where the test passes. The shift keeps the alpha test's reference inside [0, 1],
-  // where glAlphaFunc clamps it, for any value.
+  // where glAlphaFunc clamps it, for any value. Each combined relation (isl+ && and ||) is one more such
+  // pass on the same bit: `&& b` runs where the bit is set and clears it where b fails (the negated
+  // comparison passes); `|| b` runs where the bit is clear and sets it where b holds.
   void evaluate_relation(const ir::Relation& relation, const Condition& condition, unsigned bit,
                          const pass::SourceOrigin& origin) {
     passes().emplace_back(pass::ClearPass{bit, origin});
+    passes().emplace_back(relation_pass(relation.channel, relation.value, relation.parameter_slot, relation.comparison,
+                                        condition.reference, condition.mask, bit, origin));
+    for (const ir::CombinedRelation& next : relation.combined) {
+      const bool all_of = next.connective == ir::Connective::all_of;
+      passes().emplace_back(relation_pass(
+          next.channel, next.value, next.parameter_slot, all_of ? negated(next.comparison) : next.comparison,
+          all_of ? condition.reference | bit : condition.reference, condition.mask | bit, bit, origin));
+    }
+  }
+
+  // The copy pass that inverts `bit` where FB[channel] `comparison` value (the hidden parameter's value when
+  // parameter_slot ≥ 0), at the pixels whose stencil is `reference` under `read_mask`.
+  static pass::CopyPass relation_pass(int channel, double value, int parameter_slot, pass::Comparison comparison,
+                                      unsigned reference, unsigned read_mask, unsigned bit,
+                                      const pass::SourceOrigin& origin) {
     pass::ColourMatrix shift;
     shift.matrix = scene::Matrix4::identity();
-    for (int row = 0; row < 4; ++row) shift.matrix[row][3] = row == relation.channel ? 1 : 0;
-    if (relation.parameter_slot >= 0)
-      shift.bias_parameter_slot = relation.parameter_slot;
+    for (int row = 0; row < 4; ++row) shift.matrix[row][3] = row == channel ? 1 : 0;
+    if (parameter_slot >= 0)
+      shift.bias_parameter_slot = parameter_slot;
     else
-      shift.bias = {0, 0, 0, 0.5 - relation.value};
+      shift.bias = {0, 0, 0, 0.5 - value};
     pass::PassState state;
     state.mask = {false, false, false, false};
-    state.alpha_test = {true, relation.comparison, 0.5};
-    state.stencil = {true, pass::Comparison::equal,      condition.reference,          condition.mask,
-                     bit,  pass::StencilOperation::keep, pass::StencilOperation::keep, pass::StencilOperation::invert};
-    passes().emplace_back(pass::CopyPass{shift, state, origin});
+    state.alpha_test = {true, comparison, 0.5};
+    state.stencil = {true,
+                     pass::Comparison::equal,
+                     reference,
+                     read_mask,
+                     bit,
+                     pass::StencilOperation::keep,
+                     pass::StencilOperation::keep,
+                     pass::StencilOperation::invert};
+    return pass::CopyPass{shift, state, origin};
+  }
+
+  // The comparison that passes exactly where `comparison` fails (for values that are not NaN).
+  static pass::Comparison negated(pass::Comparison comparison) {
+    using C = pass::Comparison;
+    switch (comparison) {
+      case C::never: return C::always;
+      case C::less: return C::greater_equal;
+      case C::less_equal: return C::greater;
+      case C::equal: return C::not_equal;
+      case C::greater_equal: return C::less;
+      case C::greater: return C::less_equal;
+      case C::not_equal: return C::equal;
+      case C::always: return C::never;
+    }
+    MPSHADE_UNREACHABLE("pass::Comparison");
   }
 
   void release_user_variable(int variable) {
@@ -398,7 +440,9 @@ class Emitter {
 }  // namespace
 
 SelectionResult select_gl12(const ir::Shader& shader, const SelectionOptions& options) {
-  return Emitter(shader, options).run();
+  // isl+ math and division have no pass of their own: tables and arithmetic first, then the cover.
+  const ir::Shader expressible = lower_math_through_tables(shader, options);
+  return Emitter(expressible, options).run();
 }
 
 }  // namespace mpshade::select
