@@ -370,10 +370,20 @@ void subnormal_chains(Category& category) {
     } else {
       at(e, Precision::fp16) = expectation({bound(Metric::stored_max_abs, 0x1p-24)}, NonFiniteRule::forbid);
     }
-    at(e, Precision::rgba8) =
-        v > 1 ? expectation({}, NonFiniteRule::forbid,
-                            "rgba8 clamps to [0,1] and rounds 2^" + std::to_string(lowest) + " to 0")
-              : expectation({bound(Metric::max_abs, v + rgba8_unit + rgba8_read_back)}, NonFiniteRule::forbid);
+    // rgba8 stores an intermediate below half a level as 0, and a product of 0 stays 0: where the result
+    // is a level or more, that loss is certain.
+    const bool lost_at_rgba8 = std::ldexp(1.0, lowest) < rgba8_unit && v >= 2 * rgba8_unit;
+    if (v > 1) {
+      at(e, Precision::rgba8) = expectation({}, NonFiniteRule::forbid,
+                                            "rgba8 clamps to [0,1] and rounds 2^" + std::to_string(lowest) + " to 0");
+    } else if (lost_at_rgba8) {
+      at(e, Precision::rgba8) = expectation(
+          {bound(Metric::max_abs, v + rgba8_unit + rgba8_read_back)}, NonFiniteRule::forbid,
+          "rgba8 rounds the intermediate 2^" + std::to_string(lowest) + " to 0: the product cannot recover it");
+    } else {
+      at(e, Precision::rgba8) =
+          expectation({bound(Metric::max_abs, v + rgba8_unit + rgba8_read_back)}, NonFiniteRule::forbid);
+    }
     category.add(case_with(slug,
                            "powers of two multiplied down to 2^" + std::to_string(lowest) + " and to 2^" +
                                std::to_string(exponent) + ": subnormals in binary16 and binary32",
