@@ -174,9 +174,23 @@ void TrackedShader::fb_function(const std::string& name, const Operand& operand)
                   std::max(fb_high_, operand.high));
 }
 
-void TrackedShader::transform(const Expression& matrix, double gain, double magnitude_after) {
+void TrackedShader::transform(const Expression& matrix, const std::array<double, 16>& rows) {
   if (emitting_) builder_.assign(builder_.fb(), embedded::call("transform", {matrix}));
-  set_framebuffer(gain * fb_units_, -magnitude_after, magnitude_after);
+  // Output channel j is Σᵢ FBᵢ·m[i][j] with every FBᵢ in [fb_low, fb_high].
+  double gain = 0, low = 0, high = 0;
+  for (int j = 0; j < 4; ++j) {
+    double column_gain = 0, column_low = 0, column_high = 0;
+    for (int i = 0; i < 4; ++i) {
+      double m = rows[static_cast<size_t>(i) * 4 + static_cast<size_t>(j)];
+      column_gain += std::fabs(m);
+      column_low += std::min(m * fb_low_, m * fb_high_);
+      column_high += std::max(m * fb_low_, m * fb_high_);
+    }
+    gain = std::max(gain, column_gain);
+    low = j == 0 ? column_low : std::min(low, column_low);
+    high = j == 0 ? column_high : std::max(high, column_high);
+  }
+  set_framebuffer(gain * fb_units_, low, high);
 }
 
 void TrackedShader::lookup(const Expression& table, double slope, double magnitude_after) {
@@ -330,6 +344,15 @@ double spec_math(const std::string& name, const std::vector<double>& a) {
 Expression constant_colour(double r, double g, double b, double a) { return embedded::color(r, g, b, a); }
 
 Expression fb_channel(int channel) { return embedded::variable("FB")[Expression(channel)]; }
+
+std::string joined(std::initializer_list<std::string_view> parts) {
+  size_t size = 0;
+  for (std::string_view part : parts) size += part.size();
+  std::string text;
+  text.reserve(size);
+  for (std::string_view part : parts) text += part;
+  return text;
+}
 
 std::string number_slug(double value) {
   char text[32];

@@ -156,8 +156,8 @@ void folded_math(Category& category) {
       std::string slug = name;
       for (double argument : call.arguments) slug += "_" + number_slug(argument);
       category.add(case_with("math_" + slug + (isl_plus ? "_islp" : "_isl"),
-                             name + "(" + argument_text + ") = " + spelled(v) + " folded, stored at each precision" +
-                                 (isl_plus ? "" : " after isl's clamp"),
+                             joined({name, "(", argument_text, ") = ", spelled(v), " folded, stored at each precision",
+                                     isl_plus ? "" : " after isl's clamp"}),
                              shader.source(), isl_plus, constant_expectations(shown)));
     }
   }
@@ -269,9 +269,12 @@ void accumulation(Category& category) {
     } else {
       double fp16 = n * std::fmin(chain.addend, ulp16(final_value)) + n * ulp32(chain.addend) + ulp16(chain.start);
       std::string reason = "binary16 rounds each of the " + std::to_string(chain.count) +
-                           " additions toward zero: the sum drifts below the reference by up to " + spelled(fp16);
+                           " additions toward zero and the addend is below one step of the sum: it drifts below "
+                           "the reference by up to " +
+                           spelled(fp16);
+      // A divergence only where the addend is below one step of the sum: then the loss is certain.
       at(e, Precision::fp16) =
-          fp16 > 0.01 * std::fmax(final_value, 1e-30) && fp16 > 1e-4
+          chain.addend < ulp16(final_value)
               ? expectation({bound(Metric::max_abs, fp16)}, NonFiniteRule::forbid, reason)
               : expectation({bound(Metric::max_abs, std::fmax(fp16, 1e-7))}, NonFiniteRule::forbid);
     }
@@ -281,8 +284,9 @@ void accumulation(Category& category) {
       at(e, Precision::rgba8) = expectation({}, NonFiniteRule::forbid, "rgba8 clamps the sum to 1");
     } else {
       double rgba8 = n * rgba8_unit + rgba8_read_back;
+      // A divergence only where the addend is below half a level: then every addition is lost.
       at(e, Precision::rgba8) =
-          rgba8 > 0.02
+          chain.addend < rgba8_unit
               ? expectation({bound(Metric::max_abs, std::fmin(rgba8, 1 + rgba8_read_back))}, NonFiniteRule::forbid,
                             "rgba8 rounds each of the " + std::to_string(chain.count) +
                                 " sums to the nearest k/255: an addend below half a level is lost")
@@ -303,6 +307,7 @@ void lookup_edges(Category& category) {
     for (int size : {2, 256}) {
       TrackedShader shader("lookup_edge", true);
       std::vector<Expression> entries;
+      entries.reserve(static_cast<size_t>(size));
       for (int i = 0; i < size; ++i) entries.emplace_back(0.25 + 0.5 * i / (size - 1));
       Expression table = shader.declare_table(BaseType::float_, "lut", entries);
       shader.assign(leaf(Expression(c)));
@@ -365,10 +370,20 @@ void subnormal_chains(Category& category) {
     } else {
       at(e, Precision::fp16) = expectation({bound(Metric::stored_max_abs, 0x1p-24)}, NonFiniteRule::forbid);
     }
-    at(e, Precision::rgba8) =
-        v > 1 ? expectation({}, NonFiniteRule::forbid,
-                            "rgba8 clamps to [0,1] and rounds 2^" + std::to_string(lowest) + " to 0")
-              : expectation({bound(Metric::max_abs, v + rgba8_unit + rgba8_read_back)}, NonFiniteRule::forbid);
+    // rgba8 stores an intermediate below half a level as 0, and a product of 0 stays 0: where the result
+    // is a level or more, that loss is certain.
+    const bool lost_at_rgba8 = std::ldexp(1.0, lowest) < rgba8_unit && v >= 2 * rgba8_unit;
+    if (v > 1) {
+      at(e, Precision::rgba8) = expectation({}, NonFiniteRule::forbid,
+                                            "rgba8 clamps to [0,1] and rounds 2^" + std::to_string(lowest) + " to 0");
+    } else if (lost_at_rgba8) {
+      at(e, Precision::rgba8) = expectation(
+          {bound(Metric::max_abs, v + rgba8_unit + rgba8_read_back)}, NonFiniteRule::forbid,
+          "rgba8 rounds the intermediate 2^" + std::to_string(lowest) + " to 0: the product cannot recover it");
+    } else {
+      at(e, Precision::rgba8) =
+          expectation({bound(Metric::max_abs, v + rgba8_unit + rgba8_read_back)}, NonFiniteRule::forbid);
+    }
     category.add(case_with(slug,
                            "powers of two multiplied down to 2^" + std::to_string(lowest) + " and to 2^" +
                                std::to_string(exponent) + ": subnormals in binary16 and binary32",
