@@ -46,9 +46,22 @@ testfile::Expectation& at(Expectations& expectations, Precision precision) {
   return *slot;
 }
 
-// Expectations for a result that is the constant v at every pixel after one store (FB = v).
-Expectations constant_expectations(double v) {
+// Expectations for a result that is the constant v at every pixel after one store (FB = v); `isl_clamped`
+// when isl's clamp to [0,1] applies to it (v is then already clamped, or NaN).
+Expectations constant_expectations(double v, bool isl_clamped = false) {
   Expectations e;
+  if (std::isnan(v) && isl_clamped) {
+    // The reference keeps NaN through isl's clamp so that it stays visible (refrender/README.md); gl12
+    // clamps the fragment colour with GL_CLAMP_FRAGMENT_COLOR, which gives 0 for NaN on llvmpipe (measured).
+    for (Precision precision : all_precisions) {
+      at(e, precision) = expectation({}, NonFiniteRule::forbid,
+                                     precision == Precision::rgba8
+                                         ? "NaN written to rgba8 becomes 0"
+                                         : "isl's fragment-colour clamp turns NaN into 0 on llvmpipe; the reference "
+                                           "keeps NaN visible");
+    }
+    return e;
+  }
   if (std::isnan(v) || std::isinf(v)) {
     // The reference is non-finite: the float formats keep NaN and ±inf (measured), rgba8 cannot.
     for (Precision precision : {Precision::fp16, Precision::fp32}) {
@@ -158,7 +171,7 @@ void folded_math(Category& category) {
       category.add(case_with("math_" + slug + (isl_plus ? "_islp" : "_isl"),
                              joined({name, "(", argument_text, ") = ", spelled(v), " folded, stored at each precision",
                                      isl_plus ? "" : " after isl's clamp"}),
-                             shader.source(), isl_plus, constant_expectations(shown)));
+                             shader.source(), isl_plus, constant_expectations(shown, !isl_plus)));
     }
   }
 }

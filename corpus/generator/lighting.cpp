@@ -193,9 +193,10 @@ void texture_mapping(Category& category) {
   }
 }
 
-// Lighting sums above 1 used as a factor: FB *= diffuse() where the lights add up to more than 1. The
-// reference multiplies by the sum and clamps the product (isl clamps every FB write); the expectation is
-// the usual one, so a compiler that clamps the lighting term before multiplying fails here.
+// Lighting sums above 1 used as a factor: FB *= diffuse() where the lights add up to more than 1. isl
+// limits every varying result to [0,1] ("results outside this range are clamped", spec I.B), so the
+// lighting term is 1 and the product 0.5; a side that multiplies by the unclamped 1.5 gets 0.75 and fails.
+// (The interval tracked for the term stays [0, 1.5]: a conservative gain for the bound.)
 void sums_above_one(Category& category) {
   struct Term {
     const char* slug;
@@ -211,8 +212,8 @@ void sums_above_one(Category& category) {
       shader.combine(AssignOp::multiply, term.value);
       Case test = make_case(std::string("factor_") + term.slug + "_sum_1p5_on_" + geometry,
                             std::string("FB = 0.5; FB *= ") + term.slug +
-                                "() with lights summing to 1.5: the product 0.75 is in [0,1], only a clamp of the "
-                                "lighting term before the multiply would change it",
+                                "() with lights summing to 1.5: isl clamps the lighting term to 1 (spec I.B), so "
+                                "the product is 0.5, not 0.75",
                             shader, false, geometry, lighting_size);
       test.file.lights = {"distant:0,0,1:1,1,1", "distant:0,0,1:0.5,0.5,0.5", "ambient:1,1,1", "ambient:0.5,0.5,0.5"};
       category.add(std::move(test));
