@@ -99,7 +99,8 @@ std::optional<CompiledShader> compile_shader(const scene::ShaderSource& source, 
     std::optional<lang::Value> value = parameter_value(setting, *formal, error);
     if (!value) {
       append_diagnostics(front_end, messages);
-      messages += path + ": error: parameter " + setting.name + "=" + setting.value + ": " + error + "\n";
+      messages.append(path).append(": error: parameter ").append(setting.name).append("=").append(setting.value);
+      messages.append(": ").append(error).append("\n");
       return std::nullopt;
     }
     if (formal->declared.data_class == lang::DataClass::uniform) {
