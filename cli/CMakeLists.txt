@@ -4,6 +4,7 @@ add_executable(mpshade
   command_planned.cpp
   command_check.cpp
   command_compile.cpp
+  compiler_options.cpp
   command_render.cpp
   command_ref.cpp
   command_diff.cpp

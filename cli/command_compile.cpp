@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cli/command.h"
+#include "cli/compiler_options.h"
 #include "cli/exit_codes.h"
 #include "core/pass/pass_text.h"
 #include "core/render/shader_compilation.h"
@@ -23,7 +24,7 @@ struct CompileOptions {
   bool explain = false;
   std::string dialect;
   std::vector<std::string> include_directories;
-  int lut_size = 0;
+  CompilerOptions compiler;
   int frame = 0;
   std::vector<std::string> parameters;
 };
@@ -33,7 +34,8 @@ int run_compile(const CompileOptions& options) {
   settings.dialect = options.dialect;
   settings.include_directories = options.include_directories;
   settings.precision = *parse_precision(options.precision);
-  settings.lut_size = options.lut_size;
+  settings.lut_size = options.compiler.lut_size;
+  settings.cost_model = options.compiler.parsed_cost_model();
   if (options.frame < 0) {
     std::fprintf(stderr, "mpshade compile: error: --frame %d: frames count from 0\n", options.frame);
     return exit_failure;
@@ -62,6 +64,11 @@ int run_compile(const CompileOptions& options) {
       std::printf("# hidden parameter %zu: %s (line %d) = (%.9g, %.9g, %.9g, %.9g)\n", i, hidden.description.c_str(),
                   hidden.origin.line, c[0], c[1], c[2], c[3]);
     }
+    for (const ir::OnePassVariable& variable : compiled->lowered.shader.one_pass_variables)
+      std::printf("# one-pass variable %s (line %d), %d use%s: %s\n", variable.name.c_str(), variable.origin.line,
+                  variable.uses, variable.uses == 1 ? "" : "s",
+                  variable.saved ? "saved, since a save and restores cost less than drawing it again at each use"
+                                 : "drawn again at each use");
     for (const std::string& use : compiled->lowered.fixed_parameter_uses)
       std::printf("# fixed at the current parameter values (lower again when they change): %s\n", use.c_str());
     std::printf("# covers\n%s# passes\n", compiled->selection.explanation.c_str());
@@ -90,10 +97,7 @@ Command add_compile_command(CLI::App& parent) {
   app->add_option("-I", options->include_directories, "Folder searched by #include after the including file's")
       ->type_name("DIR")
       ->allow_extra_args(false);
-  app->add_option("--lut-size", options->lut_size,
-                  "Entries of each lookup table for isl+ math on varying values (default 256 at rgba8, 1024 "
-                  "otherwise)")
-      ->check(CLI::Range(2, 65536));
+  add_compiler_options(*app, options->compiler);
   app->add_option("--frame", options->frame, "Frame number (time = frame / 24)")->capture_default_str();
   app->add_option("--param", options->parameters, "Shader argument NAME=VALUE (repeatable)");
   return Command{app, [options] { return run_compile(*options); }};

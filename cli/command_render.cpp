@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cli/command.h"
+#include "cli/compiler_options.h"
 #include "cli/exit_codes.h"
 #include "cli/scene_options.h"
 #include "core/gl/gl_error.h"
@@ -29,7 +30,7 @@ struct RenderOptions {
   SceneOptions scene;
   std::string precision;
   std::string target = "gl12";
-  int lut_size = 0;
+  CompilerOptions compiler;
   bool check_gl = false;
   double max_texture_mb = 0;
   std::string stats_path;
@@ -93,7 +94,8 @@ int run_render(const RenderOptions& options, bool scene_flags) {
 
   render::MultipassSettings settings;
   settings.precision = precision;
-  settings.lut_size = options.lut_size;
+  settings.lut_size = options.compiler.lut_size;
+  settings.cost_model = options.compiler.parsed_cost_model();
   settings.include_directories = options.include_directories;
   settings.check_gl_after_every_pass = options.check_gl;
   settings.max_texture_bytes = static_cast<long long>(options.max_texture_mb * 1024 * 1024);
@@ -150,10 +152,7 @@ Command add_render_command(CLI::App& parent) {
       ->required()
       ->check(CLI::IsMember({"rgba8", "fp16", "fp32"}));
   app->add_option("--target", options->target, "Target machine")->check(CLI::IsMember({"gl12"}))->capture_default_str();
-  app->add_option("--lut-size", options->lut_size,
-                  "Entries of each lookup table for isl+ math on varying values (default 256 at rgba8, 1024 "
-                  "otherwise)")
-      ->check(CLI::Range(2, 65536));
+  add_compiler_options(*app, options->compiler);
   app->add_flag("--check-gl", options->check_gl, "Check for GL errors after every pass");
   app->add_option("--max-texture-mb", options->max_texture_mb,
                   "Texture memory limit for texture variables and tables, in MiB (0: no limit)");

@@ -1,11 +1,15 @@
 // What one pass of each kind costs on this machine's llvmpipe, per precision: the measurements behind the
 // estimated-time cost model of core/select and the fill rates of the perf dashboard.
 //
-// Each case runs a program of 32 identical passes over a 256 × 256 quad (65536 pixels per pass) and
-// reports the time per pass and the fill rate. Run: build/bin/pass_kind_benchmark (Release preset for
-// figures that mean something); ratios between kinds in one run are what the cost model uses.
+// Each case runs a program of 32 identical passes over a 256 × 256 quad (65536 pixels per pass) and, in the
+// same iteration, the same frame without those passes, so that `marginal_us_per_pass` — what one more pass
+// of the kind adds to a frame's wall time — excludes the frame's fixed costs (framebuffer set-up, depth
+// pre-pass, read-back). It also reports GL_TIME_ELAPSED per pass and the fill rate. Run:
+// build/bin/pass_kind_benchmark; the marginal costs of one run, as ratios, are the estimated-time cost model
+// of core/select (core/select/README.md, "Cost models").
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <string>
 
 #include "core/gl/offscreen_context.h"
@@ -41,7 +45,19 @@ pass::PassState geometry_state(bool blend) {
   return state;
 }
 
-enum class PassKind { constant, constant_blended, texture, diffuse, specular, colour_matrix, lookup, save, restore };
+enum class PassKind {
+  constant,
+  constant_blended,
+  texture,
+  diffuse,
+  specular,
+  colour_matrix,
+  lookup,
+  scale_bias,
+  dependent_read,
+  save,
+  restore
+};
 
 const char* kind_name(PassKind kind) {
   switch (kind) {
@@ -52,13 +68,16 @@ const char* kind_name(PassKind kind) {
     case PassKind::specular: return "geom_specular";
     case PassKind::colour_matrix: return "copy_colour_matrix";
     case PassKind::lookup: return "copy_lookup";
+    case PassKind::scale_bias: return "copy_scale_bias";
+    case PassKind::dependent_read: return "copy_dependent_read";
     case PassKind::save: return "copytex";
     case PassKind::restore: return "geom_restore";
   }
   return "?";
 }
 
-pass::PassProgram program_of(PassKind kind) {
+// The frame of `kind` with `count` passes of it (0: the baseline the marginal cost is measured against).
+pass::PassProgram program_of(PassKind kind, int count) {
   pass::PassProgram program;
   program.texture_variable_count = 1;
   pass::LookupTable table{"identity", 256, {}};
@@ -66,7 +85,7 @@ pass::PassProgram program_of(PassKind kind) {
     for (int i = 0; i < 256; ++i) channel.push_back(i / 255.0);
   program.lookup_tables.push_back(table);
   program.passes.emplace_back(pass::CopyTexturePass{0, {}});  // so restores read a defined texture
-  for (int i = 0; i < passes_per_program; ++i) {
+  for (int i = 0; i < count; ++i) {
     switch (kind) {
       case PassKind::constant:
         program.passes.emplace_back(
@@ -90,6 +109,12 @@ pass::PassProgram program_of(PassKind kind) {
         break;
       case PassKind::colour_matrix: program.passes.emplace_back(pass::CopyPass{pass::ColourMatrix{}, {}, {}}); break;
       case PassKind::lookup: program.passes.emplace_back(pass::CopyPass{pass::ChannelLookup{0}, {}, {}}); break;
+      case PassKind::scale_bias:
+        program.passes.emplace_back(pass::CopyPass{pass::ScaleBias{{0.5, 0.5, 0.5, 1}, {0.25, 0.25, 0.25, 0}}, {}, {}});
+        break;
+      case PassKind::dependent_read:
+        program.passes.emplace_back(pass::CopyPass{pass::DependentRead{"noise"}, {}, {}});
+        break;
       case PassKind::save: program.passes.emplace_back(pass::CopyTexturePass{0, {}}); break;
       case PassKind::restore:
         program.passes.emplace_back(pass::GeomPass{pass::RestoreVariable{0}, {}, geometry_state(false), {}});
@@ -102,30 +127,44 @@ pass::PassProgram program_of(PassKind kind) {
 void run_pass_kind(benchmark::State& state, PassKind kind, Precision precision) {
   context();
   scene::Scene scene = quad_scene();
-  pass::PassProgram program = program_of(kind);
+  pass::PassProgram program = program_of(kind, passes_per_program);
+  pass::PassProgram baseline = program_of(kind, 0);
   gl::PassExecutor executor(scene, scene::builtin_texture);
   gl::ExecutionOptions options;
   options.precision = precision;
+  using Clock = std::chrono::steady_clock;
   double gpu_milliseconds = 0;
+  double frame_seconds = 0, baseline_seconds = 0;
   for (auto _ : state) {
+    Clock::time_point start = Clock::now();
     gl::FrameResult frame = executor.run({pass::ObjectProgram{0, &program, {}}}, options);
+    Clock::time_point middle = Clock::now();
+    gl::FrameResult empty = executor.run({pass::ObjectProgram{0, &baseline, {}}}, options);
+    Clock::time_point end = Clock::now();
+    frame_seconds += std::chrono::duration<double>(middle - start).count();
+    baseline_seconds += std::chrono::duration<double>(end - middle).count();
+    state.SetIterationTime(std::chrono::duration<double>(middle - start).count());
     for (const gl::PassStatistics& p : frame.statistics.passes) gpu_milliseconds += p.gpu_milliseconds;
     benchmark::DoNotOptimize(frame.pixels.data());
+    benchmark::DoNotOptimize(empty.pixels.data());
   }
-  double passes = static_cast<double>(state.iterations()) * (passes_per_program + 1);
+  const double iterations = static_cast<double>(state.iterations());
+  const double passes = iterations * (passes_per_program + 1);
+  state.counters["marginal_us_per_pass"] = (frame_seconds - baseline_seconds) * 1e6 / (iterations * passes_per_program);
+  state.counters["baseline_frame_ms"] = baseline_seconds * 1e3 / iterations;
   state.counters["gpu_us_per_pass"] = gpu_milliseconds * 1000 / passes;
-  state.counters["MPix_per_s"] = benchmark::Counter(passes * size * size / 1e6, benchmark::Counter::kIsRate);
+  state.counters["MPix_per_s"] = passes * size * size / 1e6 / frame_seconds;
 }
 
 void register_all() {
   for (Precision precision : all_precisions)
-    for (PassKind kind :
-         {PassKind::constant, PassKind::constant_blended, PassKind::texture, PassKind::diffuse, PassKind::specular,
-          PassKind::colour_matrix, PassKind::lookup, PassKind::save, PassKind::restore}) {
+    for (PassKind kind : {PassKind::constant, PassKind::constant_blended, PassKind::texture, PassKind::diffuse,
+                          PassKind::specular, PassKind::colour_matrix, PassKind::lookup, PassKind::scale_bias,
+                          PassKind::dependent_read, PassKind::save, PassKind::restore}) {
       std::string name = std::string("pass/") + kind_name(kind) + "/" + std::string(precision_name(precision));
       benchmark::RegisterBenchmark(name.c_str(), run_pass_kind, kind, precision)
           ->Unit(benchmark::kMillisecond)
-          ->UseRealTime();  // llvmpipe renders on its own threads: CPU time of this one means nothing
+          ->UseManualTime();  // wall time of the frame alone: llvmpipe renders on its own threads
     }
 }
 

@@ -117,11 +117,26 @@ struct Loop {
   pass::SourceOrigin origin;
 };
 
+// A `v = FB` whose value is one geometry pass, read `uses` times. The lowering draws such a value again at
+// each read (the seed paper's rule) unless asked to save it (`saved`). `value` is the tree (in the shader's
+// arena, used by no statement): a cost model weighs drawing it `uses` times against one draw, one save and
+// `uses` restores (select::variables_worth_saving). A read inside a varying loop's body counts once.
+struct OnePassVariable {
+  std::string name;
+  NodeId value = 0;
+  int uses = 0;
+  bool saved = false;
+  pass::SourceOrigin origin;
+};
+
 struct Shader {
   Expressions expressions;
   std::vector<Statement> body;
   std::vector<pass::LookupTable> lookup_tables;
   std::vector<std::string> variable_names;  // index = Variable / SaveVariable number
+  // Every one-pass `v = FB` in lowering order, saved or redrawn (ShaderBuilder's saved_one_pass_variables
+  // numbers them so).
+  std::vector<OnePassVariable> one_pass_variables;
   int hidden_parameter_count = 0;
   bool clamp_to_unit_range = false;  // isl (not isl+): varying values stay in [0, 1]
 };

@@ -98,7 +98,10 @@ pass::Comparison comparison_of(BinaryOp op, bool swapped) {
 class Lowerer {
  public:
   Lowerer(const lang::TypedProgram& program, const lang::SourceManager& sources, const LoweringInputs& inputs)
-      : program_(program), sources_(sources), inputs_(inputs), builder_(program.dialect == lang::Dialect::isl) {}
+      : program_(program),
+        sources_(sources),
+        inputs_(inputs),
+        builder_(program.dialect == lang::Dialect::isl, inputs.saved_one_pass_variables) {}
 
   LoweredShader run() {
     const FunctionDef* shader = program_.shader;

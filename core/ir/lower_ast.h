@@ -22,6 +22,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,9 @@ struct LoweringInputs {
   ParameterValues parameters;  // parameter-class arguments; absent ones take their defaults
   // Statements executed (after unrolling and inlining) before lowering gives up: repeat(1e9) is an error.
   long long statement_budget = 200'000;
+  // One-pass `v = FB` sites (indices into Shader::one_pass_variables of a lowering without this set) to save
+  // in a texture rather than draw again at each use: what select::variables_worth_saving chose.
+  std::set<int> saved_one_pass_variables;
 };
 
 // A host-side parameter colour: slot i of the pass program's hidden parameters.

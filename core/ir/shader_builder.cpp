@@ -5,7 +5,8 @@
 
 namespace mpshade::ir {
 
-ShaderBuilder::ShaderBuilder(bool clamp_to_unit_range) {
+ShaderBuilder::ShaderBuilder(bool clamp_to_unit_range, std::set<int> saved_one_pass_variables)
+    : saved_one_pass_variables_(std::move(saved_one_pass_variables)) {
   shader_.clamp_to_unit_range = clamp_to_unit_range;
   blocks_.emplace_back();
 }
@@ -60,6 +61,8 @@ NodeId ShaderBuilder::specular(double exponent) {
 NodeId ShaderBuilder::framebuffer() { return leaf(Kind::Framebuffer); }
 
 NodeId ShaderBuilder::variable(const std::string& name) {
+  if (auto site = one_pass_site_.find(name); site != one_pass_site_.end())
+    ++shader_.one_pass_variables[static_cast<size_t>(site->second)].uses;
   if (auto found = redrawn_.find(name); found != redrawn_.end()) return copy_tree(found->second);
   auto found = saved_.find(name);
   MPSHADE_ASSERT(found != saved_.end(), "use of varying variable '" + name + "' before it was set");
@@ -225,9 +228,17 @@ void ShaderBuilder::assign_framebuffer(NodeId tree, const pass::SourceOrigin& or
 void ShaderBuilder::save_framebuffer(const std::string& name, const pass::SourceOrigin& origin) {
   saved_.erase(name);
   redrawn_.erase(name);
+  one_pass_site_.erase(name);
   if (pending_ && drawable_in_one_pass(*pending_)) {
-    redrawn_[name] = copy_tree(*pending_);
-    return;
+    const int site = static_cast<int>(shader_.one_pass_variables.size());
+    const NodeId value = copy_tree(*pending_);
+    const bool saved = saved_one_pass_variables_.count(site) != 0;
+    shader_.one_pass_variables.push_back({name, value, 0, saved, origin});
+    one_pass_site_[name] = site;
+    if (!saved) {
+      redrawn_[name] = value;
+      return;
+    }
   }
   flush();
   int index = static_cast<int>(shader_.variable_names.size());

@@ -6,11 +6,15 @@
 // would duplicate work: a statement that reads FB twice first materialises the pending tree. A value
 // overwritten without being read is dropped. `v = FB` stores nothing when the value is drawable in one
 // geometry pass — later uses of v draw it again (the seed paper: "a local variable that is one pass is
-// not stored but re-drawn"); otherwise it saves the framebuffer into a texture variable.
+// not stored but re-drawn"); otherwise it saves the framebuffer into a texture variable. Each one-pass
+// `v = FB` is recorded with its use count (Shader::one_pass_variables), so that a cost model under which a
+// restore is much cheaper than the draw (a lighting pass) can have such a variable saved after all: the
+// lowering runs again with those sites in `saved_one_pass_variables`.
 #pragma once
 
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -21,7 +25,9 @@ namespace mpshade::ir {
 class ShaderBuilder {
  public:
   // clamp_to_unit_range: isl semantics (adds and subtracts are followed by a clamp to [0, 1]).
-  explicit ShaderBuilder(bool clamp_to_unit_range);
+  // saved_one_pass_variables: indices of one-pass `v = FB` sites (in the order of save_framebuffer calls
+  // that find a one-pass value) to save in a texture variable rather than redraw.
+  explicit ShaderBuilder(bool clamp_to_unit_range, std::set<int> saved_one_pass_variables = {});
 
   // ---- leaves ----
   NodeId constant(Colour value);
@@ -90,6 +96,8 @@ class ShaderBuilder {
   pass::SourceOrigin pending_origin_;
   std::map<std::string, NodeId> redrawn_;  // variables that are one pass: their tree, copied at each use
   std::map<std::string, int> saved_;       // variables saved in texture variables
+  std::set<int> saved_one_pass_variables_;
+  std::map<std::string, int> one_pass_site_;  // a variable's entry in Shader::one_pass_variables, if one pass
   // The open blocks: the shader body, then nested then/else/loop bodies.
   struct OpenBlock {
     std::vector<Statement> statements;

@@ -55,6 +55,7 @@ std::variant<MultipassRendering, RenderFailure> render_multipass(const scene::Sc
   CompileSettings compile = compile_settings_for(scene, settings.precision);
   compile.include_directories = settings.include_directories;
   compile.lut_size = settings.lut_size;
+  compile.cost_model = settings.cost_model;
   MultipassRendering rendering;
   std::vector<CompiledShader> shaders;
   for (const scene::ShaderSource& source : scene.objects.front().surface_shaders) {

@@ -20,6 +20,7 @@ namespace mpshade::render {
 struct MultipassSettings {
   Precision precision = Precision::fp32;
   int lut_size = 0;  // entries of isl+ math tables; 0 takes select::default_lut_size(precision)
+  select::CostModel cost_model = select::CostModel::passes;  // what the cover minimises (--cost-model)
   std::vector<std::string> include_directories;
   bool check_gl_after_every_pass = false;
   long long max_texture_bytes = 0;  // 0: no limit

@@ -3,6 +3,7 @@
 
 #include "core/render/shader_reading.h"
 #include "core/scene/scene_settings.h"
+#include "core/support/internal_error.h"
 
 namespace mpshade::render {
 
@@ -119,6 +120,18 @@ std::optional<CompiledShader> compile_shader(const scene::ShaderSource& source, 
     select::SelectionOptions selection;
     selection.precision = settings.precision;
     selection.lut_size = settings.lut_size;
+    selection.cost_model = settings.cost_model;
+    // A one-pass variable is redrawn at each use; where the cost model finds a save plus restores cheaper,
+    // lower again saving it. The second lowering reads the same AST with the same inputs, so it reports
+    // nothing the first did not: its diagnostics are dropped.
+    inputs.saved_one_pass_variables = select::variables_worth_saving(compiled.lowered.shader, selection);
+    if (!inputs.saved_one_pass_variables.empty()) {
+      lang::Diagnostics repeated(*front_end.sources);
+      std::optional<ir::LoweredShader> relowered =
+          ir::lower_shader(*front_end.program, *front_end.sources, inputs, repeated);
+      MPSHADE_ASSERT(relowered.has_value(), "a shader that lowered once failed to lower again saving variables");
+      compiled.lowered = std::move(*relowered);
+    }
     compiled.selection = select::select_gl12(compiled.lowered.shader, selection);
   } catch (const select::SelectionError& error) {
     // GCC style with the statement's source line and caret when the lowering knows the statement.

@@ -1,5 +1,6 @@
 // The compile pipeline every tool runs on one surface shader: front end (core/lang) → lowering
-// (core/ir/lower_ast) → gl12 selection (core/select). `mpshade compile`, `mpshade render`, `mpshade conform`
+// (core/ir/lower_ast) → the cost model's choice of one-pass variables to save (lowering again if any) → gl12
+// selection (core/select). `mpshade compile`, `mpshade render`, `mpshade conform`
 // and the conformance runner all call this one function.
 #pragma once
 
@@ -18,10 +19,11 @@ struct CompileSettings {
   std::string dialect;  // "", "isl" or "isl+": overrides the source's own when not empty
   std::vector<std::string> include_directories;
   Precision precision = Precision::fp32;
-  int lut_size = 0;              // entries of isl+ math tables; 0 takes select::default_lut_size(precision)
-  lang::UniformInputs uniforms;  // frame, time, objectmatrix, light counts
-  std::vector<scene::ParameterSetting> parameters;  // NAME=VALUE, typed against the shader's formals
-  bool unknown_parameters_are_errors = true;        // false: settings naming no argument are skipped
+  int lut_size = 0;  // entries of isl+ math tables; 0 takes select::default_lut_size(precision)
+  select::CostModel cost_model = select::CostModel::passes;  // what the cover minimises (--cost-model)
+  lang::UniformInputs uniforms;                              // frame, time, objectmatrix, light counts
+  std::vector<scene::ParameterSetting> parameters;           // NAME=VALUE, typed against the shader's formals
+  bool unknown_parameters_are_errors = true;                 // false: settings naming no argument are skipped
 };
 
 struct CompiledShader {

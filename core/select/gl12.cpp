@@ -18,9 +18,44 @@ RuleTable gl12_rule_table(Precision precision, CostModel cost_model) {
   return gl12::gl12_machine(precision, cost_model).table;
 }
 
+std::string_view cost_model_name(CostModel model) {
+  switch (model) {
+    case CostModel::passes: return "passes";
+    case CostModel::estimated_time: return "time";
+  }
+  MPSHADE_UNREACHABLE("CostModel");
+}
+
+std::optional<CostModel> parse_cost_model(std::string_view name) {
+  for (CostModel model : {CostModel::passes, CostModel::estimated_time})
+    if (cost_model_name(model) == name) return model;
+  return std::nullopt;
+}
+
 namespace {
 
 using gl12::Action;
+
+// The tree rooted at `root`, flattened for the matcher; `node_of`, when given, receives each subject node's
+// IR node.
+int flatten_subject(const ir::Expressions& expressions, ir::NodeId root, SubjectTree& tree,
+                    std::map<int, ir::NodeId>* node_of = nullptr) {
+  int index = static_cast<int>(tree.nodes.size());
+  tree.nodes.push_back({static_cast<int>(expressions[root].kind), {}});
+  if (node_of) (*node_of)[index] = root;
+  std::vector<int> children;
+  for (ir::NodeId operand : expressions[root].operands)
+    children.push_back(flatten_subject(expressions, operand, tree, node_of));
+  tree.nodes[static_cast<size_t>(index)].children = std::move(children);
+  return index;
+}
+
+// What the cheapest cover of `root` as a framebuffer value costs, by itself.
+double framebuffer_cost(const RuleTable& table, const ir::Expressions& expressions, ir::NodeId root) {
+  SubjectTree tree;
+  tree.root = flatten_subject(expressions, root, tree);
+  return label_tree(table, tree).cost.at(static_cast<size_t>(tree.root)).at(gl12::fb);
+}
 
 constexpr unsigned coverage_bit = 0x80;  // core/gl/pass_executor.h: set by the pre-pass
 
@@ -245,8 +280,7 @@ class Emitter {
   void emit_region(const ir::FramebufferWrite& write, const Condition& condition) {
     SubjectTree tree;
     std::map<int, ir::NodeId> node_of;  // subject index → IR node
-    flatten(write.tree, tree, node_of);
-    tree.root = 0;
+    tree.root = flatten_subject(shader_.expressions, write.tree, tree, &node_of);
     Labels labels = label_tree(machine_.table, tree);
     std::optional<Cover> cover = reduce_tree(machine_.table, tree, labels, gl12::fb);
     if (!cover) {
@@ -274,16 +308,6 @@ class Emitter {
       variables_.release(incoming_saved_);
       incoming_saved_ = -1;
     }
-  }
-
-  int flatten(ir::NodeId id, SubjectTree& tree, std::map<int, ir::NodeId>& node_of) {
-    int index = static_cast<int>(tree.nodes.size());
-    tree.nodes.push_back({static_cast<int>(shader_.expressions[id].kind), {}});
-    node_of[index] = id;
-    std::vector<int> children;
-    for (ir::NodeId operand : shader_.expressions[id].operands) children.push_back(flatten(operand, tree, node_of));
-    tree.nodes[static_cast<size_t>(index)].children = std::move(children);
-    return index;
   }
 
   const ir::Node& node(const Cover& cover) const { return shader_.expressions[region_.node_of->at(cover.node)]; }
@@ -438,6 +462,28 @@ class Emitter {
 };
 
 }  // namespace
+
+std::set<int> variables_worth_saving(const ir::Shader& shader, const SelectionOptions& options) {
+  const RuleTable table = gl12_rule_table(options.precision, options.cost_model);
+  ir::Expressions restore;
+  ir::Node variable_leaf;
+  variable_leaf.kind = ir::Kind::Variable;
+  const ir::NodeId restored_variable = restore.add(variable_leaf);
+  const double restore_cost = framebuffer_cost(table, restore, restored_variable);
+  double save_cost = no_cover;
+  for (const Rule& rule : table.rules)
+    if (rule.result == gl12::tex && rule.pattern.is_nonterminal && rule.pattern.symbol == gl12::fb)
+      save_cost = rule.cost;
+  MPSHADE_ASSERT(save_cost < no_cover, "the gl12 table has no save rule");
+  std::set<int> saved;
+  for (size_t i = 0; i < shader.one_pass_variables.size(); ++i) {
+    const ir::OnePassVariable& variable = shader.one_pass_variables[i];
+    const double draw_cost = framebuffer_cost(table, shader.expressions, variable.value);
+    const double uses = variable.uses;
+    if (draw_cost + save_cost + uses * restore_cost < uses * draw_cost) saved.insert(static_cast<int>(i));
+  }
+  return saved;
+}
 
 SelectionResult select_gl12(const ir::Shader& shader, const SelectionOptions& options) {
   // isl+ math and division have no pass of their own: tables and arithmetic first, then the cover.

@@ -2,8 +2,11 @@
 // (the seed paper's model), by the tree matcher over the rule table in gl12_rules.cpp.
 #pragma once
 
+#include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "core/ir/ir.h"
 #include "core/ir/value_ranges.h"
@@ -13,9 +16,14 @@
 
 namespace mpshade::select {
 
-// What a rule's cost counts. passes: every pass costs 1 (the paper's measure). A second model, the
-// estimated time of each pass kind measured on this machine, is planned (core/select/README.md).
-enum class CostModel { passes };
+// What a rule's cost counts. passes: every pass costs 1 (the paper's measure). estimated_time: each pass
+// kind costs the wall time one such pass adds to a frame on this machine's llvmpipe, measured by
+// perf/pass_kind_benchmark (core/select/README.md, "Cost models").
+enum class CostModel { passes, estimated_time };
+
+// "passes" / "time" (the names of mpshade compile|render --cost-model), and back; nullopt for any other.
+std::string_view cost_model_name(CostModel model);
+std::optional<CostModel> parse_cost_model(std::string_view name);
 
 struct SelectionOptions {
   Precision precision = Precision::fp32;
@@ -57,6 +65,14 @@ RuleTable gl12_rule_table(Precision precision, CostModel cost_model);
 // than the stencil bits allow, operators with no rule, a math argument or divisor whose range has no bound, a
 // function not finite over its argument's range, a divisor whose range contains 0).
 SelectionResult select_gl12(const ir::Shader& shader, const SelectionOptions& options);
+
+// Which variables that the lowering redraws at every use (ir::Shader::one_pass_variables, by index) are
+// cheaper saved in a texture variable under the options' cost model: drawing the value once, one save and
+// one restore per use, against one draw of the value per use. Under `passes` a restore is a pass like the
+// draw it replaces, so none is (the seed paper's rule: a local variable that is one pass is re-drawn); under
+// `estimated_time` a lighting value used twice is (a diffuse pass costs many restores). The compile driver
+// lowers again saving these (ir::LoweringInputs::saved_one_pass_variables).
+std::set<int> variables_worth_saving(const ir::Shader& shader, const SelectionOptions& options);
 
 // Stencil bits available to varying conditionals and loops: 8 minus the executor's coverage bit.
 inline constexpr int gl12_max_varying_nesting = 7;

@@ -3,6 +3,7 @@
 #include "core/select/gl12_rules.h"
 
 #include "core/ir/ir.h"
+#include "core/support/internal_error.h"
 
 namespace mpshade::select::gl12 {
 
@@ -19,16 +20,44 @@ pass::Blend blending(pass::BlendEquation equation, pass::BlendFactor source, pas
   return {true, equation, source, destination};
 }
 
-// What one pass of each kind costs under a cost model.
+// What each kind of pass costs under a cost model. A geometry pass costs `draw`, plus the extra of its source
+// (the source's leaf rule pays it, so a cover's cost is the sum over its passes); a copy pass costs its pixel
+// operation's figure.
 struct PassCosts {
-  double draw, copy, save;
+  double draw;            // a geometry pass drawing a constant colour, blended or not
+  double texture;         // extra for a texture source (texture, project, environment, modulated texture)
+  double lighting;        // extra for a diffuse or specular source (fragment lighting)
+  double restore;         // extra for restoring a texture variable
+  double save;            // copying the framebuffer into a texture variable
+  double colour_matrix;   // copy through the colour matrix
+  double lookup;          // copy through per-channel lookup tables
+  double scale_bias;      // copy with scale and bias (also isl's clamp copy)
+  double dependent_read;  // copy through a dependent texture read
+};
+
+// estimated_time: the marginal wall time, in microseconds, that one pass of the kind over 256 × 256 pixels
+// adds to a frame on this machine's llvmpipe — `marginal_us_per_pass` of perf/pass_kind_benchmark, the median
+// over 5 repetitions and the three precisions (which differed by less than the run-to-run spread), rounded
+// to two figures. What matters to a cover are the ratios: lighting ≈ 15 constant draws, a restore ≈ 1.5,
+// a save ≈ 0.7 (core/select/README.md, "Cost models", has the measurement and its conditions).
+constexpr PassCosts measured_time{
+    300,   // draw: a constant colour
+    750,   // texture: 1050 for a texture pass
+    4300,  // lighting: 4600 for a diffuse or specular pass
+    150,   // restore: 450 for a restore pass
+    200,   // save: glCopyTexSubImage2D
+    900,   // colour matrix copy
+    1700,  // lookup-table copy
+    600,   // scale-and-bias copy
+    650,   // dependent-read copy
 };
 
 PassCosts pass_costs(CostModel model) {
   switch (model) {
-    case CostModel::passes: return {1, 1, 1};
+    case CostModel::passes: return {1, 0, 0, 0, 1, 1, 1, 1, 1};
+    case CostModel::estimated_time: return measured_time;
   }
-  return {1, 1, 1};
+  MPSHADE_UNREACHABLE("CostModel");
 }
 
 }  // namespace
@@ -39,7 +68,7 @@ Gl12Machine gl12_machine(Precision precision, CostModel cost_model) {
   const PassCosts cost = pass_costs(cost_model);
   // isl's clamp after an add or subtract: an identity copy clamped by fragment clamping, or nothing at
   // rgba8, whose stores clamp anyway.
-  const double clamp_cost = precision == Precision::rgba8 ? 0 : cost.copy;
+  const double clamp_cost = precision == Precision::rgba8 ? 0 : cost.scale_bias;
   const Action clamp_action = precision == Precision::rgba8 ? Action::nothing : Action::copy_clamp;
 
   struct Entry {
@@ -62,16 +91,16 @@ Gl12Machine gl12_machine(Precision precision, CostModel cost_model) {
     // ---- what one geometry pass can draw (the pass that draws it pays) ----
     {"geom: Constant",                       geom, op(Kind::Constant),    0, {Action::source_constant, {}}},
     {"geom: Parameter",                      geom, op(Kind::Parameter),   0, {Action::source_parameter, {}}},
-    {"geom: Texture",                        geom, op(Kind::Texture),     0, {Action::source_texture, {}}},
-    {"geom: Multiply(Texture, Constant) — GL_MODULATE", geom, op(Kind::Multiply, {op(Kind::Texture), op(Kind::Constant)}), 0, {Action::source_modulated_texture, {}}},
-    {"geom: Multiply(Constant, Texture) — GL_MODULATE", geom, op(Kind::Multiply, {op(Kind::Constant), op(Kind::Texture)}), 0, {Action::source_modulated_texture, {}}},
-    {"geom: Project",                        geom, op(Kind::Project),     0, {Action::source_project, {}}},
-    {"geom: Environment",                    geom, op(Kind::Environment), 0, {Action::source_environment, {}}},
+    {"geom: Texture",                        geom, op(Kind::Texture),     cost.texture, {Action::source_texture, {}}},
+    {"geom: Multiply(Texture, Constant) — GL_MODULATE", geom, op(Kind::Multiply, {op(Kind::Texture), op(Kind::Constant)}), cost.texture, {Action::source_modulated_texture, {}}},
+    {"geom: Multiply(Constant, Texture) — GL_MODULATE", geom, op(Kind::Multiply, {op(Kind::Constant), op(Kind::Texture)}), cost.texture, {Action::source_modulated_texture, {}}},
+    {"geom: Project",                        geom, op(Kind::Project),     cost.texture, {Action::source_project, {}}},
+    {"geom: Environment",                    geom, op(Kind::Environment), cost.texture, {Action::source_environment, {}}},
     {"geom: Ambient",                        geom, op(Kind::Ambient),     0, {Action::source_ambient, {}}},
-    {"geom: Diffuse",                        geom, op(Kind::Diffuse),     0, {Action::source_diffuse, {}}},
-    {"geom: Specular",                       geom, op(Kind::Specular),    0, {Action::source_specular, {}}},
-    {"geom: Variable — restore a saved variable", geom, op(Kind::Variable), 0, {Action::source_variable, {}}},
-    {"geom: tex — restore a temporary",      geom, nt(tex),               0, {Action::source_temporary, {}}},
+    {"geom: Diffuse",                        geom, op(Kind::Diffuse),     cost.lighting, {Action::source_diffuse, {}}},
+    {"geom: Specular",                       geom, op(Kind::Specular),    cost.lighting, {Action::source_specular, {}}},
+    {"geom: Variable — restore a saved variable", geom, op(Kind::Variable), cost.restore, {Action::source_variable, {}}},
+    {"geom: tex — restore a temporary",      geom, nt(tex),               cost.restore, {Action::source_temporary, {}}},
     // ---- saving ----
     {"tex: fb — copy the framebuffer to a texture", tex, nt(fb),          cost.save, {Action::save_temporary, {}}},
     // ---- the framebuffer ----
@@ -95,11 +124,11 @@ Gl12Machine gl12_machine(Precision precision, CostModel cost_model) {
      draw(blending(BlendEquation::add, BlendFactor::source_alpha, BlendFactor::one_minus_source_alpha))},
     {"fb: Masked(fb, geom) — draw under a colour mask", fb, op(Kind::Masked, {nt(fb), nt(geom)}), cost.draw, {Action::draw_masked, {}}},
     // ---- pixel operations: one copy pass each ----
-    {"fb: Lookup(fb) — copy through a lookup table", fb, op(Kind::Lookup, {nt(fb)}),    cost.copy, {Action::copy_lookup, {}}},
-    {"fb: Transform(fb) — copy through the colour matrix", fb, op(Kind::Transform, {nt(fb)}), cost.copy, {Action::copy_transform, {}}},
-    {"fb: ScaleBias(fb) — copy with scale and bias", fb, op(Kind::ScaleBias, {nt(fb)}), cost.copy, {Action::copy_scale_bias, {}}},
+    {"fb: Lookup(fb) — copy through a lookup table", fb, op(Kind::Lookup, {nt(fb)}),    cost.lookup, {Action::copy_lookup, {}}},
+    {"fb: Transform(fb) — copy through the colour matrix", fb, op(Kind::Transform, {nt(fb)}), cost.colour_matrix, {Action::copy_transform, {}}},
+    {"fb: ScaleBias(fb) — copy with scale and bias", fb, op(Kind::ScaleBias, {nt(fb)}), cost.scale_bias, {Action::copy_scale_bias, {}}},
     {"fb: Clamp(fb) — clamp to [0, 1]",     fb, op(Kind::Clamp, {nt(fb)}),              clamp_cost, {clamp_action, {}}},
-    {"fb: DependentRead(fb) — pixel texture", fb, op(Kind::DependentRead, {nt(fb)}),    cost.copy, {Action::copy_dependent_read, {}}},
+    {"fb: DependentRead(fb) — pixel texture", fb, op(Kind::DependentRead, {nt(fb)}),    cost.dependent_read, {Action::copy_dependent_read, {}}},
   };
   // clang-format on
 

@@ -29,7 +29,7 @@ endforeach()
 # mpshade compile and render (issue 5).
 foreach(case compile-paper-shaders-match-golden compile-precision-decides-the-clamps compile-explain-shows-ir-and-covers
              compile-uniform-inputs-and-parameters compile-errors-name-the-line compile-lut-size-sets-the-tables
-             compile-usage-errors-exit-2
+             compile-usage-errors-exit-2 compile-cost-model-time-saves-a-lighting-value-used-twice
              render-constant-colour-exact render-writes-stats-png-and-pass-dumps render-errors-leave-no-output
              render-every-paper-shader-at-every-precision
              render-usage-errors-exit-2)

@@ -100,7 +100,30 @@ PY
     run compile "$paper/marble.isl" --precision fp64
     [[ $status -eq 2 ]] || fail "--precision fp64 exited $status"
     run compile "$paper/marble.isl" --lut-size 1
-    [[ $status -eq 2 ]] || fail "--lut-size 1 exited $status" ;;
+    [[ $status -eq 2 ]] || fail "--lut-size 1 exited $status"
+    run compile "$paper/marble.isl" --cost-model seconds
+    [[ $status -eq 2 ]] || fail "--cost-model seconds exited $status"
+    grep -q -- '--cost-model' "$err" || fail "error does not name --cost-model" ;;
+  compile-cost-model-time-saves-a-lighting-value-used-twice)
+    # diffuse() read twice: the passes model draws it twice (5 passes, no texture variable); the time model
+    # draws it once, saves it and restores it twice (7 passes, 1 texture variable, 1 lighting pass).
+    run compile corpus/samples/diffuse_used_twice.isl
+    [[ $status -eq 0 && $(passes) -eq 5 ]] || fail "passes model: expected 5 passes"
+    [[ $(grep -c 'source=diffuse' "$out") -eq 2 ]] || fail "passes model: expected diffuse drawn twice"
+    run compile corpus/samples/diffuse_used_twice.isl --cost-model time --explain
+    [[ $status -eq 0 ]] || fail "--cost-model time exited $status"
+    grep -q '^# mpshade passes: 7 passes, 1 texture variables' "$out" || fail "time model: expected 7 passes, 1 variable"
+    [[ $(grep -c 'source=diffuse' "$out") -eq 1 ]] || fail "time model: expected diffuse drawn once"
+    grep -q '^# one-pass variable light#[0-9]* (line 6), 2 uses: saved' "$out" || fail "--explain does not say it was saved"
+    # Both programs compute the same image (fp32 texture variables store the value exactly).
+    for model in passes time; do
+      run render --shader corpus/samples/diffuse_used_twice.isl --geometry sphere --light distant:1,1,2 \
+        --precision fp32 --size 32x32 \
+        --cost-model $model -o "$work/$model.exr"
+      [[ $status -eq 0 ]] || fail "render --cost-model $model exited $status"
+    done
+    run diff "$work/passes.exr" "$work/time.exr"
+    grep -q '^maxabs   0 ' "$out" || fail "the two cost models render different images" ;;
   render-constant-colour-exact)
     printf 'surface c() { FB = color(.25, .5, .75, 1); }\n' >"$work/c.isl"
     run render --shader "$work/c.isl" --precision fp32 --size 16x16 -o "$work/c.exr"

@@ -1,0 +1,22 @@
+// The compiler options `mpshade compile` and `mpshade render` share: how isl+ math is tabulated and what the
+// pass selection minimises, declared once so that both commands spell and check them alike.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "core/select/gl12.h"
+
+namespace mpshade::cli {
+
+struct CompilerOptions {
+  int lut_size = 0;  // 0: select::default_lut_size(precision)
+  std::string cost_model = "passes";
+
+  select::CostModel parsed_cost_model() const { return *select::parse_cost_model(cost_model); }
+};
+
+// Declares --lut-size and --cost-model on `app`, checked by CLI11 (bad values are usage errors, exit 2).
+void add_compiler_options(CLI::App& app, CompilerOptions& options);
+
+}  // namespace mpshade::cli
