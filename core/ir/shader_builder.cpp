@@ -89,10 +89,34 @@ NodeId ShaderBuilder::clamped_in_isl(NodeId value) {
   return shader_.clamp_to_unit_range ? unary(Kind::Clamp, value) : value;
 }
 
-NodeId ShaderBuilder::add(NodeId a, NodeId b) { return clamped_in_isl(binary(Kind::Add, a, b)); }
-NodeId ShaderBuilder::subtract(NodeId a, NodeId b) { return clamped_in_isl(binary(Kind::Subtract, a, b)); }
+bool ShaderBuilder::is_uniform_constant(NodeId id, double value) const {
+  const Node& node = shader_.expressions[id];
+  if (node.kind != Kind::Constant) return false;
+  for (double channel : node.colour)
+    if (channel != value) return false;
+  return true;
+}
 
-NodeId ShaderBuilder::multiply(NodeId a, NodeId b) { return binary(Kind::Multiply, a, b); }
+// Adding 0 and multiplying by 1 cost a pass and change nothing (x + 0 and x · 1 are x for every float,
+// NaN and infinities included), so they are dropped — e.g. shipRockRot's `FB += .32*(1-cos(.08*frame))` at
+// frame 0. isl's clamp goes too: every isl varying value is in [0, 1] already. Hidden parameters are not
+// constants (their value changes without recompiling) and are kept.
+NodeId ShaderBuilder::add(NodeId a, NodeId b) {
+  if (is_uniform_constant(b, 0)) return a;
+  if (is_uniform_constant(a, 0)) return b;
+  return clamped_in_isl(binary(Kind::Add, a, b));
+}
+
+NodeId ShaderBuilder::subtract(NodeId a, NodeId b) {
+  if (is_uniform_constant(b, 0)) return a;
+  return clamped_in_isl(binary(Kind::Subtract, a, b));
+}
+
+NodeId ShaderBuilder::multiply(NodeId a, NodeId b) {
+  if (is_uniform_constant(b, 1)) return a;
+  if (is_uniform_constant(a, 1)) return b;
+  return binary(Kind::Multiply, a, b);
+}
 NodeId ShaderBuilder::minimum(NodeId a, NodeId b) { return binary(Kind::Minimum, a, b); }
 NodeId ShaderBuilder::maximum(NodeId a, NodeId b) { return binary(Kind::Maximum, a, b); }
 NodeId ShaderBuilder::blend(NodeId a, NodeId v) { return binary(Kind::Blend, a, v); }

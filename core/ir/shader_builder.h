@@ -83,6 +83,8 @@ class ShaderBuilder {
   NodeId unary(Kind kind, NodeId a);
   // isl keeps varying values in [0, 1]: a Clamp after the operations that can leave it.
   NodeId clamped_in_isl(NodeId value);
+  // A Constant node whose four channels all equal `value`.
+  bool is_uniform_constant(NodeId id, double value) const;
   NodeId copy_tree(NodeId root);
   void stamp_origin(NodeId root, const pass::SourceOrigin& origin);
   int count_framebuffer_leaves(NodeId root) const;

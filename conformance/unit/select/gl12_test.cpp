@@ -66,6 +66,28 @@ TEST(Gl12, OnePassVariableIsRedrawnNotStored) {
   EXPECT_EQ(count_kind(r.program, copytex_kind), 0);
 }
 
+TEST(Gl12, AddingZeroAndMultiplyingByOneAreNoPasses) {
+  // x + 0, 0 + x, x − 0, x · 1 and 1 · x are x for every float: no pass, and no isl clamp (an isl value is in
+  // [0, 1] already). A hidden parameter that is 0 now is kept: it may change without a recompile.
+  ir::ShaderBuilder b(true);
+  b.assign_framebuffer(b.texture("noise"), line(1));
+  b.assign_framebuffer(b.add(b.framebuffer(), b.constant({0, 0, 0, 0})), line(2));
+  b.assign_framebuffer(b.add(b.constant({0, 0, 0, 0}), b.framebuffer()), line(3));
+  b.assign_framebuffer(b.subtract(b.framebuffer(), b.constant({0, 0, 0, 0})), line(4));
+  b.assign_framebuffer(b.multiply(b.framebuffer(), b.constant({1, 1, 1, 1})), line(5));
+  b.assign_framebuffer(b.multiply(b.constant({1, 1, 1, 1}), b.framebuffer()), line(6));
+  SelectionResult folded = compile(b.finish(), Precision::fp16);
+  EXPECT_EQ(folded.program.passes.size(), 1u) << pass::format_pass_program(folded.program);
+
+  ir::ShaderBuilder kept(true);
+  kept.assign_framebuffer(kept.texture("noise"), line(1));
+  kept.assign_framebuffer(kept.add(kept.framebuffer(), kept.constant({0, 0, 0, 0.5})), line(2));  // not all 0
+  kept.assign_framebuffer(kept.add(kept.framebuffer(), kept.parameter(kept.add_hidden_parameter())), line(3));
+  SelectionResult unfolded = compile(kept.finish(), Precision::fp16);
+  EXPECT_EQ(unfolded.program.passes.size(), 5u)  // texture, then two adds each with its clamp
+      << pass::format_pass_program(unfolded.program);
+}
+
 ir::Shader celtic_like(bool clamp) {
   // FB = diffuse(); FB *= color(.5,.2,0,1); a = FB; FB = specular(30); FB += a;  (the paper's celtic start)
   ir::ShaderBuilder b(clamp);
