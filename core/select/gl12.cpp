@@ -343,11 +343,8 @@ class Emitter {
       case Action::source_texture: return pass::TextureLookup{n.texture, n.matrix, n.colour};
       case Action::source_modulated_texture: {
         const ir::Node& first = child(cover, 0);
-        const ir::Node& texture = first.kind == ir::Kind::Texture ? first : child(cover, 1);
-        const ir::Node& constant = first.kind == ir::Kind::Texture ? child(cover, 1) : first;
-        pass::Colour modulate;
-        for (size_t c = 0; c < 4; ++c) modulate[c] = texture.colour[c] * constant.colour[c];
-        return pass::TextureLookup{texture.texture, texture.matrix, modulate};
+        const bool texture_first = first.kind == ir::Kind::Texture;
+        return modulated_lookup(texture_first ? first : child(cover, 1), texture_first ? child(cover, 1) : first);
       }
       case Action::source_project: return pass::ProjectiveLookup{n.texture, n.matrix};
       case Action::source_environment: return pass::EnvironmentLookup{n.texture};
@@ -373,6 +370,13 @@ class Emitter {
         MPSHADE_UNREACHABLE("not a geometry-source rule: " +
                             machine_.table.rules[static_cast<size_t>(cover.rule)].name);
     }
+  }
+
+  // A texture lookup modulated by a constant (GL_MODULATE): one pass for texture · constant.
+  static pass::FragmentSource modulated_lookup(const ir::Node& texture, const ir::Node& constant) {
+    pass::Colour modulate;
+    for (size_t c = 0; c < 4; ++c) modulate[c] = texture.colour[c] * constant.colour[c];
+    return pass::TextureLookup{texture.texture, texture.matrix, modulate};
   }
 
   // An fb cover → passes that leave its value in the framebuffer.
@@ -416,6 +420,18 @@ class Emitter {
         passes().emplace_back(pass::GeomPass{source, pass::Coverage::object_geometry, state, origin});
         wrote_framebuffer();
         if (temporary >= 0) variables_.release(temporary);
+        return;
+      }
+      case Action::draw_modulated_blend: {
+        // Multiply(Multiply(fb, Texture), Constant): the fb operand, then one blend of texture · constant.
+        const ir::Node& inner = child(cover, 0);
+        const ir::Node& texture = shader_.expressions[inner.operands.at(1)];
+        emit_fb(cover.operands.at(0));
+        pass::PassState state = geometry_state();
+        state.blend = action.blend;
+        passes().emplace_back(pass::GeomPass{modulated_lookup(texture, child(cover, 1)), pass::Coverage::object_geometry,
+                                             state, origin});
+        wrote_framebuffer();
         return;
       }
       case Action::copy_lookup:

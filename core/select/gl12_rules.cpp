@@ -123,6 +123,11 @@ Gl12Machine gl12_machine(Precision precision, CostModel cost_model) {
     {"fb: Under(fb, geom) — src·src.a + dst·(1 − src.a)", fb, op(Kind::Under, {nt(fb), nt(geom)}), cost.draw,
      draw(blending(BlendEquation::add, BlendFactor::source_alpha, BlendFactor::one_minus_source_alpha))},
     {"fb: Masked(fb, geom) — draw under a colour mask", fb, op(Kind::Masked, {nt(fb), nt(geom)}), cost.draw, {Action::draw_masked, {}}},
+    // (FB · t) · c = FB · (t · c): one GL_MODULATE texture pass blended dst·src instead of two blends. Exact in
+    // real arithmetic; in the formats it rounds once where the two blends round twice.
+    {"fb: Multiply(Multiply(fb, Texture), Constant) — blend dst·(texture·constant)", fb,
+     op(Kind::Multiply, {op(Kind::Multiply, {nt(fb), op(Kind::Texture)}), op(Kind::Constant)}), cost.draw + cost.texture,
+     {Action::draw_modulated_blend, modulate}},
     // ---- pixel operations: one copy pass each ----
     {"fb: Lookup(fb) — copy through a lookup table", fb, op(Kind::Lookup, {nt(fb)}),    cost.lookup, {Action::copy_lookup, {}}},
     {"fb: Transform(fb) — copy through the colour matrix", fb, op(Kind::Transform, {nt(fb)}), cost.colour_matrix, {Action::copy_transform, {}}},

@@ -29,6 +29,7 @@ enum class Action {
   draw_replace,      // fb ← geom
   draw_blend,        // fb: Op(fb, geom) or Op(geom, fb), blended as the rule's blend state says
   draw_masked,       // fb: Masked(fb, geom)
+  draw_modulated_blend,  // fb: Multiply(Multiply(fb, Texture), Constant) — one blend of texture · constant
   copy_lookup,
   copy_transform,
   copy_scale_bias,

@@ -178,7 +178,7 @@ PY
       oiiotool --pattern fill:topleft=0.1,0.2,0.3:topright=0.9,0.5,0.1:bottomleft=0.3,0.8,0.5:bottomright=1,1,1 \
         16x16 3 -d float -o "$work/tex/$name.exr" || fail "oiiotool cannot make $name"
     done
-    for shader in marble:15:11 celtic:15:12 bump:3:3 shiprockrot:18:15 toon:7:5; do
+    for shader in marble:15:11 celtic:14:11 bump:3:3 shiprockrot:18:15 toon:7:5; do
       IFS=: read -r name float_passes rgba8_passes <<<"$shader"
       params=(); [[ $name == bump ]] && params=(--param b=rot --param tx=rock)
       for precision in rgba8 fp16 fp32; do

@@ -66,6 +66,22 @@ TEST(Gl12, OnePassVariableIsRedrawnNotStored) {
   EXPECT_EQ(count_kind(r.program, copytex_kind), 0);
 }
 
+TEST(Gl12, FramebufferTimesTextureTimesConstantIsOneModulatedBlend) {
+  // FB = diffuse(); FB *= texture("silk"); FB *= .15;  — (FB · t) · c = FB · (t · c): the paper's celtic ending.
+  ir::ShaderBuilder b(false);
+  b.assign_framebuffer(b.diffuse(), line(1));
+  b.assign_framebuffer(b.multiply(b.framebuffer(), b.texture("silk")), line(2));
+  b.assign_framebuffer(b.multiply(b.framebuffer(), b.constant({0.15, 0.15, 0.15, 0.15})), line(3));
+  SelectionResult r = compile(b.finish());
+  ASSERT_EQ(r.program.passes.size(), 2u) << pass::format_pass_program(r.program);
+  const auto& blend = std::get<pass::GeomPass>(r.program.passes[1]);
+  const auto& lookup = std::get<pass::TextureLookup>(blend.source);
+  EXPECT_EQ(lookup.texture, "silk");
+  EXPECT_EQ(lookup.modulate, (pass::Colour{0.15, 0.15, 0.15, 0.15}));
+  EXPECT_EQ(blend.state.blend.source, pass::BlendFactor::destination_colour);
+  EXPECT_EQ(blend.state.blend.destination, pass::BlendFactor::zero);
+}
+
 TEST(Gl12, AddingZeroAndMultiplyingByOneAreNoPasses) {
   // x + 0, 0 + x, x − 0, x · 1 and 1 · x are x for every float: no pass, and no isl clamp (an isl value is in
   // [0, 1] already). A hidden parameter that is 0 now is kept: it may change without a recompile.
