@@ -429,8 +429,8 @@ class Emitter {
         emit_fb(cover.operands.at(0));
         pass::PassState state = geometry_state();
         state.blend = action.blend;
-        passes().emplace_back(pass::GeomPass{modulated_lookup(texture, child(cover, 1)), pass::Coverage::object_geometry,
-                                             state, origin});
+        passes().emplace_back(
+            pass::GeomPass{modulated_lookup(texture, child(cover, 1)), pass::Coverage::object_geometry, state, origin});
         wrote_framebuffer();
         return;
       }

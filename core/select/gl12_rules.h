@@ -23,12 +23,12 @@ enum class Action {
   source_diffuse,
   source_specular,
   source_variable,
-  source_temporary,  // geom ← tex: restore a temporary
-  save_temporary,    // tex ← fb: copy the framebuffer into a temporary
-  incoming,          // fb: Framebuffer — the value is already there
-  draw_replace,      // fb ← geom
-  draw_blend,        // fb: Op(fb, geom) or Op(geom, fb), blended as the rule's blend state says
-  draw_masked,       // fb: Masked(fb, geom)
+  source_temporary,      // geom ← tex: restore a temporary
+  save_temporary,        // tex ← fb: copy the framebuffer into a temporary
+  incoming,              // fb: Framebuffer — the value is already there
+  draw_replace,          // fb ← geom
+  draw_blend,            // fb: Op(fb, geom) or Op(geom, fb), blended as the rule's blend state says
+  draw_masked,           // fb: Masked(fb, geom)
   draw_modulated_blend,  // fb: Multiply(Multiply(fb, Texture), Constant) — one blend of texture · constant
   copy_lookup,
   copy_transform,
