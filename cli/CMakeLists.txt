@@ -15,5 +15,5 @@ add_executable(mpshade
   scene_options.cpp)
 mpshade_target_defaults(mpshade)
 target_link_libraries(mpshade PRIVATE mpshade_support mpshade_scene mpshade_gl mpshade_lang mpshade_ir mpshade_select
-                                      mpshade_image mpshade_textures mpshade_testfile mpshade_render mpshade_reference mpshade_metrics mpshade_conformance_runner CLI11::CLI11
+                                      mpshade_image mpshade_textures mpshade_testfile mpshade_render mpshade_reference mpshade_metrics mpshade_conformance_runner mpshade_reports CLI11::CLI11
                                       nlohmann_json::nlohmann_json)

@@ -20,6 +20,7 @@
 #include "core/image/image.h"
 #include "core/image/image_io.h"
 #include "core/render/multipass_render.h"
+#include "core/support/text_file.h"
 #include "core/textures/texture_files.h"
 
 namespace mpshade::cli {
@@ -122,13 +123,9 @@ int run_render(const RenderOptions& options, bool scene_flags) {
     image::write_exr(rendering.image, options.output);
     if (!options.png.empty()) image::write_png(rendering.image, options.png);
     if (!options.stats_path.empty()) {
-      std::string temporary = options.stats_path + ".tmp";
-      {
-        std::ofstream out(temporary);
-        out << statistics_json(rendering.statistics, scene, precision).dump(2) << "\n";
-        if (!out) return error("--stats '" + options.stats_path + "': cannot write");
-      }
-      std::filesystem::rename(temporary, options.stats_path);
+      if (!write_text_file_atomically(options.stats_path,
+                                      statistics_json(rendering.statistics, scene, precision).dump(2) + "\n"))
+        return error("--stats '" + options.stats_path + "': cannot write");
     }
   } catch (const gl::GlError& failure) {
     throw;  // a driver failure is not the user's: main reports it

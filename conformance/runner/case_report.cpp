@@ -90,6 +90,14 @@ CaseResult case_from_json(const nlohmann::json& json) {
       std::string name(testfile::metric_name(metric));
       if (json["metrics"].contains(name)) evaluation.metrics[metric] = json["metrics"][name].get<double>();
     }
+    if (json.contains("non_finite")) {
+      const nlohmann::json& census = json["non_finite"];
+      evaluation.census.reference_nan = census.at("reference_nan").get<decltype(evaluation.census.reference_nan)>();
+      evaluation.census.reference_inf = census.at("reference_inf").get<decltype(evaluation.census.reference_inf)>();
+      evaluation.census.test_nan = census.at("result_nan").get<decltype(evaluation.census.test_nan)>();
+      evaluation.census.test_inf = census.at("result_inf").get<decltype(evaluation.census.test_inf)>();
+      evaluation.census.failures = census.at("failures").get<decltype(evaluation.census.failures)>();
+    }
     result.evaluation = std::move(evaluation);
   }
   return result;

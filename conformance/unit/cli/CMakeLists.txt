@@ -41,7 +41,8 @@ endforeach()
 # mpshade conform and test files given to ref and render (issue 7).
 foreach(case conform-passing-corpus-exit-0-with-json-and-junit conform-failing-bound-exit-1-with-images-and-reproduce
              conform-divergence-is-reported-not-failed conform-bad-inputs-exit-1-naming-file-and-option
-             conform-workers-give-the-same-results ref-and-render-take-a-test-file)
+             conform-workers-give-the-same-results ref-and-render-take-a-test-file
+             sweep-writes-cost-and-loss-per-precision)
   add_test(NAME cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/conform_test.sh $<TARGET_FILE:mpshade> ${case})
   set_tests_properties(cli.${case} PROPERTIES LABELS "unit;cli;runner")
 endforeach()

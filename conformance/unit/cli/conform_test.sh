@@ -80,6 +80,39 @@ case "$case_name" in
     [[ $status -eq 1 ]] && grep -q "typo.shader_test:8:20: error: unknown function 'colr'" "$err" ||
       fail "shader error does not carry the test file's line"
     [[ ! -e $work/y.exr ]] || fail "output left behind" ;;
+  sweep-writes-cost-and-loss-per-precision)
+    # 0.25 and 0.5 are exact at fp16/fp32; rgba8 stores 64/255 = 0.25098 and 128/255 = 0.50196, 0.00098 and
+    # 0.00196 from the reference. The report must show exactly those losses (median: the smaller, by nearest
+    # rank of two), and the same figures from --from as from its own run.
+    test_file basic/quarter 'FB = 0.25;' '[expect fp16 fp32]\nmax-abs: 0\n\n[expect rgba8]\nmax-abs: 0.001\n'
+    test_file other/half 'FB = 0.5;' '[expect all]\nmax-abs: 0.002\n'
+    run sweep --corpus "$work/corpus" -o "$work/report"
+    [[ $status -eq 0 ]] || fail "sweep exited $status"
+    [[ -s "$work/report/precision_sweep.md" && -s "$work/report/precision_sweep.json" ]] || fail "report files missing"
+    grep -q '^| fp32 | 2 | 2 | 0 | 0 | 0 |' "$out" || fail "stdout has no fp32 totals row"
+    json="$work/report/precision_sweep.json"
+    [[ $(jq '.totals | length' "$json") -eq 3 && $(jq '.tests' "$json") -eq 2 ]] || fail "JSON: 3 precisions, 2 tests"
+    python3 - "$json" <<'PY' || fail "rgba8 losses are not 64/255 - 0.25 and 128/255 - 0.5"
+import json, sys
+totals = {row["precision"]: row for row in json.load(open(sys.argv[1]))["totals"]}
+assert abs(totals["rgba8"]["max_abs"]["median"] - (64 / 255 - 0.25)) < 1e-6, totals["rgba8"]["max_abs"]
+assert abs(totals["rgba8"]["max_abs"]["max"] - (128 / 255 - 0.5)) < 1e-6, totals["rgba8"]["max_abs"]
+assert totals["fp32"]["max_abs"]["max"] == 0 and totals["fp32"]["gpu_time_relative_to_fp32"] == 1
+PY
+    grep -q '^## Per category' "$work/report/precision_sweep.md" || fail "no per-category section"
+    grep -q '^| other | fp16 | 1 |' "$work/report/precision_sweep.md" || fail "no row for category other at fp16"
+    run conform --corpus "$work/corpus" --json "$work/r.json"
+    run sweep --from "$work/r.json" -o "$work/again"
+    [[ $status -eq 0 ]] || fail "sweep --from exited $status"
+    [[ $(jq '.totals[0].max_abs' "$work/again/precision_sweep.json") == $(jq '.totals[0].max_abs' "$json") ]] ||
+      fail "--from gives other figures than the run"
+    printf 'not json' >"$work/bad.json"
+    run sweep --from "$work/bad.json" -o "$work/none"
+    [[ $status -eq 1 ]] || fail "bad --from exited $status"
+    grep -q -- "--from '.*bad.json': not the JSON of mpshade conform --json" "$err" || fail "bad --from not named"
+    [[ ! -e "$work/none/precision_sweep.md" ]] || fail "a report was written after an error"
+    run sweep --corpus "$work/corpus"
+    [[ $status -eq 2 ]] || fail "missing -o exited $status" ;;
   *) echo "unknown case $case_name"; exit 2 ;;
 esac
 echo "PASS: $case_name"

@@ -1,0 +1,4 @@
+mpshade_add_gtest(reports_tests
+  SOURCES precision_sweep_test.cpp
+  DEPENDS mpshade_reports
+  LABELS "unit;reports")
