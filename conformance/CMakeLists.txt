@@ -44,3 +44,22 @@ foreach(geometry sphere quad)
     set_tests_properties(crosscheck.fp32.${name}.${geometry} PROPERTIES LABELS "crosscheck;conformance.fp32")
   endforeach()
 endforeach()
+
+# bump_normalize (varying floats, dot, normalize, a relation of a varying float): under a first light down z,
+# where the reference's lightVector (light 0's direction) is the compiler's (0, 0, 1, 0); its normal map (made in
+# render_matches_ref.sh) has two normals of length 0.72, so the squared length is in [0.5, 1] and normalize's
+# shortest-length rule never applies. At fp32 with 1024 entries (core/select/README.md, "isl+ math"):
+#   length: sqrt at x ≥ 0.5: interpolation h²/8·|f''| = (3/1023)²/8·0.35 = 4e-7, filtering h·f'/256 = 8e-6;
+#           relative to the length 0.72 that is 1.2e-5, and the Newton division adds 1.3e-7: lambert ± 1.2e-5
+#   pow(lambert, 32) on [0, 1]: interpolation (1/1023)²/8·992 = 1.2e-4, filtering 32/1023/256 = 1.2e-4,
+#           plus lambert's error times the slope 32: 3.8e-4
+#   FB = albedo·lambert (≤ 0.7 · 1.2e-5) + pow: 1.2e-4 + 1.2e-4 + 3.8e-4 + 1e-5                       → 6.5e-4
+# (measured: 1.5e-7 on the quad, whose texels sit on the two normals, 1.2e-4 on the sphere). A pixel within
+# 1.2e-5 of the test lambert > 0.9 could take the other branch (0.034 there); none does in these two images.
+foreach(geometry sphere quad)
+  add_test(NAME crosscheck.fp32.bump_normalize.${geometry}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/crosscheck/render_matches_ref.sh --bound 6.5e-4
+                   --first-light distant:0,0,1:0.9,0.85,0.8 $<TARGET_FILE:mpshade>
+                   ${PROJECT_SOURCE_DIR}/corpus/shaders/islplus/bump_normalize.islp ${geometry})
+  set_tests_properties(crosscheck.fp32.bump_normalize.${geometry} PROPERTIES LABELS "crosscheck;conformance.fp32")
+endforeach()

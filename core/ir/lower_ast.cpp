@@ -83,6 +83,9 @@ scene::Matrix4 matrix_of(const Value& value) {
   return m;
 }
 
+// normalize() of a varying colour divides by max(length, this): the reciprocal table needs a domain without 0.
+constexpr double shortest_normalized_length = 0.125;
+
 pass::Comparison comparison_of(BinaryOp op, bool swapped) {
   switch (op) {
     case BinaryOp::less: return swapped ? pass::Comparison::greater : pass::Comparison::less;
@@ -476,8 +479,7 @@ class Lowerer {
       }
       case BuiltinFunction::min:
       case BuiltinFunction::max: {
-        if (args.size() != 2 || call.type.base != BaseType::color)
-          return not_lowered(std::string(signature.name) + "() on varying floats");
+        if (args.size() != 2) return not_lowered(std::string(signature.name) + "() of more than two values");
         NodeId a = varying(*args[0]);
         NodeId b = varying(*args[1]);
         return signature.function == BuiltinFunction::min ? builder_.minimum(a, b) : builder_.maximum(a, b);
@@ -497,9 +499,6 @@ class Lowerer {
     const lang::BuiltinSignature& signature = *call.builtin;
     const auto& args = call.arguments;
     const std::string name = signature.name;
-    if (call.type.base != BaseType::color)
-      fail(call.range, name + "() on varying floats is not lowered by gl12 yet (varying floats are not; " + name +
-                           "() on a varying color is)");
     switch (signature.function) {
       case BuiltinFunction::abs: {  // max(x, −x): two blends, exact
         NodeId negated = builder_.subtract(builder_.constant({0, 0, 0, 0}), varying(*args[0]));
@@ -533,11 +532,15 @@ class Lowerer {
       case BuiltinFunction::atan:
       case BuiltinFunction::pow:
       case BuiltinFunction::smoothstep: break;  // per channel and smooth: a table
+      case BuiltinFunction::dot: return dot_product(varying(*args[0]), varying(*args[1]), false);
+      case BuiltinFunction::length: return length_of(*args[0], false);
+      case BuiltinFunction::normalize: return normalized(*args[0]);
       default:
-        // dot, length, normalize and noise mix the channels: a per-channel table cannot compute them.
+        // noise mixes the channels through its lattice: neither a per-channel table nor a colour matrix has it.
         fail(call.range, name +
-                             "() of a varying value is not lowered by gl12 yet: it combines channels, and a lookup "
-                             "table maps each channel on its own");
+                             "() of a varying value is not lowered by gl12 yet: it combines channels in a way "
+                             "neither a lookup table (one channel at a time) nor a colour matrix computes; gl12 "
+                             "lowers dot, length and normalize of varying colours");
     }
     // One argument varies per pixel; the others are fixed into the table.
     std::vector<std::size_t> per_pixel;
@@ -560,12 +563,14 @@ class Lowerer {
     }
     text += ")";
     const lang::BuiltinSignature* table_signature = &signature;
-    ChannelFunction f{text, [table_signature, fixed_arguments, varying_argument](int channel, double x) {
+    // A varying float is a colour whose four channels hold it: the float built-in computes channel 0 only.
+    const bool on_floats = signature.result_base != BaseType::color;
+    ChannelFunction f{text, [table_signature, fixed_arguments, varying_argument, on_floats](int channel, double x) {
                         std::vector<Value> arguments = fixed_arguments;
                         arguments[varying_argument] = Value::of_color(x, x, x, x);
                         std::optional<Value> result = lang::evaluate_builtin(*table_signature, arguments);
                         MPSHADE_ASSERT(result.has_value(), "a math built-in without a value");
-                        return result->numbers[static_cast<std::size_t>(channel)];
+                        return result->numbers[on_floats ? 0 : static_cast<std::size_t>(channel)];
                       }};
     return builder_.function(varying(*args[varying_argument]), std::move(f));
   }
@@ -580,6 +585,50 @@ class Lowerer {
     const auto& n = value.numbers;
     if (n[0] == n[1] && n[1] == n[2] && n[2] == n[3]) return number(n[0]);
     return "(" + number(n[0]) + " " + number(n[1]) + " " + number(n[2]) + " " + number(n[3]) + ")";
+  }
+
+  // dot(a, b) = a.r·b.r + a.g·b.g + a.b·b.b (rgb only, as lang::evaluate_builtin): one multiply blend, then one
+  // colour matrix whose first three rows are ones sums the channels into every column, which is how a varying
+  // float is held (all four channels equal). alpha_one: alpha is 1 instead, for a divisor that must keep alpha.
+  NodeId dot_product(NodeId a, NodeId b, bool alpha_one) {
+    scene::Matrix4 sum{};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 4; ++j) sum[i][j] = (alpha_one && j == 3) ? 0 : 1;
+    sum[3] = {0, 0, 0, 0};
+    return builder_.transform(builder_.multiply(a, b), sum, {0, 0, 0, alpha_one ? 1.0 : 0.0});
+  }
+
+  // length(v) = sqrt(dot(v, v)): the sum of squares (each square a product of two copies of one tree, which the
+  // range analysis knows is ≥ 0) through the sqrt table. at_least: the sum of squares is raised to that first.
+  NodeId length_of(const Expr& v, bool alpha_one, double at_least = 0) {
+    NodeId squares = dot_product(varying(v), varying(v), alpha_one);
+    if (at_least > 0) squares = builder_.maximum(squares, builder_.constant({at_least, at_least, at_least, 1}));
+    const lang::BuiltinSignature* sqrt_signature = nullptr;
+    for (const lang::BuiltinSignature* overload : lang::builtin_overloads("sqrt", lang::Dialect::isl_plus))
+      if (overload->result_base == BaseType::float_) sqrt_signature = overload;
+    MPSHADE_ASSERT(sqrt_signature != nullptr, "the built-in table has sqrt(float)");
+    ChannelFunction f{"sqrt(x)", [sqrt_signature](int, double x) {
+                        const Value argument = Value::of_float(x);
+                        std::optional<Value> result = lang::evaluate_builtin(*sqrt_signature, {&argument, 1});
+                        MPSHADE_ASSERT(result.has_value(), "sqrt without a value");
+                        return result->numbers[0];
+                      }};
+    return builder_.function(squares, std::move(f));
+  }
+
+  // normalize(v) = v.rgb / length(v), alpha kept: a Divide by the length with alpha 1. The sum of squares is
+  // raised to 2^-6 first (a length of at least 1/8) so the reciprocal table has a finite domain: vectors
+  // shorter than 1/8 come out as 8·v instead (the reference divides by their length; at 0 it has no value).
+  NodeId normalized(const Expr& v) {
+    NodeId length = length_of(v, true, shortest_normalized_length * shortest_normalized_length);
+    return builder_.divide(varying(v), length);
+  }
+
+  // A varying float read from channel k of a varying colour: a colour matrix copies channel k into all four.
+  NodeId channel_of(NodeId colour, int k) {
+    scene::Matrix4 replicate{};
+    for (int j = 0; j < 4; ++j) replicate[k][j] = 1;
+    return builder_.transform(colour, replicate);
   }
 
   // Whether an expression reads a per-pixel value (FB, a varying variable, a per-pixel built-in). A
@@ -636,8 +685,13 @@ class Lowerer {
       case NodeKind::Convert: {
         const auto& convert = static_cast<const Convert&>(expr);
         if (convert.operand->type.is_varying()) {
-          if (convert.operand->type.base != BaseType::color || convert.type.base != BaseType::color)
-            fail(expr.range, "varying float values are not lowered by gl12 yet");
+          // A varying float is already a colour with the value in every channel, which is what converting a
+          // float to a colour means (lang::convert_value), so a float → colour conversion is the value itself.
+          bool float_or_colour =
+              convert.operand->type.base == BaseType::color ||
+              (convert.operand->type.base == BaseType::float_ && convert.type.base == BaseType::color);
+          if (!float_or_colour || (convert.type.base != BaseType::color && convert.type.base != BaseType::float_))
+            fail(expr.range, "gl12 converts varying values only between float and color");
           return varying(*convert.operand);
         }
         return constant_colour(evaluate(*convert.operand), convert.clamps, expr.range);
@@ -666,8 +720,23 @@ class Lowerer {
         NodeId zero = builder_.constant({0, 0, 0, 0});
         return builder_.subtract(zero, varying(*unary.operand));
       }
+      case NodeKind::Index: {  // c[k]: channel k of a varying colour, as a varying float
+        const auto& index = static_cast<const Index&>(expr);
+        return channel_of(varying(*index.base), uniform_channel(*index.index));
+      }
       default: fail(expr.range, std::string("gl12 does not lower a varying ") + node_kind_name(expr.kind) + " yet");
     }
+  }
+
+  // The channel index of c[k] (floor(k), 0 red … 3 alpha): uniform, since gl12 picks the channel at compile time.
+  int uniform_channel(const Expr& index) {
+    Operand channel = evaluate(index);
+    if (channel.is_parameter() || depends_on_pixel(index))
+      fail(index.range, "gl12 reads a varying colour's channel only at a uniform index (0 red … 3 alpha)");
+    double ch = std::floor(channel.current.scalar());
+    if (!(ch >= 0 && ch <= 3))
+      fail(index.range, "framebuffer channel index " + channel.current.to_string() + " is not 0 to 3");
+    return static_cast<int>(ch);
   }
 
   // 1 / x of a uniform or parameter divisor as a colour (a per-pixel divisor is a Divide node instead).
@@ -708,16 +777,54 @@ class Lowerer {
     bool is_fb = inner->kind == NodeKind::VariableRef && static_cast<const VariableRef*>(inner)->name == "FB";
     if (is_fb) {
       builder_.save_framebuffer(name, origin(range));
-    } else {
-      // isl+: v = expression. Keep FB, compute the value in FB, save it, put FB back.
-      std::string keep = "FB#" + std::to_string(++varying_count_);
-      builder_.save_framebuffer(keep, origin(range));
-      saved_.insert(keep);
-      builder_.assign_framebuffer(varying(value), origin(range));
-      builder_.save_framebuffer(name, origin(range));
-      builder_.assign_framebuffer(builder_.variable(keep), origin(range));
+      saved_.insert(name);
+      return;
     }
+    compute_into_variable(
+        name, [&] { return varying(value); }, range);
+  }
+
+  // isl+: v = tree. Keep FB, compute the tree in FB, save it as v, put FB back. The tree is built after FB is
+  // kept, so an FB it reads is still FB's value.
+  void compute_into_variable(const std::string& name, const std::function<NodeId()>& tree,
+                             const lang::SourceRange& range) {
+    std::string keep = keep_framebuffer(range);
+    builder_.assign_framebuffer(tree(), origin(range));
+    builder_.save_framebuffer(name, origin(range));
+    builder_.assign_framebuffer(builder_.variable(keep), origin(range));
     saved_.insert(name);
+  }
+
+  // Saves FB in a fresh temporary variable and returns its name.
+  std::string keep_framebuffer(const lang::SourceRange& range) {
+    std::string keep = "FB#" + std::to_string(++varying_count_);
+    builder_.save_framebuffer(keep, origin(range));
+    saved_.insert(keep);
+    return keep;
+  }
+
+  // v op= e on a varying variable (isl+): v = v op e. (Channel masks v.C apply to FB only: the checker says so.)
+  void update_varying_variable(const Binding& binding, const Assign& assign) {
+    const std::string& name = binding.varying_name;
+    if (!saved_.count(name))
+      fail(assign.range, "varying variable is updated (" + std::string(lang::ast::assign_op_spelling(assign.op)) +
+                             ") before it is assigned");
+    compute_into_variable(
+        name, [&] { return combined(builder_.variable(name), assign.op, *assign.value); }, assign.range);
+  }
+
+  // `old op value` for op= (a uniform or parameter divisor is a multiplication by its reciprocal).
+  NodeId combined(NodeId old, AssignOp op, const Expr& value) {
+    switch (op) {
+      case AssignOp::add: return builder_.add(old, varying(value));
+      case AssignOp::subtract: return builder_.subtract(old, varying(value));
+      case AssignOp::multiply: return builder_.multiply(old, varying(value));
+      case AssignOp::divide:
+        return depends_on_pixel(value) ? builder_.divide(old, varying(value))
+                                       : builder_.multiply(old, reciprocal(value));
+      case AssignOp::assign: break;
+    }
+    MPSHADE_UNREACHABLE("an assignment that combines");
   }
 
   void execute(const Stmt& statement) {
@@ -780,13 +887,24 @@ class Lowerer {
       if (taken) execute(*taken);
       return;
     }
-    Relation relation = varying_relation(*branch.condition);
+    // A relation of varying floats leaves FB holding the compared value: each branch starts by putting FB back
+    // (both branches, so an else is made when the source has none).
+    std::string restore;
+    const Expr& condition = *branch.condition;
+    bool compound =
+        condition.kind == NodeKind::Binary && lang::ast::is_logical(static_cast<const Binary&>(condition).op);
+    Relation relation = compound ? varying_relation(condition) : single_relation(condition, &restore);
+    auto put_back = [&] {
+      if (!restore.empty()) builder_.assign_framebuffer(builder_.variable(restore), origin(branch.condition->range));
+    };
     builder_.begin_if(relation, origin(branch.range));
     ++varying_depth_;
+    put_back();
     if (branch.then_branch) execute(*branch.then_branch);
-    if (branch.else_branch) {
+    if (branch.else_branch || !restore.empty()) {
       builder_.begin_else();
-      execute(*branch.else_branch);
+      put_back();
+      if (branch.else_branch) execute(*branch.else_branch);
     }
     --varying_depth_;
     builder_.end_if();
@@ -819,11 +937,15 @@ class Lowerer {
     return single_relation(condition);
   }
 
-  Relation single_relation(const Expr& condition) {
+  // FB[ch] op value. In isl+ also a relation of varying floats, `e op value` or `e op f` with both varying:
+  // when `restore` is given, FB is kept in a temporary whose name goes there, e (or (e − f)/2 + ½, compared
+  // with ½) is computed into FB, and the relation reads its channel 0; the caller puts FB back in each branch.
+  // `restore` null (a loop's condition, the parts of a compound relation): only FB[ch] op value.
+  Relation single_relation(const Expr& condition, std::string* restore = nullptr) {
     auto refuse = [&]() -> Relation {
       fail(condition.range,
-           "gl12 lowers a varying condition only as FB[channel] op value, with a uniform channel and a uniform "
-           "or parameter value");
+           "gl12 lowers a varying condition as FB[channel] op value, with a uniform channel and a uniform "
+           "or parameter value (isl+ also compares varying floats, in an if with one relation)");
     };
     if (condition.kind != NodeKind::Binary) return refuse();
     const auto& relation = static_cast<const Binary&>(condition);
@@ -839,18 +961,42 @@ class Lowerer {
       std::swap(left, right);
       swapped = true;
     }
-    if (right->type.is_varying() || left->kind != NodeKind::Index) return refuse();
-    const auto& channel_of = static_cast<const Index&>(*left);
-    const Expr* base = strip(channel_of.base.get());
-    if (base->kind != NodeKind::VariableRef || static_cast<const VariableRef*>(base)->name != "FB") return refuse();
-    Operand channel = evaluate(*channel_of.index);
-    if (channel.is_parameter()) return refuse();
-    double ch = std::floor(channel.current.scalar());
-    if (!(ch >= 0 && ch <= 3))
-      fail(channel_of.index->range, "framebuffer channel index " + channel.current.to_string() + " is not 0 to 3");
+    auto reads_framebuffer_channel = [&](const Expr* side) {
+      if (side->kind != NodeKind::Index) return false;
+      const Expr* base = strip(static_cast<const Index*>(side)->base.get());
+      return base->kind == NodeKind::VariableRef && static_cast<const VariableRef*>(base)->name == "FB";
+    };
     Relation result;
-    result.channel = static_cast<int>(ch);
     result.comparison = comparison_of(relation.op, swapped);
+    if (!right->type.is_varying() && reads_framebuffer_channel(left)) {
+      const auto& channel_of = static_cast<const Index&>(*left);
+      Operand channel = evaluate(*channel_of.index);
+      if (channel.is_parameter()) return refuse();
+      double ch = std::floor(channel.current.scalar());
+      if (!(ch >= 0 && ch <= 3))
+        fail(channel_of.index->range, "framebuffer channel index " + channel.current.to_string() + " is not 0 to 3");
+      result.channel = static_cast<int>(ch);
+    } else if (restore && program_.dialect == lang::Dialect::isl_plus && left->type.base == BaseType::float_) {
+      // Computed into FB: a varying float holds its value in every channel, so channel 0 is the value.
+      std::string keep = keep_framebuffer(condition.range);
+      // Both varying: (e·½ + ½) − f·½ op ½, which stays in [0, 1] for e and f in [0, 1], so an rgba8 store
+      // (which clamps) keeps its sign; e − f op 0 would clamp every negative difference to 0.
+      NodeId compared = varying(*left);
+      if (right->type.is_varying()) {
+        NodeId half = builder_.constant({0.5, 0.5, 0.5, 0.5});
+        compared = builder_.subtract(builder_.scale_bias(compared, {0.5, 0.5, 0.5, 0.5}, {0.5, 0.5, 0.5, 0.5}),
+                                     builder_.multiply(varying(*right), half));
+      }
+      builder_.assign_framebuffer(compared, origin(condition.range));
+      *restore = keep;
+      result.channel = 0;
+      if (right->type.is_varying()) {
+        result.value = 0.5;
+        return result;
+      }
+    } else {
+      return refuse();
+    }
     Operand value = evaluate(*right);
     result.value = value.current.scalar();
     if (value.is_parameter()) {
@@ -885,8 +1031,8 @@ class Lowerer {
     if (ref.name != "FB" || !ref.symbol || ref.symbol->kind != lang::ast::Symbol::Kind::predefined) {
       Binding* binding = slot(ref.symbol);
       if (!binding || binding->varying_name.empty()) fail(target.range, "unknown varying variable '" + ref.name + "'");
-      if (assign.op != AssignOp::assign || mask != 0xf)
-        fail(assign.range, "gl12 assigns a varying variable only as a whole, v = value (not op= or v.C =) yet");
+      MPSHADE_ASSERT(mask == 0xf, "the checker allows channel masks on FB only");
+      if (assign.op != AssignOp::assign) return update_varying_variable(*binding, assign);
       assign_varying_variable(binding->varying_name, *assign.value, assign.range);
       return;
     }
@@ -900,31 +1046,8 @@ class Lowerer {
       call_function(*static_cast<const Call*>(value)->function, *static_cast<const Call*>(value));
       return;
     }
-    NodeId tree = 0;
-    switch (assign.op) {
-      case AssignOp::assign: tree = varying(*assign.value); break;
-      case AssignOp::add: {
-        NodeId fb = builder_.framebuffer();
-        tree = builder_.add(fb, varying(*assign.value));
-        break;
-      }
-      case AssignOp::subtract: {
-        NodeId fb = builder_.framebuffer();
-        tree = builder_.subtract(fb, varying(*assign.value));
-        break;
-      }
-      case AssignOp::multiply: {
-        NodeId fb = builder_.framebuffer();
-        tree = builder_.multiply(fb, varying(*assign.value));
-        break;
-      }
-      case AssignOp::divide: {
-        NodeId fb = builder_.framebuffer();
-        tree = depends_on_pixel(*assign.value) ? builder_.divide(fb, varying(*assign.value))
-                                               : builder_.multiply(fb, reciprocal(*assign.value));
-        break;
-      }
-    }
+    NodeId tree = assign.op == AssignOp::assign ? varying(*assign.value)
+                                                : combined(builder_.framebuffer(), assign.op, *assign.value);
     if (mask != 0xf) tree = builder_.masked(builder_.framebuffer(), tree, mask);
     builder_.assign_framebuffer(tree, here);
   }

@@ -45,6 +45,12 @@ Interval multiply(const Interval& a, const Interval& b) {
   double p[4] = {times(a.low, b.low), times(a.low, b.high), times(a.high, b.low), times(a.high, b.high)};
   return {*std::min_element(p, p + 4), *std::max_element(p, p + 4)};
 }
+// x² for x in a: from 0 when a straddles 0.
+Interval square(const Interval& a) {
+  double low = times(a.low, a.low), high = times(a.high, a.high);
+  if (a.contains(0)) return {0, std::max(low, high)};
+  return {std::min(low, high), std::max(low, high)};
+}
 Interval minimum(const Interval& a, const Interval& b) { return {std::min(a.low, b.low), std::min(a.high, b.high)}; }
 Interval maximum(const Interval& a, const Interval& b) { return {std::max(a.low, b.low), std::max(a.high, b.high)}; }
 Interval hull(const Interval& a, const Interval& b) { return {std::min(a.low, b.low), std::max(a.high, b.high)}; }
@@ -202,7 +208,13 @@ class Analysis {
       }
       case Kind::Add: return per_channel(operand[0], operand[1], add);
       case Kind::Subtract: return per_channel(operand[0], operand[1], subtract);
-      case Kind::Multiply: return per_channel(operand[0], operand[1], multiply);
+      case Kind::Multiply:
+        // x · x of two copies of one tree (dot(v, v), length, normalize) is a square: never below 0.
+        if (same_tree(n.operands[0], n.operands[1])) {
+          for (std::size_t c = 0; c < 4; ++c) out[c] = square(operand[0][c]);
+          return out;
+        }
+        return per_channel(operand[0], operand[1], multiply);
       case Kind::Minimum: return per_channel(operand[0], operand[1], minimum);
       case Kind::Maximum: return per_channel(operand[0], operand[1], maximum);
       case Kind::Blend:  // a·(1 − v) + v
@@ -261,6 +273,20 @@ class Analysis {
       }
     }
     MPSHADE_UNREACHABLE("ir::Kind in the value-range analysis");
+  }
+
+  // Whether two trees compute the same value: the same kinds, payloads and operands (within one statement
+  // a Framebuffer leaf is one value, and a Function is named by its function and fixed arguments).
+  bool same_tree(NodeId a, NodeId b) const {
+    const Node& x = shader_.expressions[a];
+    const Node& y = shader_.expressions[b];
+    if (x.kind != y.kind || x.colour != y.colour || x.bias != y.bias || !(x.matrix == y.matrix) ||
+        x.texture != y.texture || x.exponent != y.exponent || x.index != y.index || x.mask != y.mask ||
+        x.function.name != y.function.name || x.operands.size() != y.operands.size())
+      return false;
+    for (std::size_t i = 0; i < x.operands.size(); ++i)
+      if (!same_tree(x.operands[i], y.operands[i])) return false;
+    return true;
   }
 
   const Shader& shader_;

@@ -378,5 +378,130 @@ TEST(LowerAst, CompoundRelationOnTheRightIsAnErrorSayingHowToWriteIt) {
   EXPECT_NE(c.errors.find("(b || c) && a"), std::string::npos) << c.errors;
 }
 
+// ---- isl+ varying floats: a colour with the value in every channel ----
+
+TEST(LowerAst, VaryingFloatChannelIsOneColourMatrixCopy) {
+  // c[0] of a varying colour: draw the texture, then one colour-matrix copy whose red row is all ones, so every
+  // channel holds red (a float converts to a colour by replication, lang::convert_value).
+  Compiled c = compile("surface s() { FB = texture(\"ramp\")[0]; }", Precision::fp32, {}, "f.islp");
+  const pass::PassProgram& p = program_of(c);
+  ASSERT_EQ(p.passes.size(), 2u) << pass::format_pass_program(p);
+  const auto& copy = std::get<pass::CopyPass>(p.passes[1]);
+  scene::Matrix4 replicate_red{};
+  replicate_red[0] = {1, 1, 1, 1};
+  EXPECT_EQ(std::get<pass::ColourMatrix>(copy.operation).matrix, replicate_red);
+}
+
+TEST(LowerAst, VaryingFloatArithmeticMeansWhatItSays) {
+  // r = g/2 = s/2; FB = ramp · r + r: rgb s·s/2 + s/2, alpha 1·s/2 + s/2 = s.
+  Compiled c = compile(
+      "surface s() {\n"
+      "  varying float r = texture(\"ramp\")[1] * .5;\n"
+      "  FB = texture(\"ramp\") * r + r;\n"
+      "}\n",
+      Precision::fp32, {}, "f.islp");
+  expect_means(
+      c, {},
+      [](double s) {
+        double rgb = s * s / 2 + s / 2;
+        return std::array<double, 4>{rgb, rgb, rgb, s};
+      },
+      "float arithmetic");
+}
+
+TEST(LowerAst, VaryingFloatOperatorAssignmentIsVEqualsVOpE) {
+  // acc = 0; three times acc += s/4; acc -= 1/8; acc *= 2; acc /= 4 (× ¼): ((3s/4 − 1/8)·2)/4 in every channel.
+  Compiled c = compile(
+      "surface s() {\n"
+      "  varying float acc = 0;\n"
+      "  repeat (3) acc += texture(\"ramp\")[0] * .25;\n"
+      "  acc -= .125;\n"
+      "  acc *= 2;\n"
+      "  acc /= 4;\n"
+      "  FB = acc;\n"
+      "}\n",
+      Precision::fp32, {}, "f.islp");
+  expect_means(
+      c, {},
+      [](double s) {
+        double v = (0.75 * s - 0.125) * 2 / 4;
+        return std::array<double, 4>{v, v, v, v};
+      },
+      "acc op= e");
+}
+
+TEST(LowerAst, RelationOfAVaryingFloatComputesItIntoFbAndPutsFbBackInEachBranch) {
+  // r = 2s: where r > 1.25 (s > 5/8) FB = 1, elsewhere FB = ramp / 2. The pixel centres s = (x + ½)/16 are
+  // 1/32 away from 5/8. FB is kept, r drawn into FB for the relation pass, and each branch restores FB first.
+  Compiled c = compile(
+      "surface s() {\n"
+      "  FB = texture(\"ramp\");\n"
+      "  varying float r = FB[0] * 2;\n"
+      "  if (r > 1.25) FB = 1; else FB *= .5;\n"
+      "}\n",
+      Precision::fp32, {}, "f.islp");
+  expect_means(
+      c, {},
+      [](double s) {
+        return s > 0.625 ? std::array<double, 4>{1, 1, 1, 1} : std::array<double, 4>{s / 2, s / 2, s / 2, 0.5};
+      },
+      "r > 1.25");
+  // Both sides varying: 3g − ½ > 2r holds where s > ½ ((e − f)/2 + ½ compared with ½). Without an else in the
+  // source the else branch still restores FB.
+  Compiled both = compile(
+      "surface s() {\n"
+      "  FB = texture(\"ramp\");\n"
+      "  varying float r = FB[0];\n"
+      "  if (FB[1] * 3 - .5 > r * 2) FB.g = 0;\n"
+      "}\n",
+      Precision::fp32, {}, "f.islp");
+  expect_means(
+      both, {},
+      [](double s) {
+        return std::array<double, 4>{s, s > 0.5 ? 0 : s, s, 1};
+      },
+      "3g - 1/2 > 2r");
+}
+
+TEST(LowerAst, DotSumsTheProductsOfRgbIntoEveryChannel) {
+  // dot(a, b) = a.r·b.r + a.g·b.g + a.b·b.b (alpha ignored): a multiply blend and one colour-matrix copy whose
+  // first three rows are ones: s·(¼ + ½ + ⅛) = 7s/8 in every channel. 2 passes: the constant rides on the
+  // texture pass (GL_MODULATE), then the copy.
+  Compiled c =
+      compile("surface s() { FB = dot(texture(\"ramp\"), color(.25, .5, .125, 4)); }", Precision::fp32, {}, "d.islp");
+  const pass::PassProgram& p = program_of(c);
+  ASSERT_EQ(p.passes.size(), 2u) << pass::format_pass_program(p);
+  scene::Matrix4 sum{};
+  for (int i = 0; i < 3; ++i) sum[i] = {1, 1, 1, 1};
+  EXPECT_EQ(std::get<pass::ColourMatrix>(std::get<pass::CopyPass>(p.passes[1]).operation).matrix, sum);
+  expect_means(
+      c, {},
+      [](double s) {
+        return std::array<double, 4>{7 * s / 8, 7 * s / 8, 7 * s / 8, 7 * s / 8};
+      },
+      "dot");
+}
+
+TEST(LowerAst, VaryingFloatRefusalsNameWhatIsSupported) {
+  // A loop's relation is evaluated again after each iteration, so it must read FB itself.
+  Compiled loop = compile("surface s() {\n  varying float r = texture(\"ramp\")[0];\n  while (r > .5) FB *= .5;\n}\n",
+                          Precision::fp32, {}, "f.islp");
+  EXPECT_NE(loop.errors.find("f.islp:3:10: error: gl12 lowers a varying condition as FB[channel] op value"),
+            std::string::npos)
+      << loop.errors;
+  EXPECT_NE(loop.errors.find("in an if with one relation"), std::string::npos) << loop.errors;
+  Compiled compound =
+      compile("surface s() {\n  varying float r = texture(\"ramp\")[0];\n  if (FB[0] > .5 && r > .5) FB = 0;\n}\n",
+              Precision::fp32, {}, "f.islp");
+  EXPECT_NE(compound.errors.find("f.islp:3:21: error: gl12 lowers a varying condition as FB[channel] op value"),
+            std::string::npos)
+      << compound.errors;
+  Compiled noise = compile("surface s() {\n  FB = noise(texture(\"ramp\"));\n}\n", Precision::fp32, {}, "f.islp");
+  EXPECT_NE(noise.errors.find("f.islp:2:8: error: noise() of a varying value is not lowered by gl12 yet"),
+            std::string::npos)
+      << noise.errors;
+  EXPECT_NE(noise.errors.find("gl12 lowers dot, length and normalize"), std::string::npos) << noise.errors;
+}
+
 }  // namespace
 }  // namespace mpshade::ir

@@ -229,11 +229,36 @@ TEST(MathTables, DivisorWhoseRangeContainsZeroIsAnError) {
   EXPECT_TRUE(compile("surface s() { FB = texture(\"noise\"); FB /= max(texture(\"ramp\"), .01); }").selection);
 }
 
-TEST(MathTables, FunctionsThatCombineChannelsAreAnError) {
-  // normalize() divides by the length of rgb: no per-channel table computes it.
+TEST(MathTables, LengthIsTheSqrtTableOverTheSumOfSquares) {
+  // a = ramp·2 − 1 in [−1, 1] per channel; a·a of two copies of a is a square, in [0, 1], so the sum of the
+  // three squares is in [0, 3] and sqrt's table covers exactly that (no table of a negative argument).
+  Compiled c = compile("surface s() {\n  FB = length(texture(\"ramp\") * 2 - 1);\n}");
+  const pass::PassProgram& p = program_of(c);
+  ASSERT_EQ(p.lookup_tables.size(), 1u) << c.errors;
+  EXPECT_EQ(p.lookup_tables[0].function, "sqrt(x) on [0, 3]");
+  // a twice (ramp×2 drawn, − 1: 2 passes each), the first saved (1), × the saved copy (1), the summing colour
+  // matrix (1), the range reduction onto [0, 1] (1), the table (1): 9 passes.
+  EXPECT_EQ(p.passes.size(), 9u) << pass::format_pass_program(p);
+}
+
+TEST(MathTables, NormalizeDividesByTheLengthRaisedToAnEighth) {
+  // normalize(a) = a / sqrt(max(dot(a, a), 1/64)) with alpha 1 in the divisor: the sqrt table over [1/64, 3]
+  // (alpha the single point 1), then the reciprocal table over the length's [1/8, √3] for the Newton division.
   Compiled c = compile("surface s() {\n  FB = normalize(texture(\"ramp\") * 2 - 1);\n}");
+  const pass::PassProgram& p = program_of(c);
+  ASSERT_EQ(p.lookup_tables.size(), 2u) << c.errors;
+  EXPECT_EQ(p.lookup_tables[0].function, "sqrt(x) on r[0.015625, 3] g[0.015625, 3] b[0.015625, 3] a[1, 1]");
+  EXPECT_EQ(p.lookup_tables[1].function,
+            "1/x on r[0.125, 1.73205081] g[0.125, 1.73205081] b[0.125, 1.73205081] a[1, 1]");
+  EXPECT_DOUBLE_EQ(p.lookup_tables[1].entries[0].front(), 8.0);
+  // 43 passes: the Newton division copies its divisor (the length: 8 passes) and the table's result (IR trees).
+  EXPECT_EQ(p.passes.size(), 43u);
+}
+
+TEST(MathTables, NoiseOfAVaryingColourIsAnError) {
+  Compiled c = compile("surface s() {\n  FB = noise(texture(\"ramp\") * 2 - 1);\n}");
   EXPECT_FALSE(c.lowered);
-  EXPECT_NE(c.errors.find("m.islp:2:8: error: normalize() of a varying value is not lowered by gl12 yet: it "
+  EXPECT_NE(c.errors.find("m.islp:2:8: error: noise() of a varying value is not lowered by gl12 yet: it "
                           "combines channels"),
             std::string::npos)
       << c.errors;
