@@ -39,7 +39,20 @@ bool scene_flags_given(const CLI::App& command) {
   return false;
 }
 
-std::variant<scene::SceneRequest, std::string> build_scene(const SceneOptions& options) {
+namespace {
+
+// --dialect overrides the dialect of every shader of the request: each object's surface shaders and every
+// light shader (a test file's [light-shader] sections and --light FILE alike).
+void override_dialect(scene::SceneRequest& request, const std::string& dialect) {
+  if (dialect.empty()) return;
+  for (scene::SceneObject& object : request.scene.objects)
+    for (scene::ShaderSource& source : object.surface_shaders) source.dialect = dialect;
+  for (scene::LightShaderSpec& light : request.light_shaders) light.source.dialect = dialect;
+  for (scene::Light& light : request.scene.lights)
+    if (light.shader) light.shader->dialect = dialect;
+}
+
+std::variant<scene::SceneRequest, std::string> build_scene_request(const SceneOptions& options) {
   if (!options.test_file.empty()) {
     auto read = testfile::read_test_file(options.test_file);
     if (const auto* failure = std::get_if<testfile::ReadFailure>(&read)) {
@@ -54,9 +67,6 @@ std::variant<scene::SceneRequest, std::string> build_scene(const SceneOptions& o
         return "--texture-dir '" + options.texture_directory + "': not a folder";
       request.scene.texture_directory = options.texture_directory;
     }
-    if (!options.dialect.empty())
-      for (scene::ShaderSource& source : request.scene.objects.front().surface_shaders)
-        source.dialect = options.dialect;
     return request;
   }
   scene::SceneRequest request;
@@ -74,7 +84,7 @@ std::variant<scene::SceneRequest, std::string> build_scene(const SceneOptions& o
   scene::SceneObject object;
   object.geometry = kind;
   for (const std::string& path : options.shader_paths)
-    object.surface_shaders.push_back(scene::ShaderSource{path, std::nullopt, options.dialect});
+    object.surface_shaders.push_back(scene::ShaderSource{path, std::nullopt, ""});
   scene.objects.push_back(object);
 
   for (const std::string& text : options.parameters) {
@@ -104,7 +114,7 @@ std::variant<scene::SceneRequest, std::string> build_scene(const SceneOptions& o
     }
     scene::LightShaderSpec shader;
     size_t at = text.rfind('@');
-    shader.source = scene::ShaderSource{text.substr(0, at), std::nullopt, options.dialect};
+    shader.source = scene::ShaderSource{text.substr(0, at), std::nullopt, ""};
     if (at != std::string::npos) {
       auto numbers = scene::parse_numbers(std::string_view(text).substr(at + 1), 3);
       if (const std::string* error = error_of(numbers)) return "--light '" + text + "': placement after '@': " + *error;
@@ -118,6 +128,14 @@ std::variant<scene::SceneRequest, std::string> build_scene(const SceneOptions& o
     request.light_shaders.push_back(shader);
   }
   return request;
+}
+
+}  // namespace
+
+std::variant<scene::SceneRequest, std::string> build_scene(const SceneOptions& options) {
+  std::variant<scene::SceneRequest, std::string> built = build_scene_request(options);
+  if (auto* request = std::get_if<scene::SceneRequest>(&built)) override_dialect(*request, options.dialect);
+  return built;
 }
 
 }  // namespace mpshade::cli

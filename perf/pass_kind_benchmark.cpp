@@ -82,11 +82,11 @@ pass::PassProgram program_of(PassKind kind) {
         break;
       case PassKind::diffuse:
         program.passes.emplace_back(
-            pass::GeomPass{pass::Lighting{pass::LightingTerm::diffuse, 0}, {}, geometry_state(false), {}});
+            pass::GeomPass{pass::Lighting{pass::LightingTerm::diffuse, 0, {}}, {}, geometry_state(false), {}});
         break;
       case PassKind::specular:
         program.passes.emplace_back(
-            pass::GeomPass{pass::Lighting{pass::LightingTerm::specular, 30}, {}, geometry_state(false), {}});
+            pass::GeomPass{pass::Lighting{pass::LightingTerm::specular, 30, {}}, {}, geometry_state(false), {}});
         break;
       case PassKind::colour_matrix: program.passes.emplace_back(pass::CopyPass{pass::ColourMatrix{}, {}, {}}); break;
       case PassKind::lookup: program.passes.emplace_back(pass::CopyPass{pass::ChannelLookup{0}, {}, {}}); break;

@@ -248,11 +248,12 @@ SimulatedImage simulate_passes(const scene::Scene& scene, const std::vector<gl::
               source = as_pixel(sample_texture(texture(e->texture, index), m.gpu(st.s), m.gpu(st.t)));
             } else if (const auto* l = std::get_if<pass::Lighting>(&geom->source)) {
               LightingResult light;
+              const std::vector<scene::Light> lights = pass::selected_lights(l->term, l->selection, scene.lights);
               switch (l->term) {
-                case pass::LightingTerm::ambient: light = ambient_light(scene.lights); break;
-                case pass::LightingTerm::diffuse: light = diffuse_light(scene.lights, position, normal); break;
+                case pass::LightingTerm::ambient: light = ambient_light(lights); break;
+                case pass::LightingTerm::diffuse: light = diffuse_light(lights, position, normal); break;
                 case pass::LightingTerm::specular:
-                  light = specular_light(scene.lights, scene.camera, position, normal, l->specular_exponent);
+                  light = specular_light(lights, scene.camera, position, normal, l->specular_exponent);
                   break;
               }
               source = {light.r, light.g, light.b, light.a};

@@ -27,14 +27,6 @@ std::optional<lang::FrontEndResult> read(const scene::ShaderSource& source, cons
   return result;
 }
 
-scene::LightKind light_kind(lang::ast::ShaderKind kind) {
-  switch (kind) {
-    case lang::ast::ShaderKind::ambientlight: return scene::LightKind::ambient;
-    case lang::ast::ShaderKind::pointlight: return scene::LightKind::point;
-    default: return scene::LightKind::distant;
-  }
-}
-
 }  // namespace
 
 std::variant<ReferenceRendering, ReferenceFailure> render_reference(const scene::SceneRequest& request,
@@ -57,7 +49,7 @@ std::variant<ReferenceRendering, ReferenceFailure> render_reference(const scene:
       return ReferenceFailure{messages + spec.source.name + ": error: '" + definition.name + "' is a " +
                               lang::ast::shader_kind_name(*definition.shader) +
                               " shader, not a light shader (ambientlight, distantlight or pointlight)\n"};
-    scene.lights.push_back(scene::place_light_shader(spec, light_kind(*definition.shader)));
+    scene.lights.push_back(scene::place_light_shader(spec, render::light_kind_of(*definition.shader)));
     light_programs.push_back(std::move(*shader));
   }
   for (const lang::FrontEndResult& program : light_programs) light_shaders.push_back(&*program.program);

@@ -413,8 +413,7 @@ struct PassExecutor::State {
     float colours[max_lights * 3] = {};
     float vectors[max_lights * 4] = {};
     int count = 0;
-    for (const scene::Light& light : scene.lights) {
-      if (light.kind == scene::LightKind::ambient) continue;
+    for (const scene::Light& light : pass::selected_lights(term.term, term.selection, scene.lights)) {
       MPSHADE_ASSERT(count < max_lights, "more than 8 direct lights reached the executor");
       colours[count * 3 + 0] = static_cast<float>(light.colour.x * light.intensity);
       colours[count * 3 + 1] = static_cast<float>(light.colour.y * light.intensity);
@@ -440,10 +439,9 @@ struct PassExecutor::State {
     glUniform1f(program.uniform("exponent"), static_cast<float>(term.specular_exponent));
   }
 
-  pass::Colour ambient_sum() const {
+  pass::Colour ambient_sum(const pass::Lighting& term) const {
     pass::Colour sum{0, 0, 0, 1};
-    for (const scene::Light& light : scene.lights) {
-      if (light.kind != scene::LightKind::ambient) continue;
+    for (const scene::Light& light : pass::selected_lights(term.term, term.selection, scene.lights)) {
       sum[0] += light.colour.x * light.intensity;
       sum[1] += light.colour.y * light.intensity;
       sum[2] += light.colour.z * light.intensity;
@@ -621,7 +619,7 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
             if (lighting->term == pass::LightingTerm::ambient) {
               // Ambient light does not vary over the surface: its sum is a constant colour.
               s.use_mesh_program(*s.constant);
-              upload_colour(*s.constant, "value", s.ambient_sum());
+              upload_colour(*s.constant, "value", s.ambient_sum(*lighting));
             } else {
               s.use_mesh_program(*s.lighting);
               s.upload_lights(*s.lighting, *lighting);

@@ -50,7 +50,7 @@ struct Node {
   // use `index` (slot, variable, table); Texture, Project, Environment and DependentRead use `texture`;
   // Texture, Project and Transform use `matrix`; Transform and ScaleBias use `bias`, ScaleBias `colour`
   // as its scale; Specular uses `exponent`; Masked uses `mask` (bit 0 red … bit 3 alpha); Function uses
-  // `function`.
+  // `function`; Ambient, Diffuse and Specular use `lights` (which lights, in what colour).
   Colour colour{1, 1, 1, 1};
   Colour bias{0, 0, 0, 0};
   scene::Matrix4 matrix = scene::Matrix4::identity();
@@ -59,6 +59,7 @@ struct Node {
   int index = 0;
   unsigned mask = 0xf;
   ChannelFunction function;
+  pass::LightSelection lights;
   pass::SourceOrigin origin;  // the statement that introduced this node (ShaderBuilder stamps it)
 };
 

@@ -53,6 +53,19 @@ std::string matrix(const scene::Matrix4& m) {
   return text + "]";
 }
 
+// A light selection as "lights [0 2] colour(1 1 1 1)"; every light at its own colour prints nothing.
+std::string lights(const pass::LightSelection& selection) {
+  std::string text;
+  if (selection.lights) {
+    text += "lights [";
+    for (std::size_t i = 0; i < selection.lights->size(); ++i)
+      text += (i > 0 ? " " : "") + std::to_string((*selection.lights)[i]);
+    text += "]";
+  }
+  if (selection.colour) text += (text.empty() ? "" : " ") + std::string("colour") + colour(*selection.colour);
+  return text;
+}
+
 std::string payload(const Node& n) {
   switch (n.kind) {
     case Kind::Constant: return colour(n.colour);
@@ -63,7 +76,9 @@ std::string payload(const Node& n) {
     case Kind::Project: return "\"" + n.texture + "\" " + matrix(n.matrix);
     case Kind::Environment:
     case Kind::DependentRead: return "\"" + n.texture + "\"";
-    case Kind::Specular: return number(n.exponent);
+    case Kind::Ambient:
+    case Kind::Diffuse: return lights(n.lights);
+    case Kind::Specular: return number(n.exponent) + (n.lights == pass::LightSelection{} ? "" : " " + lights(n.lights));
     case Kind::Variable: return "v" + std::to_string(n.index);
     case Kind::Lookup: return "table " + std::to_string(n.index);
     case Kind::Transform: return matrix(n.matrix) + " bias" + colour(n.bias);

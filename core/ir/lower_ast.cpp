@@ -98,7 +98,11 @@ pass::Comparison comparison_of(BinaryOp op, bool swapped) {
 class Lowerer {
  public:
   Lowerer(const lang::TypedProgram& program, const lang::SourceManager& sources, const LoweringInputs& inputs)
-      : program_(program), sources_(sources), inputs_(inputs), builder_(program.dialect == lang::Dialect::isl) {}
+      : program_(program),
+        sources_(sources),
+        inputs_(inputs),
+        builder_(program.dialect == lang::Dialect::isl),
+        builder_clamps_(program.dialect == lang::Dialect::isl) {}
 
   LoweredShader run() {
     const FunctionDef* shader = program_.shader;
@@ -117,6 +121,8 @@ class Lowerer {
     lowered.parameters = parameters_;
     lowered.fixed_parameter_uses = std::move(fixed_uses_);
     lowered.statement_ranges = std::move(statement_ranges_);
+    if (auto assigned = light_vector_assignments_.begin(); assigned != light_vector_assignments_.end())
+      lowered.light_vector_assignment = *assigned;
     return lowered;
   }
 
@@ -448,15 +454,17 @@ class Lowerer {
         if (args.size() == 2) return not_lowered("environment() with a coordinate matrix");
         return builder_.environment(string_argument(*args[0]));
       case BuiltinFunction::ambient:
-        if (!args.empty()) return not_lowered("ambient(lightnum) (one light)");
-        return builder_.ambient();
+        return lighting(call.range, pass::LightingTerm::ambient, 0,
+                        args.empty() ? std::optional<int>() : light_number(*args[0]));
       case BuiltinFunction::diffuse:
-        if (!args.empty()) return not_lowered("diffuse(lightnum) (one light)");
-        return builder_.diffuse();
-      case BuiltinFunction::specular:
-        if (args.size() != 1) return not_lowered("specular(lightnum, e) (one light)");
-        return builder_.specular(
-            fixed(evaluate(*args[0]), args[0]->range, "parameter specular exponent").current.scalar());
+        return lighting(call.range, pass::LightingTerm::diffuse, 0,
+                        args.empty() ? std::optional<int>() : light_number(*args[0]));
+      case BuiltinFunction::specular: {
+        const Expr& exponent = *args[args.size() == 1 ? 0 : 1];
+        double e = fixed(evaluate(exponent), exponent.range, "parameter specular exponent").current.scalar();
+        return lighting(call.range, pass::LightingTerm::specular, e,
+                        args.size() == 1 ? std::optional<int>() : light_number(*args[0]));
+      }
       case BuiltinFunction::transform: {
         NodeId fb = builder_.framebuffer();
         return builder_.transform(fb, matrix_argument(*args[0]));
@@ -483,11 +491,133 @@ class Lowerer {
         return signature.function == BuiltinFunction::min ? builder_.minimum(a, b) : builder_.maximum(a, b);
       }
       case BuiltinFunction::runDiffuse:
-      case BuiltinFunction::runSpecular:
+        require_configured_light_vector(call, *args[0]);
+        return lighting(call.range, pass::LightingTerm::diffuse, 0, configured_light_);
+      case BuiltinFunction::runSpecular: {
+        require_configured_light_vector(call, *args[1]);
+        double e = fixed(evaluate(*args[0]), args[0]->range, "parameter specular exponent").current.scalar();
+        return lighting(call.range, pass::LightingTerm::specular, e, configured_light_);
+      }
       case BuiltinFunction::setupLight:
-        return not_lowered(std::string(signature.name) + "() (lights configured by setupLight)");
+        return not_lowered("the value of setupLight() (its light's colour)",
+                           ": call setupLight(n) as a statement and light with runDiffuse(lightVector) or "
+                           "runSpecular(e, lightVector), or use diffuse(n) and specular(n, e)");
       default: return varying_math(call);
     }
+  }
+
+  // ---------------------------------------------------------------- lights
+  // The light a lightnum argument names: floor(n) (spec: lights are numbered from 0), also when no light has
+  // that number, so that lighting() can give black for it.
+  int light_number(const Expr& argument) {
+    double n = fixed(evaluate(argument), argument.range, "parameter light number").current.scalar();
+    // NaN and numbers far outside int's range name no light; -1 stands for all of them.
+    if (!(n >= 0 && n < 1e6)) return -1;
+    return static_cast<int>(std::floor(n));
+  }
+
+  // setupLight(n) as a statement: configures direct light n for runDiffuse and runSpecular (and sets
+  // lightVector to its placement, which is all a surface shader can do with it here).
+  void setup_light(const Call& call) {
+    if (varying_depth_ > 0)
+      fail(call.range,
+           "setupLight() under a varying condition is not lowered by gl12: the configured light would differ "
+           "between pixels; call it before the varying if or while");
+    configured_light_ = light_number(*call.arguments[0]);
+  }
+
+  // runDiffuse and runSpecular light along the vector setupLight() set: gl12's lighting pass computes the
+  // light direction per fragment from the light's placement, so any other vector cannot be drawn.
+  void require_configured_light_vector(const Call& call, const Expr& vector) {
+    const Expr* inner = &vector;
+    while (inner->kind == NodeKind::Convert) inner = static_cast<const Convert*>(inner)->operand.get();
+    bool is_light_vector = inner->kind == NodeKind::VariableRef &&
+                           static_cast<const VariableRef*>(inner)->name == "lightVector" &&
+                           static_cast<const VariableRef*>(inner)->symbol &&
+                           static_cast<const VariableRef*>(inner)->symbol->kind == Symbol::Kind::predefined;
+    if (!is_light_vector)
+      fail(vector.range, std::string(call.builtin->name) +
+                             "() along a computed light vector is not lowered by gl12: its lighting pass takes the "
+                             "direction from the light configured by setupLight(); pass lightVector itself");
+  }
+
+  // The number of lights of `term`'s kind, when the scene is known.
+  std::optional<double> light_count(pass::LightingTerm term) const {
+    return term == pass::LightingTerm::ambient ? inputs_.uniforms.numambientlights : inputs_.uniforms.numdirectlights;
+  }
+
+  NodeId lighting_leaf(pass::LightingTerm term, double exponent, const pass::LightSelection& lights) {
+    switch (term) {
+      case pass::LightingTerm::ambient: return builder_.ambient(lights);
+      case pass::LightingTerm::diffuse: return builder_.diffuse(lights);
+      case pass::LightingTerm::specular: return builder_.specular(exponent, lights);
+    }
+    MPSHADE_UNREACHABLE("LightingTerm");
+  }
+
+  // ambient(), diffuse(), specular(e) over every light of the term's kind (number nullopt) or light `number`
+  // alone (refrender/README.md, "Lighting"). Without light shaders that is one lighting leaf; a light with a
+  // light shader contributes its own term (core/ir/README.md, "Light shaders").
+  NodeId lighting(const lang::SourceRange& range, pass::LightingTerm term, double exponent, std::optional<int> number) {
+    const Colour black{0, 0, 0, 1};
+    std::optional<double> count = light_count(term);
+    if (number && (*number < 0 || (count && *number >= *count))) return builder_.constant(black);
+    bool ambient = term == pass::LightingTerm::ambient;
+    std::vector<const ShadedLight*> shaded;
+    for (const ShadedLight& light : inputs_.shaded_lights)
+      if (light.ambient == ambient && (!number || light.number == *number)) shaded.push_back(&light);
+    if (shaded.empty()) {
+      pass::LightSelection all;
+      if (number) all.lights = std::vector<int>{*number};
+      return lighting_leaf(term, exponent, all);
+    }
+    MPSHADE_ASSERT(count.has_value(), "light shaders given without the scene's light counts");
+    std::vector<int> plain;  // the lights summed at their own colour
+    for (int i = 0; i < static_cast<int>(*count); ++i) {
+      bool is_shaded = std::any_of(inputs_.shaded_lights.begin(), inputs_.shaded_lights.end(),
+                                   [&](const ShadedLight& l) { return l.ambient == ambient && l.number == i; });
+      if (!is_shaded && (!number || *number == i)) plain.push_back(i);
+    }
+    // Varying terms first, then what one pass draws, so that each sum is a blend onto the framebuffer.
+    std::vector<NodeId> varying_terms, drawn_terms;
+    for (const ShadedLight* light : shaded) {
+      // isl clamps every varying value of the light shader and isl+ none: the light's colour must be
+      // computed under the rules of the program it is drawn in.
+      if (light->shader->shader.clamp_to_unit_range != builder_clamps_)
+        fail(range, std::string("gl12 draws a light shader's colour inside the surface shader's passes, so both must "
+                                "be in one dialect; this surface shader is ") +
+                        (builder_clamps_ ? "isl" : "isl+") + " and the light shader of light " +
+                        std::to_string(light->number) + " is not");
+      pass::LightSelection one{std::vector<int>{light->number}, std::nullopt};
+      const Shader& colour_shader = light->shader->shader;
+      std::optional<NodeId> tree;
+      if (!colour_shader.body.empty()) tree = std::get<FramebufferWrite>(colour_shader.body.front()).tree;
+      if (!tree || colour_shader.expressions[*tree].kind == Kind::Constant) {
+        // A uniform colour: the lighting pass draws the light in it (isl: clamped, as the light's result is).
+        Colour c = tree ? colour_shader.expressions[*tree].colour : light->start;
+        if (builder_clamps_)
+          for (double& channel : c) channel = std::clamp(channel, 0.0, 1.0);
+        one.colour = c;
+        drawn_terms.push_back(lighting_leaf(term, exponent, one));
+        continue;
+      }
+      NodeId colour =
+          builder_.import_tree(colour_shader, *tree, light->start, light->shader->hidden_parameter_values());
+      if (ambient) {
+        varying_terms.push_back(colour);
+      } else {
+        one.colour = Colour{1, 1, 1, 1};
+        varying_terms.push_back(builder_.multiply(colour, lighting_leaf(term, exponent, one)));
+      }
+    }
+    if (!plain.empty()) drawn_terms.push_back(lighting_leaf(term, exponent, {plain, std::nullopt}));
+    std::vector<NodeId> terms = varying_terms;
+    terms.insert(terms.end(), drawn_terms.begin(), drawn_terms.end());
+    NodeId sum = terms.front();
+    for (std::size_t i = 1; i < terms.size(); ++i) sum = builder_.add(sum, terms[i]);
+    // A lighting term's alpha is 1; a light shader's colour carries its own alpha, which the sum drops.
+    if (!varying_terms.empty()) sum = builder_.masked(sum, builder_.constant(Colour{1, 1, 1, 1}), 0x8);
+    return sum;
   }
 
   // isl+ math on varying colours (core/select/README.md, "isl+ math"): what blend arithmetic computes exactly
@@ -757,8 +887,15 @@ class Lowerer {
         if (ret.value && ret.value->type.is_varying()) lower_return_into_framebuffer(*ret.value, ret.range);
         return;
       }
-      case NodeKind::CallStmt:
-        fail(statement.range, "setupLight() and the run* lighting built-ins are not lowered by gl12 yet");
+      case NodeKind::CallStmt: {
+        const auto& call = static_cast<const CallStmt&>(statement);
+        const auto* builtin =
+            call.call->kind == NodeKind::Call ? static_cast<const Call&>(*call.call).builtin : nullptr;
+        if (!builtin || builtin->function != BuiltinFunction::setupLight)
+          fail(statement.range, "gl12 lowers only setupLight(n) as a call statement");
+        setup_light(static_cast<const Call&>(*call.call));
+        return;
+      }
       default: fail(statement.range, std::string("gl12 cannot lower a ") + node_kind_name(statement.kind));
     }
   }
@@ -978,6 +1115,7 @@ class Lowerer {
     }
     if (is_predefined) {
       predefined_values_[ref.name] = updated;
+      if (ref.name == "lightVector") light_vector_assignments_.push_back(where);
     } else {
       binding->value = updated;
     }
@@ -997,6 +1135,10 @@ class Lowerer {
   std::vector<std::pair<std::string, std::array<std::vector<double>, 4>>> table_contents_;
   int varying_count_ = 0;
   int varying_depth_ = 0;
+  // The direct light setupLight() configured: before any call, light 0 ("the most recent light").
+  int configured_light_ = 0;
+  std::vector<lang::SourceRange> light_vector_assignments_;
+  bool builder_clamps_ = false;
   long long statements_ = 0;
 };
 
@@ -1014,6 +1156,48 @@ std::vector<pass::Colour> LoweredShader::hidden_parameter_values(const Parameter
     }
   }
   return colours;
+}
+
+namespace {
+
+// Whether the tree at `root` calls a lighting built-in or reads a varying variable.
+bool reads_lights_or_variables(const Shader& shader, NodeId root) {
+  const Node& node = shader.expressions[root];
+  if (node.kind == Kind::Ambient || node.kind == Kind::Diffuse || node.kind == Kind::Specular ||
+      node.kind == Kind::Variable)
+    return true;
+  return std::any_of(node.operands.begin(), node.operands.end(),
+                     [&](NodeId operand) { return reads_lights_or_variables(shader, operand); });
+}
+
+}  // namespace
+
+std::optional<LightShaderProblem> light_shader_problem(const LoweredShader& light) {
+  auto range_of = [&](const pass::SourceOrigin& origin) {
+    auto found = light.statement_ranges.find({origin.file, origin.line});
+    return found == light.statement_ranges.end() ? lang::SourceRange{} : found->second;
+  };
+  if (light.light_vector_assignment)
+    return LightShaderProblem{*light.light_vector_assignment,
+                              "gl12 does not render a light shader that assigns lightVector (its lighting pass "
+                              "places the light where the scene puts it); move the light with [light-shader at "
+                              "X,Y,Z] or --light FILE@X,Y,Z instead"};
+  const std::vector<Statement>& body = light.shader.body;
+  for (std::size_t i = 0; i < body.size(); ++i) {
+    const auto* write = std::get_if<FramebufferWrite>(&body[i]);
+    if (!write || i > 0) {
+      pass::SourceOrigin origin = std::visit([](const auto& statement) { return statement.origin; }, body[i]);
+      return LightShaderProblem{range_of(origin),
+                                "gl12 renders a light shader whose colour is one framebuffer expression; this one "
+                                "needs a varying if or while, or saves FB in a varying variable (compute the "
+                                "colour in one expression, e.g. FB *= project(...) * 0.5)"};
+    }
+    if (reads_lights_or_variables(light.shader, write->tree))
+      return LightShaderProblem{range_of(write->origin),
+                                "gl12 does not render a light shader that calls ambient(), diffuse() or "
+                                "specular() or reads a varying variable"};
+  }
+  return std::nullopt;
 }
 
 std::optional<LoweredShader> lower_shader(const lang::TypedProgram& program, const lang::SourceManager& sources,

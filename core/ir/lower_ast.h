@@ -37,6 +37,19 @@ namespace mpshade::ir {
 // `shadermatrix` (default identity) and `lightVector` (default color(0, 0, 1, 0)).
 using ParameterValues = std::map<std::string, lang::Value>;
 
+struct LoweredShader;
+
+// A light whose colour an ISL light shader computes (lowered already, in the surface shader's dialect, to
+// at most one framebuffer statement: light_shader_problem() is empty for it). The surface shader's ambient(),
+// diffuse() and specular() build that light's term from it: a uniform colour becomes the lighting pass's
+// light colour; a varying one is imported as a tree and multiplied with the light's term at unit colour.
+struct ShadedLight {
+  bool ambient = false;                   // an ambientlight shader; else a distant or point light
+  int number = 0;                         // among the scene's lights of its kind (ISL's lightnum)
+  const LoweredShader* shader = nullptr;  // the light shader, lowered
+  pass::Colour start{1, 1, 1, 1};         // FB as the light shader begins: colour · intensity, alpha 1
+};
+
 struct LoweringInputs {
   // frame, time, objectmatrix, numambientlights, numdirectlights; uniform shader arguments by name. Unset
   // scene inputs take the values of an empty scene: frame 0, time 0, identity, no lights.
@@ -44,6 +57,9 @@ struct LoweringInputs {
   ParameterValues parameters;  // parameter-class arguments; absent ones take their defaults
   // Statements executed (after unrolling and inlining) before lowering gives up: repeat(1e9) is an error.
   long long statement_budget = 200'000;
+  // The scene's lights that light shaders colour (the other lights keep their colour · intensity). The
+  // lowering reads them only when these are set: the light counts in `uniforms` must be set too.
+  std::vector<ShadedLight> shaded_lights;
 };
 
 // A host-side parameter colour: slot i of the pass program's hidden parameters.
@@ -66,11 +82,22 @@ struct LoweredShader {
   // The source range of the first statement on each (file, line) a pass origin names, so that errors found
   // later (selection, execution) can be reported GCC style with the source line and a caret.
   std::map<std::pair<std::string, int>, lang::SourceRange> statement_ranges;
+  // A light shader that assigns lightVector moves its light: where (the assignment), if it does.
+  std::optional<lang::SourceRange> light_vector_assignment;
 
   // Every hidden parameter's colour for `values` (entries missing from `values` keep the lowering's).
   std::vector<pass::Colour> hidden_parameter_values(const ParameterValues& values) const;
   std::vector<pass::Colour> hidden_parameter_values() const { return hidden_parameter_values(parameters); }
 };
+
+// Why gl12 cannot use `light` (a lowered light shader) as a ShadedLight, as "at RANGE: message"; nullopt
+// when it can: its colour must be one framebuffer expression (no varying if or while, no saved varying
+// variable) that calls no lighting built-in, and it must leave lightVector alone.
+struct LightShaderProblem {
+  lang::SourceRange range;  // invalid when no statement is to blame
+  std::string message;
+};
+std::optional<LightShaderProblem> light_shader_problem(const LoweredShader& light);
 
 // Lowers the shader of `program` (which checked without errors). Reports what gl12 cannot lower as errors
 // in `diagnostics` and returns nullopt then. `sources` names the files of the pass origins.

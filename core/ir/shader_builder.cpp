@@ -48,12 +48,22 @@ NodeId ShaderBuilder::environment(const std::string& name) {
   return id;
 }
 
-NodeId ShaderBuilder::ambient() { return leaf(Kind::Ambient); }
-NodeId ShaderBuilder::diffuse() { return leaf(Kind::Diffuse); }
+NodeId ShaderBuilder::ambient(const pass::LightSelection& lights) {
+  NodeId id = leaf(Kind::Ambient);
+  shader_.expressions[id].lights = lights;
+  return id;
+}
 
-NodeId ShaderBuilder::specular(double exponent) {
+NodeId ShaderBuilder::diffuse(const pass::LightSelection& lights) {
+  NodeId id = leaf(Kind::Diffuse);
+  shader_.expressions[id].lights = lights;
+  return id;
+}
+
+NodeId ShaderBuilder::specular(double exponent, const pass::LightSelection& lights) {
   NodeId id = leaf(Kind::Specular);
   shader_.expressions[id].exponent = exponent;
+  shader_.expressions[id].lights = lights;
   return id;
 }
 
@@ -145,6 +155,30 @@ int ShaderBuilder::add_lookup_table(pass::LookupTable table) {
 }
 
 int ShaderBuilder::add_hidden_parameter() { return shader_.hidden_parameter_count++; }
+
+NodeId ShaderBuilder::import_tree(const Shader& from, NodeId root, Colour framebuffer_value,
+                                  const std::vector<Colour>& parameter_values) {
+  Node copy = from.expressions[root];
+  switch (copy.kind) {
+    case Kind::Framebuffer:
+      copy.kind = Kind::Constant;
+      copy.colour = framebuffer_value;
+      break;
+    case Kind::Parameter:
+      MPSHADE_ASSERT(copy.index >= 0 && static_cast<std::size_t>(copy.index) < parameter_values.size(),
+                     "imported hidden parameter without a value");
+      copy.kind = Kind::Constant;
+      copy.colour = parameter_values[static_cast<std::size_t>(copy.index)];
+      copy.index = 0;
+      break;
+    case Kind::Lookup:
+      copy.index = add_lookup_table(from.lookup_tables.at(static_cast<std::size_t>(copy.index)));
+      break;
+    default: MPSHADE_ASSERT(copy.kind != Kind::Variable, "imported tree reads a varying variable of its shader");
+  }
+  for (NodeId& operand : copy.operands) operand = import_tree(from, operand, framebuffer_value, parameter_values);
+  return shader_.expressions.add(std::move(copy));
+}
 
 NodeId ShaderBuilder::copy_tree(NodeId root) {
   Node copy = shader_.expressions[root];

@@ -29,13 +29,20 @@ class ShaderBuilder {
   NodeId texture(const std::string& name, const scene::Matrix4& matrix = scene::Matrix4::identity());
   NodeId project(const std::string& name, const scene::Matrix4& matrix);
   NodeId environment(const std::string& name);
-  NodeId ambient();
-  NodeId diffuse();
-  NodeId specular(double exponent);
+  // The lighting terms; `lights` picks the lights and their colour (default: every light, own colour).
+  NodeId ambient(const pass::LightSelection& lights = {});
+  NodeId diffuse(const pass::LightSelection& lights = {});
+  NodeId specular(double exponent, const pass::LightSelection& lights = {});
   // The current value of FB (whatever the statements so far have computed).
   NodeId framebuffer();
   // The value of a varying variable set by save_framebuffer.
   NodeId variable(const std::string& name);
+  // A copy of tree `root` of another shader (a light shader's colour) in this one: its Framebuffer leaves
+  // become the constant `framebuffer_value` (what FB held as that shader began), its hidden parameters the
+  // constants `parameter_values` (their current values), its lookup tables tables of this shader. The
+  // tree must read no varying variable.
+  NodeId import_tree(const Shader& from, NodeId root, Colour framebuffer_value,
+                     const std::vector<Colour>& parameter_values);
 
   // ---- operators (operands are consumed: each node is used once) ----
   NodeId add(NodeId a, NodeId b);

@@ -169,9 +169,19 @@ class Analysis {
     return value;
   }
 
+  // A selection in its own colour (a light shader's) sums at most that colour per light; otherwise the
+  // selected lights are some of the scene's and their sum is at most the scene's sum.
+  static Colour light_bound(const pass::LightSelection& selection, const Colour& scene_sum) {
+    if (!selection.colour || !selection.lights) return scene_sum;
+    Colour bound{};
+    for (std::size_t c = 0; c < 4; ++c)
+      bound[c] = (*selection.colour)[c] * static_cast<double>(selection.lights->size());
+    return bound;
+  }
+
   ChannelIntervals lighting(const Colour& bound) const {
     ChannelIntervals out;
-    for (std::size_t c = 0; c < 3; ++c) out[c] = {0, bound[c]};
+    for (std::size_t c = 0; c < 3; ++c) out[c] = {std::min(0.0, bound[c]), std::max(0.0, bound[c])};
     out[3] = exactly(1);
     return out;
   }
@@ -193,9 +203,9 @@ class Analysis {
       case Kind::Project:
       case Kind::Environment:
       case Kind::DependentRead: return all(unit);
-      case Kind::Ambient: return lighting(inputs_.ambient_light_sum);
+      case Kind::Ambient: return lighting(light_bound(n.lights, inputs_.ambient_light_sum));
       case Kind::Diffuse:
-      case Kind::Specular: return lighting(inputs_.direct_light_sum);
+      case Kind::Specular: return lighting(light_bound(n.lights, inputs_.direct_light_sum));
       case Kind::Variable: {
         auto found = state.variables.find(n.index);
         return found == state.variables.end() ? all(everything) : found->second;

@@ -1,1 +1,1 @@
-mpshade_add_library(mpshade_pass SOURCES pass_text.cpp DEPENDS mpshade_scene mpshade_support)
+mpshade_add_library(mpshade_pass SOURCES light_selection.cpp pass_text.cpp DEPENDS mpshade_scene mpshade_support)

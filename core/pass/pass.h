@@ -10,10 +10,12 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
 
+#include "core/scene/scene.h"
 #include "core/scene/vector_math.h"
 
 namespace mpshade::pass {
@@ -132,11 +134,30 @@ struct EnvironmentLookup {
 // ambient(), diffuse(), specular(e): one fragment-lighting pass summing over the scene's lights of that
 // kind (formulas in refrender/README.md, shared by the executor and the reference).
 enum class LightingTerm { ambient, diffuse, specular };
+
+// Which of the scene's lights a lighting pass sums, and in what colour. Light numbers count the lights of
+// the term's kind in scene order (ambient lights for ambient; distant and point lights for the others), as
+// ISL's `diffuse(lightnum)` does; a number with no light adds nothing. `colour` replaces each summed light's
+// colour · intensity (rgb; alpha is ignored): a light shader's uniform colour folded into the pass, or
+// (1, 1, 1) when the light shader's varying colour is multiplied in by a blend (core/ir/README.md).
+struct LightSelection {
+  std::optional<std::vector<int>> lights;  // nullopt: every light of the term's kind
+  std::optional<Colour> colour;            // nullopt: each light's own colour · intensity
+  friend bool operator==(const LightSelection&, const LightSelection&) = default;
+};
+
 struct Lighting {
   LightingTerm term = LightingTerm::diffuse;
   double specular_exponent = 0;
+  LightSelection selection;
   friend bool operator==(const Lighting&, const Lighting&) = default;
 };
+
+// The lights `selection` picks from `scene_lights` for `term`, each with the colour the pass uses (colour
+// replaced and intensity 1 when the selection overrides it). The executor and the pass simulator both sum
+// exactly these.
+std::vector<scene::Light> selected_lights(LightingTerm term, const LightSelection& selection,
+                                          const std::vector<scene::Light>& scene_lights);
 
 // Draws a saved texture variable back at the pixels it was saved from (window-aligned lookup).
 struct RestoreVariable {

@@ -108,6 +108,18 @@ struct SourceText {
   }
   std::string operator()(const EnvironmentLookup& e) const { return "environment(\"" + e.texture + "\")"; }
   std::string operator()(const Lighting& l) const {
+    std::string text = term(l);
+    // Every light at its own colour prints as before; a selection names its lights and colour.
+    if (l.selection.lights) {
+      text += " lights=[";
+      for (std::size_t i = 0; i < l.selection.lights->size(); ++i)
+        text += (i > 0 ? " " : "") + std::to_string((*l.selection.lights)[i]);
+      text += "]";
+    }
+    if (l.selection.colour) text += " light_colour" + colour(*l.selection.colour);
+    return text;
+  }
+  static std::string term(const Lighting& l) {
     switch (l.term) {
       case LightingTerm::ambient: return "ambient";
       case LightingTerm::diffuse: return "diffuse";

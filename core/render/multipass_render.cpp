@@ -41,27 +41,64 @@ image::Image image_from_framebuffer(const std::vector<gl::Rgba>& pixels, int wid
   return picture;
 }
 
+std::variant<CompiledRequest, RenderFailure> compile_request(const scene::SceneRequest& request,
+                                                             const MultipassSettings& settings) {
+  if (request.scene.objects.empty() || request.scene.objects.front().surface_shaders.empty())
+    return RenderFailure{"error: no surface shader: nothing to render\n"};
+  CompiledRequest compiled{request.scene, {}, {}, {}};
+  scene::Scene& scene = compiled.scene;
+  auto settings_for = [&] {
+    CompileSettings compile = compile_settings_for(scene, settings.precision);
+    compile.include_directories = settings.include_directories;
+    compile.lut_size = settings.lut_size;
+    return compile;
+  };
+
+  // Light shaders become lights after the scene's own (as the reference numbers them); once all are placed
+  // each is lowered once (its light counts include them all), and every surface shader's lighting built-ins
+  // draw its colour (core/ir/README.md, "Light shaders").
+  CompileSettings compile = settings_for();
+  compiled.light_shaders.reserve(request.light_shaders.size());
+  for (const scene::LightShaderSpec& spec : request.light_shaders) {
+    std::optional<LoweredLightShader> light = read_light_shader(spec, compile, compiled.messages);
+    if (!light) return RenderFailure{compiled.messages};
+    scene.lights.push_back(light->light);
+    compiled.light_shaders.push_back(std::move(*light));
+  }
+  compile = settings_for();
+  for (LoweredLightShader& light : compiled.light_shaders)
+    if (!lower_light_shader(light, compile, compiled.messages)) return RenderFailure{compiled.messages};
+  const std::size_t first_shaded = request.scene.lights.size();
+  int ambient = 0, direct = 0;
+  for (std::size_t i = 0; i < scene.lights.size(); ++i) {
+    const scene::Light& light = scene.lights[i];
+    bool is_ambient = light.kind == scene::LightKind::ambient;
+    int number = is_ambient ? ambient++ : direct++;
+    if (i < first_shaded) continue;
+    pass::Colour start{light.colour.x * light.intensity, light.colour.y * light.intensity,
+                       light.colour.z * light.intensity, 1};
+    compile.shaded_lights.push_back(
+        ir::ShadedLight{is_ambient, number, &compiled.light_shaders[i - first_shaded].lowered, start});
+  }
+
+  for (const scene::ShaderSource& source : scene.objects.front().surface_shaders) {
+    std::optional<CompiledShader> shader = compile_shader(source, compile, compiled.messages);
+    if (!shader) return RenderFailure{compiled.messages};
+    compiled.shaders.push_back(std::move(*shader));
+  }
+  return compiled;
+}
+
 std::variant<MultipassRendering, RenderFailure> render_multipass(const scene::SceneRequest& request,
                                                                  const MultipassSettings& settings,
                                                                  const scene::TextureResolver& resolve_texture) {
-  const scene::Scene& scene = request.scene;
-  if (!request.light_shaders.empty())
-    return RenderFailure{request.light_shaders.front().source.name +
-                         ": error: light shaders are not rendered by gl12 yet (use ambient, distant: or point: "
-                         "lights)\n"};
-  if (scene.objects.empty() || scene.objects.front().surface_shaders.empty())
-    return RenderFailure{"error: no surface shader: nothing to render\n"};
-
-  CompileSettings compile = compile_settings_for(scene, settings.precision);
-  compile.include_directories = settings.include_directories;
-  compile.lut_size = settings.lut_size;
+  std::variant<CompiledRequest, RenderFailure> compiled_request = compile_request(request, settings);
+  if (auto* failure = std::get_if<RenderFailure>(&compiled_request)) return *failure;
+  CompiledRequest& compiled = std::get<CompiledRequest>(compiled_request);
+  const scene::Scene& scene = compiled.scene;
+  std::vector<CompiledShader>& shaders = compiled.shaders;
   MultipassRendering rendering;
-  std::vector<CompiledShader> shaders;
-  for (const scene::ShaderSource& source : scene.objects.front().surface_shaders) {
-    std::optional<CompiledShader> compiled = compile_shader(source, compile, rendering.messages);
-    if (!compiled) return RenderFailure{rendering.messages};
-    shaders.push_back(std::move(*compiled));
-  }
+  rendering.messages = compiled.messages;
 
   // Every texture a pass reads must exist before anything runs: the error names the pass's source line.
   for (const CompiledShader& shader : shaders) {

@@ -38,6 +38,20 @@ struct RenderFailure {
   std::string messages;  // complete "file:line:col: error: ..." lines (or "NAME: error: ..."), ready to print
 };
 
+// The compiler's half of render_multipass: every light shader lowered and placed, every surface shader of the
+// first object compiled against those lights.
+struct CompiledRequest {
+  scene::Scene scene;                             // the request's scene, the light shaders' lights appended
+  std::vector<LoweredLightShader> light_shaders;  // in the order of request.light_shaders
+  std::vector<CompiledShader> shaders;            // the first object's surface shaders, in turn
+  std::string messages;                           // warnings, if any
+};
+
+// Compiles `request` at `settings.precision` (lut size and include folders from settings too). Shader and
+// scene problems are a RenderFailure.
+std::variant<CompiledRequest, RenderFailure> compile_request(const scene::SceneRequest& request,
+                                                             const MultipassSettings& settings);
+
 // Renders `request` (its scene's first object with every surface shader in turn). Requires a current
 // gl::OffscreenContext. Shader, texture and scene problems are a RenderFailure; driver failures throw
 // gl::GlError (an internal problem, not the user's).

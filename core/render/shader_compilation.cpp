@@ -40,7 +40,112 @@ std::optional<lang::Value> parameter_value(const scene::ParameterSetting& settin
   return value;
 }
 
+// Binds `settings.parameters` to the formals of `shader` (uniform ones as shader arguments, the others as
+// parameter values). Settings naming no formal are skipped unless `unknown_are_errors`. False after an
+// error appended to `messages`.
+bool bind_parameters(const lang::FrontEndResult& front_end, const std::string& path, const CompileSettings& settings,
+                     bool unknown_are_errors, ir::LoweringInputs& inputs, std::string& messages) {
+  const lang::ast::FunctionDef* shader = front_end.program->shader;
+  for (const scene::ParameterSetting& setting : settings.parameters) {
+    const lang::ast::VarDecl* formal = nullptr;
+    for (const auto& parameter : shader->parameters)
+      if (parameter->name == setting.name) formal = parameter.get();
+    if (!formal && !unknown_are_errors) continue;
+    if (!formal) {
+      append_diagnostics(front_end, messages);
+      messages += path + ": error: parameter " + setting.name + ": shader '" + shader->name + "' has no parameter '" +
+                  setting.name + "'\n";
+      return false;
+    }
+    std::string error;
+    std::optional<lang::Value> value = parameter_value(setting, *formal, error);
+    if (!value) {
+      append_diagnostics(front_end, messages);
+      messages.append(path).append(": error: parameter ").append(setting.name).append("=").append(setting.value);
+      messages.append(": ").append(error).append("\n");
+      return false;
+    }
+    if (formal->declared.data_class == lang::DataClass::uniform) {
+      inputs.uniforms.shader_arguments[setting.name] = *value;
+    } else {
+      inputs.parameters[setting.name] = *value;
+    }
+  }
+  return true;
+}
+
+lang::FrontEndOptions front_end_options(const CompileSettings& settings) {
+  lang::FrontEndOptions options;
+  if (!settings.dialect.empty()) options.dialect = lang::parse_dialect(settings.dialect);
+  options.preprocess.include_directories = settings.include_directories;
+  options.uniforms = settings.uniforms;
+  return options;
+}
+
+lang::Value matrix_value(const scene::Matrix4& m) {
+  lang::Value value = lang::Value::identity_matrix();
+  for (std::size_t i = 0; i < 4; ++i)
+    for (std::size_t j = 0; j < 4; ++j) value.numbers[i * 4 + j] = m[static_cast<int>(i)][static_cast<int>(j)];
+  return value;
+}
+
 }  // namespace
+
+std::optional<LoweredLightShader> read_light_shader(const scene::LightShaderSpec& spec, const CompileSettings& settings,
+                                                    std::string& messages) {
+  LoweredLightShader result{read_shader(spec.source, front_end_options(settings)), {}, {}};
+  lang::FrontEndResult& front_end = result.front_end;
+  const std::string& path = spec.source.name;
+  if (!front_end.ok()) {
+    append_diagnostics(front_end, messages);
+    return std::nullopt;
+  }
+  const lang::ast::FunctionDef* shader = front_end.program->shader;
+  if (!shader || !shader->shader || !lang::ast::is_light_shader(*shader->shader)) {
+    append_diagnostics(front_end, messages);
+    messages += path + ": error: " +
+                (shader ? "'" + shader->name + "' is not a light shader" : std::string("defines no shader")) +
+                " (a light needs an ambientlight, distantlight or pointlight shader)\n";
+    return std::nullopt;
+  }
+  result.light = scene::place_light_shader(spec, light_kind_of(*shader->shader));
+  return result;
+}
+
+bool lower_light_shader(LoweredLightShader& result, const CompileSettings& settings, std::string& messages) {
+  lang::FrontEndResult& front_end = result.front_end;
+  const std::string& path = result.light.shader->name;
+  ir::LoweringInputs inputs;
+  inputs.uniforms = settings.uniforms;
+  if (!bind_parameters(front_end, path, settings, false, inputs, messages)) return false;
+  // Spec XI: a light shader's shadermatrix is its light's; lightVector starts as its row 2 or 3.
+  const scene::Light& light = result.light;
+  inputs.parameters["shadermatrix"] = matrix_value(light.shadermatrix);
+  if (light.kind == scene::LightKind::ambient) {
+    inputs.parameters["lightVector"] = lang::Value::of_color(0, 0, 0, 0);
+  } else {
+    const auto& row = light.shadermatrix[light.kind == scene::LightKind::distant ? 2 : 3];
+    inputs.parameters["lightVector"] = lang::Value::of_color(row[0], row[1], row[2], row[3]);
+  }
+  std::optional<ir::LoweredShader> lowered =
+      ir::lower_shader(*front_end.program, *front_end.sources, inputs, *front_end.diagnostics);
+  if (lowered) {
+    if (std::optional<ir::LightShaderProblem> problem = ir::light_shader_problem(*lowered)) {
+      if (problem->range.valid()) {
+        front_end.diagnostics->error(problem->range, problem->message);
+      } else {
+        append_diagnostics(front_end, messages);
+        messages += path + ": error: " + problem->message + "\n";
+        return false;
+      }
+      lowered.reset();
+    }
+  }
+  append_diagnostics(front_end, messages);
+  if (!lowered) return false;
+  result.lowered = std::move(*lowered);
+  return true;
+}
 
 CompileSettings compile_settings_for(const scene::Scene& scene, Precision precision) {
   CompileSettings settings;
@@ -53,7 +158,19 @@ CompileSettings compile_settings_for(const scene::Scene& scene, Precision precis
       (*settings.uniforms.objectmatrix)[i * 4 + j] =
           scene.objects.at(0).object_to_world[static_cast<int>(i)][static_cast<int>(j)];
   double ambient = 0, direct = 0;
-  for (const scene::Light& light : scene.lights) (light.kind == scene::LightKind::ambient ? ambient : direct) += 1;
+  settings.ambient_light_sum = {0, 0, 0, 1};
+  settings.direct_light_sum = {0, 0, 0, 1};
+  for (const scene::Light& light : scene.lights) {
+    bool is_ambient = light.kind == scene::LightKind::ambient;
+    (is_ambient ? ambient : direct) += 1;
+    // A light shader's light bounds its own term: its colour is imported as a tree the range analysis
+    // follows, or folded into the pass as the constant it is.
+    if (light.shader) continue;
+    pass::Colour& sum = is_ambient ? settings.ambient_light_sum : settings.direct_light_sum;
+    sum[0] += light.colour.x * light.intensity;
+    sum[1] += light.colour.y * light.intensity;
+    sum[2] += light.colour.z * light.intensity;
+  }
   settings.uniforms.numambientlights = ambient;
   settings.uniforms.numdirectlights = direct;
   settings.parameters = scene.parameters;
@@ -64,11 +181,7 @@ CompileSettings compile_settings_for(const scene::Scene& scene, Precision precis
 
 std::optional<CompiledShader> compile_shader(const scene::ShaderSource& source, const CompileSettings& settings,
                                              std::string& messages) {
-  lang::FrontEndOptions options;
-  if (!settings.dialect.empty()) options.dialect = lang::parse_dialect(settings.dialect);
-  options.preprocess.include_directories = settings.include_directories;
-  options.uniforms = settings.uniforms;
-  CompiledShader compiled{read_shader(source, options), {}, {}};
+  CompiledShader compiled{read_shader(source, front_end_options(settings)), {}, {}};
   lang::FrontEndResult& front_end = compiled.front_end;
   const std::string& path = source.name;
   if (!front_end.ok()) {
@@ -84,31 +197,9 @@ std::optional<CompiledShader> compile_shader(const scene::ShaderSource& source, 
 
   ir::LoweringInputs inputs;
   inputs.uniforms = settings.uniforms;
-  for (const scene::ParameterSetting& setting : settings.parameters) {
-    const lang::ast::VarDecl* formal = nullptr;
-    for (const auto& parameter : shader->parameters)
-      if (parameter->name == setting.name) formal = parameter.get();
-    if (!formal && !settings.unknown_parameters_are_errors) continue;
-    if (!formal) {
-      append_diagnostics(front_end, messages);
-      messages += path + ": error: parameter " + setting.name + ": shader '" + shader->name + "' has no parameter '" +
-                  setting.name + "'\n";
-      return std::nullopt;
-    }
-    std::string error;
-    std::optional<lang::Value> value = parameter_value(setting, *formal, error);
-    if (!value) {
-      append_diagnostics(front_end, messages);
-      messages.append(path).append(": error: parameter ").append(setting.name).append("=").append(setting.value);
-      messages.append(": ").append(error).append("\n");
-      return std::nullopt;
-    }
-    if (formal->declared.data_class == lang::DataClass::uniform) {
-      inputs.uniforms.shader_arguments[setting.name] = *value;
-    } else {
-      inputs.parameters[setting.name] = *value;
-    }
-  }
+  inputs.shaded_lights = settings.shaded_lights;
+  if (!bind_parameters(front_end, path, settings, settings.unknown_parameters_are_errors, inputs, messages))
+    return std::nullopt;
 
   std::optional<ir::LoweredShader> lowered =
       ir::lower_shader(*front_end.program, *front_end.sources, inputs, *front_end.diagnostics);
@@ -119,6 +210,8 @@ std::optional<CompiledShader> compile_shader(const scene::ShaderSource& source, 
     select::SelectionOptions selection;
     selection.precision = settings.precision;
     selection.lut_size = settings.lut_size;
+    selection.ambient_light_sum = settings.ambient_light_sum;
+    selection.direct_light_sum = settings.direct_light_sum;
     compiled.selection = select::select_gl12(compiled.lowered.shader, selection);
   } catch (const select::SelectionError& error) {
     // GCC style with the statement's source line and caret when the lowering knows the statement.

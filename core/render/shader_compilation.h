@@ -22,6 +22,12 @@ struct CompileSettings {
   lang::UniformInputs uniforms;  // frame, time, objectmatrix, light counts
   std::vector<scene::ParameterSetting> parameters;  // NAME=VALUE, typed against the shader's formals
   bool unknown_parameters_are_errors = true;        // false: settings naming no argument are skipped
+  // What the value-range analysis may assume: Σ colour · intensity per channel over the ambient and over the
+  // direct lights that no light shader colours (those bound their own terms). Unbounded: no scene known.
+  pass::Colour ambient_light_sum{ir::infinite, ir::infinite, ir::infinite, ir::infinite};
+  pass::Colour direct_light_sum{ir::infinite, ir::infinite, ir::infinite, ir::infinite};
+  // Lights coloured by light shaders (lowered by lower_light_shader; they must outlive the compilation).
+  std::vector<ir::ShadedLight> shaded_lights;
 };
 
 struct CompiledShader {
@@ -36,8 +42,28 @@ struct CompiledShader {
 std::optional<CompiledShader> compile_shader(const scene::ShaderSource& source, const CompileSettings& settings,
                                              std::string& messages);
 
-// The settings a scene implies for its first object: frame, time, objectmatrix, light counts, parameters
-// (unknown parameter names are errors only when the object has one surface shader).
+// A light shader lowered for the lights of a surface shader's lighting built-ins (ir::ShadedLight).
+struct LoweredLightShader {
+  lang::FrontEndResult front_end;  // owns the AST the lowered shader's closures read
+  ir::LoweredShader lowered;
+  scene::Light light;  // the light it becomes: its kind, placement and `shader`
+};
+
+// Reads `spec`'s light shader and places the light it becomes (`light`; `lowered` still empty). A shader that
+// is not a light shader is an error appended to `messages`; nullopt then.
+std::optional<LoweredLightShader> read_light_shader(const scene::LightShaderSpec& spec, const CompileSettings& settings,
+                                                    std::string& messages);
+
+// Lowers a light shader read by read_light_shader (with `settings` of the scene that includes its light, so
+// that numdirectlights and numambientlights count it): its shadermatrix is the light's placement and
+// lightVector starts as that placement's row 2 (distant) or 3 (point). Parameters come from `settings` (names it
+// lacks are skipped). One gl12 cannot use (ir::light_shader_problem) is an error appended to `messages`; false
+// then.
+bool lower_light_shader(LoweredLightShader& light, const CompileSettings& settings, std::string& messages);
+
+// The settings a scene implies for its first object: frame, time, objectmatrix, light counts and the
+// lights' sums, parameters (unknown parameter names are errors only when the object has one surface shader).
+// `scene.lights` must include the lights light shaders become.
 CompileSettings compile_settings_for(const scene::Scene& scene, Precision precision);
 
 }  // namespace mpshade::render

@@ -9,4 +9,12 @@ lang::FrontEndResult read_shader(const scene::ShaderSource& source, lang::FrontE
   return lang::parse_and_check(source.name, options);
 }
 
+scene::LightKind light_kind_of(lang::ast::ShaderKind kind) {
+  switch (kind) {
+    case lang::ast::ShaderKind::ambientlight: return scene::LightKind::ambient;
+    case lang::ast::ShaderKind::pointlight: return scene::LightKind::point;
+    default: return scene::LightKind::distant;
+  }
+}
+
 }  // namespace mpshade::render

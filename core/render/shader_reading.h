@@ -11,4 +11,7 @@ namespace mpshade::render {
 // `options.dialect`, when set, overrides the source's dialect.
 lang::FrontEndResult read_shader(const scene::ShaderSource& source, lang::FrontEndOptions options);
 
+// The kind of light a light shader of `kind` becomes (ambientlight, pointlight; distantlight otherwise).
+scene::LightKind light_kind_of(lang::ast::ShaderKind kind);
+
 }  // namespace mpshade::render

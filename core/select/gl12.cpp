@@ -327,9 +327,9 @@ class Emitter {
       }
       case Action::source_project: return pass::ProjectiveLookup{n.texture, n.matrix};
       case Action::source_environment: return pass::EnvironmentLookup{n.texture};
-      case Action::source_ambient: return pass::Lighting{pass::LightingTerm::ambient, 0};
-      case Action::source_diffuse: return pass::Lighting{pass::LightingTerm::diffuse, 0};
-      case Action::source_specular: return pass::Lighting{pass::LightingTerm::specular, n.exponent};
+      case Action::source_ambient: return pass::Lighting{pass::LightingTerm::ambient, 0, n.lights};
+      case Action::source_diffuse: return pass::Lighting{pass::LightingTerm::diffuse, 0, n.lights};
+      case Action::source_specular: return pass::Lighting{pass::LightingTerm::specular, n.exponent, n.lights};
       case Action::source_variable: {
         auto found = user_variables_.find(n.index);
         MPSHADE_ASSERT(found != user_variables_.end(), "restore of a variable that holds no texture");

@@ -31,6 +31,7 @@ foreach(case compile-paper-shaders-match-golden compile-precision-decides-the-cl
              compile-uniform-inputs-and-parameters compile-errors-name-the-line compile-lut-size-sets-the-tables
              compile-usage-errors-exit-2
              render-constant-colour-exact render-writes-stats-png-and-pass-dumps render-errors-leave-no-output
+             render-light-shaders
              render-every-paper-shader-at-every-precision
              render-usage-errors-exit-2)
   add_test(NAME cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compile_render_test.sh $<TARGET_FILE:mpshade> ${case}

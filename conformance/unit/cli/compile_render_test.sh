@@ -145,9 +145,39 @@ PY
     run render --shader "$work/m.islp" --precision fp32 -o "$work/m.exr"
     [[ $status -eq 1 && ! -e "$work/m.exr" ]] || fail "a shader gl12 cannot lower exited $status or wrote output"
     grep -q 'm.islp:1:' "$err" || fail "lowering error does not name the line"
-    run render --shader "$work/u.isl" --light "$paper/leaves.isl" --precision fp32 -o "$work/l.exr"
-    [[ $status -eq 1 && ! -e "$work/l.exr" ]] || fail "a light shader exited $status or wrote output"
-    grep -q 'light shaders are not rendered by gl12 yet' "$err" || fail "light-shader error unclear" ;;
+    printf 'surface d() { FB = diffuse(); }\n' >"$work/d.isl"
+    printf 'distantlight w() {\n  FB = texture("ramp");\n  if (FB[0] > .5) FB = 1;\n}\n' >"$work/w.isl"
+    run render --shader "$work/d.isl" --light "$work/w.isl" --precision fp32 -o "$work/l.exr"
+    [[ $status -eq 1 && ! -e "$work/l.exr" ]] || fail "a light shader gl12 cannot draw exited $status or wrote output"
+    grep -q 'w.isl:3:.*error: gl12 renders a light shader whose colour is one framebuffer expression' "$err" \
+      || fail "light-shader error does not name the line or say what is supported" ;;
+  render-light-shaders)
+    # The paper's leaves light (Figure 3) lights a sphere through --light FILE@X,Y,Z: its two projections, the
+    # unit-colour diffuse pass multiplied onto them and the alpha write: 4 passes.
+    mkdir -p "$work/tex"
+    oiiotool --pattern fill:top=0.2,0.9,0.3:bottom=0.9,0.7,0.1 16x16 3 -d float -o "$work/tex/leaves.exr" \
+      || fail "oiiotool cannot make leaves"
+    printf 'surface d() { FB = diffuse(); }\n' >"$work/d.isl"
+    run render --shader "$work/d.isl" --light "$paper/leaves.isl@0,1,1" --texture-dir "$work/tex" --geometry sphere \
+      --size 32x32 --precision fp32 -o "$work/l.exr" --stats "$work/l.json"
+    [[ $status -eq 0 && -s "$work/l.exr" ]] || fail "render with a light shader exited $status"
+    count=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['frame']['pass_count'])" "$work/l.json")
+    [[ $count -eq 4 ]] || fail "leaves lighting ran $count passes, expected 4"
+    # --dialect applies to the [light-shader] sections too: this light shader is isl+ (arithmetic on varying
+    # values), so it reads only under --dialect isl+, with ref and render alike.
+    printf '[test]\npurpose: dialect\n\n[scene]\ngeometry: sphere\n\n[light-shader at 0,1,1]\n' >"$work/t.shader_test"
+    printf 'distantlight w() { FB = texture("ramp") * color(1, 0.5, 0.25, 1); }\n\n' >>"$work/t.shader_test"
+    printf '[surface]\nsurface d() { FB = diffuse(); }\n\n[expect all]\nmax-abs: 1\n' >>"$work/t.shader_test"
+    run render "$work/t.shader_test" --precision fp32 -o "$work/t.exr"
+    [[ $status -eq 1 ]] || fail "an isl+ light shader read as isl exited $status"
+    for command in ref render; do
+      extra=(); [[ $command == render ]] && extra=(--precision fp32)
+      run $command "$work/t.shader_test" --dialect isl+ "${extra[@]}" -o "$work/$command.exr"
+      [[ $status -eq 0 && -s "$work/$command.exr" ]] || fail "$command --dialect isl+ exited $status"
+    done
+    run diff "$work/ref.exr" "$work/render.exr" --metric maxabs --json
+    python3 -c "import json,sys; v=json.load(open(sys.argv[1]))['maxabs']['value']; sys.exit(0 if v <= 1e-4 else 1)" \
+      "$out" || fail "render and ref differ by more than 1e-4" ;;
   render-every-paper-shader-at-every-precision)
     # Textures the figures name, as small gradient EXRs; every golden program runs on GL at every precision.
     mkdir -p "$work/tex"

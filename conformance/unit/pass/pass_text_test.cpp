@@ -71,8 +71,15 @@ TEST(PassText, ProgramListsTablesThenNumberedPasses) {
 }
 
 TEST(PassText, SourcesAndOperations) {
-  EXPECT_NE(format_pass(GeomPass{Lighting{LightingTerm::specular, 30}, Coverage::bounding_box_under_stencil, {}, {}})
-                .find("cover=bbox source=specular(30)"),
+  EXPECT_NE(
+      format_pass(GeomPass{Lighting{LightingTerm::specular, 30, {}}, Coverage::bounding_box_under_stencil, {}, {}})
+          .find("cover=bbox source=specular(30)"),
+      std::string::npos);
+  EXPECT_NE(format_pass(GeomPass{Lighting{LightingTerm::diffuse, 0, {std::vector<int>{0, 2}, Colour{1, 1, 1, 1}}},
+                                 Coverage::object_geometry,
+                                 {},
+                                 {}})
+                .find("source=diffuse lights=[0 2] light_colour(1 1 1 1) "),
             std::string::npos);
   EXPECT_NE(format_pass(GeomPass{ConstantColour{{}, 3}, {}, {}, {}}).find("source=constant(parameter 3)"),
             std::string::npos);

@@ -93,20 +93,27 @@ PassProgram ramp_loop_program() {
   return program;
 }
 
-// diffuse · base + specular(20), then the ambient term added, then texture modulation.
+// diffuse · base + specular(20), then the ambient term and direct light 1's diffuse in another colour added,
+// then texture modulation.
 PassProgram lighting_program() {
   PassProgram program;
   program.texture_variable_count = 1;
   program.passes.emplace_back(
-      GeomPass{Lighting{LightingTerm::diffuse, 0}, Coverage::object_geometry, geometry_state(), {}});
+      GeomPass{Lighting{LightingTerm::diffuse, 0, {}}, Coverage::object_geometry, geometry_state(), {}});
   program.passes.emplace_back(GeomPass{
       ConstantColour{{0.8, 0.5, 0.3, 1}, -1}, Coverage::object_geometry, multiplicative(geometry_state()), {}});
   program.passes.emplace_back(CopyTexturePass{0, {}});
   program.passes.emplace_back(
-      GeomPass{Lighting{LightingTerm::specular, 20}, Coverage::object_geometry, geometry_state(), {}});
+      GeomPass{Lighting{LightingTerm::specular, 20, {}}, Coverage::object_geometry, geometry_state(), {}});
   program.passes.emplace_back(GeomPass{RestoreVariable{0}, Coverage::object_geometry, additive(geometry_state()), {}});
   program.passes.emplace_back(
-      GeomPass{Lighting{LightingTerm::ambient, 0}, Coverage::object_geometry, additive(geometry_state()), {}});
+      GeomPass{Lighting{LightingTerm::ambient, 0, {}}, Coverage::object_geometry, additive(geometry_state()), {}});
+  // Direct light 1 alone in a light shader's colour: the executor and the simulator must pick the same light.
+  program.passes.emplace_back(
+      GeomPass{Lighting{LightingTerm::diffuse, 0, {std::vector<int>{1}, Colour{0.5, 0.4, 0.3, 1}}},
+               Coverage::object_geometry,
+               additive(geometry_state()),
+               {}});
   program.passes.emplace_back(GeomPass{TextureLookup{"noise", scene::Matrix4::scale(2, 2, 1), {1.5, 1, 0.5, 1}},
                                        Coverage::object_geometry,
                                        multiplicative(geometry_state()),
@@ -208,7 +215,7 @@ TEST(PassSimulatorExact, LightingProgramMatchesTheFormulasAtTheSphereCentre) {
   scene::Scene scene = lit_sphere_scene();
   PassProgram program;
   program.passes.emplace_back(
-      GeomPass{Lighting{LightingTerm::diffuse, 0}, Coverage::object_geometry, geometry_state(), {}});
+      GeomPass{Lighting{LightingTerm::diffuse, 0, {}}, Coverage::object_geometry, geometry_state(), {}});
   gl::GBuffer g = object_gbuffer(scene, 0);
   reference::SimulatedImage image =
       reference::simulate_passes(scene, {g}, {ObjectProgram{0, &program, {}}}, scene::builtin_texture, {});
