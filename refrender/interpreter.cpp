@@ -138,9 +138,9 @@ ast::BinaryOp binary_of(ast::AssignOp op) {
 Value colour_value(const Colour& c) { return Value::of_color(c[0], c[1], c[2], c[3]); }
 Value lighting_value(const LightingResult& l) { return Value::of_color(l.r, l.g, l.b, l.a); }
 
-// The numbers of a light's ISL lightVector: shadermatrix[2] for a distant light, [3] for a point light.
-Value light_vector_of(const scene::Light& light) {
-  const auto& row = light.shadermatrix[light.kind == scene::LightKind::point ? 3 : 2];
+// A light's ISL lightVector (scene::light_vector_of: shadermatrix[2] distant, [3] point) as a colour value.
+Value light_vector_value(const scene::Light& light) {
+  const std::array<double, 4> row = scene::light_vector_of(light);
   return Value::of_color(row[0], row[1], row[2], row[3]);
 }
 
@@ -319,13 +319,14 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
       for (int r = 0; r < 4; ++r)
         for (int c = 0; c < 4; ++c)
           shadermatrix_.numbers[static_cast<size_t>(r) * 4 + static_cast<size_t>(c)] = light->shadermatrix[r][c];
-      light_vector_ = light->kind == scene::LightKind::ambient ? Value::of_color(0, 0, 0, 0) : light_vector_of(*light);
+      light_vector_ =
+          light->kind == scene::LightKind::ambient ? Value::of_color(0, 0, 0, 0) : light_vector_value(*light);
       configured_light_ = -1;
     } else {
       shadermatrix_ = Value::identity_matrix();  // a surface shader's: identity
       // Before any setupLight, lightVector and the configured light are those of setupLight(0).
       configured_light_ = direct_lights_.empty() ? -1 : static_cast<int>(direct_lights_.front());
-      light_vector_ = configured_light_ >= 0 ? light_vector_of(lights_[static_cast<size_t>(configured_light_)])
+      light_vector_ = configured_light_ >= 0 ? light_vector_value(lights_[static_cast<size_t>(configured_light_)])
                                              : Value::of_color(0, 0, 0, 0);
     }
     for (const auto& item : shader.program->ast->items) {
@@ -755,7 +756,7 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
       return;
     }
     configured_light_ = static_cast<int>(light - lights_.data());
-    light_vector_ = light_vector_of(*light);
+    light_vector_ = light_vector_value(*light);
   }
 
   // The configured light with its placement replaced by `vector` (a direction for a distant light, a

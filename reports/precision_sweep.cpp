@@ -14,7 +14,6 @@ namespace mpshade::reports {
 namespace {
 
 using conformance::CaseResult;
-using conformance::CaseStatus;
 using testfile::Metric;
 
 const std::string all_categories = "(all)";

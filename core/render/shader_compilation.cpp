@@ -122,12 +122,8 @@ bool lower_light_shader(LoweredLightShader& result, const CompileSettings& setti
   // Spec XI: a light shader's shadermatrix is its light's; lightVector starts as its row 2 or 3.
   const scene::Light& light = result.light;
   inputs.parameters["shadermatrix"] = matrix_value(light.shadermatrix);
-  if (light.kind == scene::LightKind::ambient) {
-    inputs.parameters["lightVector"] = lang::Value::of_color(0, 0, 0, 0);
-  } else {
-    const auto& row = light.shadermatrix[light.kind == scene::LightKind::distant ? 2 : 3];
-    inputs.parameters["lightVector"] = lang::Value::of_color(row[0], row[1], row[2], row[3]);
-  }
+  const std::array<double, 4> vector = scene::light_vector_of(light);
+  inputs.parameters["lightVector"] = lang::Value::of_color(vector[0], vector[1], vector[2], vector[3]);
   std::optional<ir::LoweredShader> lowered =
       ir::lower_shader(*front_end.program, *front_end.sources, inputs, *front_end.diagnostics);
   if (lowered) {
@@ -174,6 +170,14 @@ CompileSettings compile_settings_for(const scene::Scene& scene, Precision precis
   }
   settings.uniforms.numambientlights = ambient;
   settings.uniforms.numdirectlights = direct;
+  // A surface shader's lightVector before any setupLight is setupLight(0)'s: direct light 0's, as the
+  // reference has it (refrender/README.md), or (0, 0, 0, 0) without a direct light.
+  settings.surface_light_vector = {0, 0, 0, 0};
+  for (const scene::Light& light : scene.lights) {
+    if (light.kind == scene::LightKind::ambient) continue;
+    settings.surface_light_vector = scene::light_vector_of(light);
+    break;
+  }
   settings.parameters = scene.parameters;
   // With several shaders a parameter may belong to any of them; with one it must name one of its arguments.
   settings.unknown_parameters_are_errors = scene.objects.at(0).surface_shaders.size() == 1;
@@ -199,6 +203,10 @@ std::optional<CompiledShader> compile_shader(const scene::ShaderSource& source, 
   ir::LoweringInputs inputs;
   inputs.uniforms = settings.uniforms;
   inputs.shaded_lights = settings.shaded_lights;
+  if (settings.surface_light_vector) {
+    const std::array<double, 4>& vector = *settings.surface_light_vector;
+    inputs.parameters["lightVector"] = lang::Value::of_color(vector[0], vector[1], vector[2], vector[3]);
+  }
   if (!bind_parameters(front_end, path, settings, settings.unknown_parameters_are_errors, inputs, messages))
     return std::nullopt;
 

@@ -30,6 +30,9 @@ struct CompileSettings {
   pass::Colour direct_light_sum{ir::infinite, ir::infinite, ir::infinite, ir::infinite};
   // Lights coloured by light shaders (lowered by lower_light_shader; they must outlive the compilation).
   std::vector<ir::ShadedLight> shaded_lights;
+  // A surface shader's lightVector before any setupLight (compile_settings_for: direct light 0's); unset, the
+  // lowering's default (0, 0, 1, 0), as `mpshade compile` has no scene.
+  std::optional<std::array<double, 4>> surface_light_vector;
 };
 
 struct CompiledShader {

@@ -29,6 +29,12 @@ Light point_light_at(Vec3 position, Vec3 colour) {
   return light;
 }
 
+std::array<double, 4> light_vector_of(const Light& light) {
+  if (light.kind == LightKind::ambient) return {0, 0, 0, 0};
+  const auto& row = light.shadermatrix[light.kind == LightKind::point ? 3 : 2];
+  return {row[0], row[1], row[2], row[3]};
+}
+
 Light place_light_shader(const LightShaderSpec& spec, LightKind kind) {
   Light light;
   if (spec.placement && kind == LightKind::point) light = point_light_at(*spec.placement);

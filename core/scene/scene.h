@@ -5,6 +5,7 @@
 // test file, so the reference and the executor always see the same scene.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -87,5 +88,9 @@ Light place_light_shader(const LightShaderSpec& spec, LightKind kind);
 Light distant_light_toward(Vec3 toward_light, Vec3 colour = {1, 1, 1});
 // A point light at `position`: its shadermatrix is translate(position).
 Light point_light_at(Vec3 position, Vec3 colour = {1, 1, 1});
+
+// ISL's lightVector of a light (spec XI): shadermatrix[2] for a distant light, shadermatrix[3] for a point
+// light, (0, 0, 0, 0) for an ambient light.
+std::array<double, 4> light_vector_of(const Light& light);
 
 }  // namespace mpshade::scene
