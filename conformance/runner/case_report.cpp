@@ -1,6 +1,7 @@
 // JSON, JUnit XML and the summary table of a conformance run (see case_report.h).
 #include "conformance/runner/case_report.h"
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <map>
@@ -123,13 +124,16 @@ std::string summary_table(const std::vector<CaseResult>& results) {
       row.worst_max_abs = std::max(row.worst_max_abs, max_abs);
     }
   }
+  // The category column is as wide as the longest name, so that the columns stay aligned.
+  int width = 12;
+  for (const auto& [key, row] : rows) width = std::max(width, static_cast<int>(key.first.size()));
   std::string text;
-  char line[256];
-  std::snprintf(line, sizeof line, "%-12s %-6s %6s %9s %6s %6s %11s %11s  %s\n", "category", "prec", "pass", "exp-div",
-                "fail", "error", "worst FLIP", "worst |Δ|", "worst FLIP case (passing cases)");
+  char line[512];
+  std::snprintf(line, sizeof line, "%-*s %-6s %6s %9s %6s %6s %11s %11s  %s\n", width, "category", "prec", "pass",
+                "exp-div", "fail", "error", "worst FLIP", "worst |Δ|", "worst FLIP case (passing cases)");
   text += line;
   auto add = [&](const std::pair<std::string, int>& key, const Row& row) {
-    std::snprintf(line, sizeof line, "%-12s %-6s %6d %9d %6d %6d %11.5f %11.3g  %s\n", key.first.c_str(),
+    std::snprintf(line, sizeof line, "%-*s %-6s %6d %9d %6d %6d %11.5f %11.3g  %s\n", width, key.first.c_str(),
                   std::string(precision_name(static_cast<Precision>(key.second))).c_str(), row.counts[0], row.counts[1],
                   row.counts[2], row.counts[3], row.worst_flip, row.worst_max_abs, row.worst_flip_case.c_str());
     text += line;
