@@ -9,6 +9,8 @@ add_executable(mpshade
   command_ref.cpp
   command_diff.cpp
   command_conform.cpp
+  command_compare_runs.cpp
+  corpus_options.cpp
   command_sweep.cpp
   command_perf.cpp
   command_info.cpp

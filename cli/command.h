@@ -20,6 +20,7 @@ Command add_render_command(CLI::App& parent);
 Command add_ref_command(CLI::App& parent);
 Command add_diff_command(CLI::App& parent);
 Command add_conform_command(CLI::App& parent);
+Command add_compare_runs_command(CLI::App& parent);
 Command add_sweep_command(CLI::App& parent);
 Command add_perf_command(CLI::App& parent);
 Command add_info_command(CLI::App& parent);

@@ -3,12 +3,12 @@
 // (reports/precision_sweep.h), written as Markdown and JSON.
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "cli/command.h"
+#include "cli/corpus_options.h"
 #include "cli/exit_codes.h"
 #include "conformance/runner/case_report.h"
 #include "conformance/runner/corpus_run.h"
@@ -20,11 +20,7 @@ namespace mpshade::cli {
 namespace {
 
 struct SweepOptions {
-  std::string corpus = "corpus";
-  std::vector<std::string> precisions;
-  std::string filter;
-  bool quick = false;
-  int jobs = 1;
+  CorpusOptions corpus;
   std::string from;
   std::string output;
   int worst = 10;
@@ -35,44 +31,28 @@ int error(const std::string& message) {
   return exit_failure;
 }
 
-// The cases of an `mpshade conform --json` file; an empty optional and `problem` set when it is not one.
-std::optional<std::vector<conformance::CaseResult>> read_results(const std::string& path, std::string& corpus,
-                                                                 std::string& problem) {
-  std::ifstream in(path);
-  if (!in) {
-    problem = "--from '" + path + "': cannot read the file";
-    return std::nullopt;
-  }
-  try {
-    nlohmann::json document = nlohmann::json::parse(in);
-    std::vector<conformance::CaseResult> results;
-    for (const nlohmann::json& entry : document.at("cases")) results.push_back(conformance::case_from_json(entry));
-    if (document.contains("corpus")) corpus = document["corpus"].get<std::string>();
-    return results;
-  } catch (const nlohmann::json::exception& failure) {
-    problem = "--from '" + path + "': not the JSON of mpshade conform --json (" + failure.what() + ")";
-    return std::nullopt;
-  }
-}
-
 int run_sweep(const SweepOptions& options) {
   std::vector<conformance::CaseResult> results;
-  std::string corpus = options.corpus;
+  std::string corpus = options.corpus.corpus;
   if (!options.from.empty()) {
-    std::string problem;
-    auto read = read_results(options.from, corpus, problem);
-    if (!read) return error(problem);
-    results = std::move(*read);
+    auto read = conformance::read_run_document(options.from);
+    if (const auto* problem = std::get_if<std::string>(&read)) return error("--from " + *problem);
+    conformance::RunDocument& run = std::get<conformance::RunDocument>(read);
+    results = std::move(run.cases);
+    if (!run.corpus.empty()) corpus = run.corpus;
     if (results.empty()) return error("--from '" + options.from + "': holds no cases");
   } else {
     conformance::CorpusRunOptions run;
-    run.corpus = options.corpus;
-    for (const std::string& name : options.precisions) run.precisions.push_back(*parse_precision(name));
-    run.filter = options.filter;
-    run.quick = options.quick;
-    run.jobs = options.jobs;
-    run.report_failures = false;  // failures are part of the report, not news
+    if (auto problem = corpus_run_options(options.corpus, run)) return error(*problem);
+    ProgressLine progress;  // failures are part of the report, not news: only the count is shown
+    std::size_t failed = 0;
+    run.on_result = [&](const conformance::CaseResult& result, std::size_t done, std::size_t total, bool rerun) {
+      if (!rerun && conformance::case_outcome_is_unexpected(result.outcome)) ++failed;
+      progress.update(done, total, failed, rerun);
+    };
+    run.rerun_failures = false;
     auto outcome = conformance::run_corpus(run);
+    progress.finish();
     if (const auto* problem = std::get_if<std::string>(&outcome)) return error(*problem);
     results = std::move(std::get<std::vector<conformance::CaseResult>>(outcome));
   }
@@ -108,13 +88,7 @@ Command add_sweep_command(CLI::App& parent) {
       "cases with NaN or Inf, and the cases that lose most. Failing cases are reported, not fatal.\n"
       "Exit status: 0 report written, 1 the corpus or --from file could not be read or the report written,\n"
       "2 usage errors.");
-  app->add_option("--corpus", options->corpus, "Corpus folder")->capture_default_str()->type_name("DIR");
-  app->add_option("--precision", options->precisions, "rgba8, fp16 or fp32 (repeatable; default all three)")
-      ->check(CLI::IsMember({"rgba8", "fp16", "fp32"}));
-  app->add_option("--filter", options->filter, "Only cases whose name ID/PRECISION matches this regular expression")
-      ->type_name("REGEX");
-  app->add_flag("--quick", options->quick, "Only the tests marked 'quick: yes'");
-  app->add_option("-j", options->jobs, "Worker processes")->check(CLI::Range(1, 64))->capture_default_str();
+  add_corpus_options(*app, options->corpus);
   app->add_option("--from", options->from, "Summarise this `mpshade conform --json` file instead of running")
       ->type_name("RESULTS.json");
   app->add_option("--worst", options->worst, "Cases listed per precision under 'largest losses'")

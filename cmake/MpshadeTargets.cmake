@@ -23,8 +23,12 @@ function(mpshade_add_library name)
   target_link_libraries(${name} PUBLIC ${ARG_DEPENDS} PRIVATE ${ARG_PRIVATE_DEPENDS})
 endfunction()
 
-# mpshade_add_gtest(NAME SOURCES ... DEPENDS ... [LABELS ...]): a GoogleTest executable whose cases
-# ctest discovers one by one. Every case carries the "unit" label unless LABELS says otherwise.
+# mpshade_add_gtest(NAME SOURCES ... DEPENDS ... [LABELS ...]): a GoogleTest executable that ctest runs as one
+# test, the whole suite in one process (`ctest -R NAME`), writing every case to
+# build/unit-results/NAME.xml (JUnit). One case: `build/bin/NAME --gtest_filter='Suite.Case'`. Every suite
+# carries the "unit" label unless LABELS says otherwise. Running a suite in one process is also a check: a
+# case that leaves state behind (GL objects, environment variables) breaks a later case of the same run
+# (docs/ARCHITECTURE.md, "Tests in one process").
 function(mpshade_add_gtest name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS;LABELS" ${ARGN})
   if(NOT ARG_LABELS)
@@ -33,13 +37,7 @@ function(mpshade_add_gtest name)
   add_executable(${name} ${ARG_SOURCES})
   mpshade_target_defaults(${name})
   target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} GTest::gtest GTest::gmock GTest::gtest_main)
-  gtest_discover_tests(${name}
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-    TEST_LIST ${name}_TESTS
-    DISCOVERY_TIMEOUT 60)
-  # Labels are set by a script that ctest includes after the discovered tests: passing a list of labels
-  # through gtest_discover_tests(PROPERTIES ...) splits it, leaving every case with only the first.
-  set(label_script ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
-  file(WRITE ${label_script} "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${ARG_LABELS}\")\nendif()\n")
-  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${label_script})
+  add_test(NAME ${name} COMMAND ${name} --gtest_output=xml:${CMAKE_BINARY_DIR}/unit-results/${name}.xml
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()

@@ -9,6 +9,13 @@ if(MPSHADE_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
+# The textures every crosscheck reads, made once per ctest run (crosscheck/make_textures.sh).
+set(crosscheck_textures ${CMAKE_CURRENT_BINARY_DIR}/crosscheck-textures)
+add_test(NAME crosscheck.textures
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/crosscheck/make_textures.sh ${crosscheck_textures})
+set_tests_properties(crosscheck.textures PROPERTIES FIXTURES_SETUP crosscheck_textures
+                                                    LABELS "crosscheck;conformance.fp32")
+
 # The compiler against the reference (issue 5): every isl surface shader of the seed papers and the
 # specification, rendered at fp32 on GL, matches the fp64 reference to 1e-4 max abs.
 foreach(geometry sphere quad)
@@ -19,9 +26,10 @@ foreach(geometry sphere quad)
     endif()
     get_filename_component(name ${shader} NAME)
     add_test(NAME crosscheck.fp32.${name}.${geometry}
-             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/crosscheck/render_matches_ref.sh $<TARGET_FILE:mpshade>
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/crosscheck/render_matches_ref.sh --textures ${crosscheck_textures} $<TARGET_FILE:mpshade>
                      ${PROJECT_SOURCE_DIR}/corpus/shaders/${shader}.isl ${geometry} ${extra})
-    set_tests_properties(crosscheck.fp32.${name}.${geometry} PROPERTIES LABELS "crosscheck;conformance.fp32")
+    set_tests_properties(crosscheck.fp32.${name}.${geometry} PROPERTIES LABELS "crosscheck;conformance.fp32"
+                                                                     FIXTURES_REQUIRED crosscheck_textures)
   endforeach()
 endforeach()
 
@@ -40,8 +48,9 @@ foreach(geometry sphere quad)
     list(GET parts 1 bound)
     add_test(NAME crosscheck.fp32.${name}.${geometry}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/crosscheck/render_matches_ref.sh --bound ${bound}
-                     $<TARGET_FILE:mpshade> ${PROJECT_SOURCE_DIR}/corpus/shaders/islplus/${name}.islp ${geometry})
-    set_tests_properties(crosscheck.fp32.${name}.${geometry} PROPERTIES LABELS "crosscheck;conformance.fp32")
+                     --textures ${crosscheck_textures} $<TARGET_FILE:mpshade> ${PROJECT_SOURCE_DIR}/corpus/shaders/islplus/${name}.islp ${geometry})
+    set_tests_properties(crosscheck.fp32.${name}.${geometry} PROPERTIES LABELS "crosscheck;conformance.fp32"
+                                                                     FIXTURES_REQUIRED crosscheck_textures)
   endforeach()
 endforeach()
 
@@ -59,7 +68,8 @@ endforeach()
 foreach(geometry sphere quad)
   add_test(NAME crosscheck.fp32.bump_normalize.${geometry}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/crosscheck/render_matches_ref.sh --bound 6.5e-4
-                   --first-light distant:0,0,1:0.9,0.85,0.8 $<TARGET_FILE:mpshade>
+                   --first-light distant:0,0,1:0.9,0.85,0.8 --textures ${crosscheck_textures} $<TARGET_FILE:mpshade>
                    ${PROJECT_SOURCE_DIR}/corpus/shaders/islplus/bump_normalize.islp ${geometry})
-  set_tests_properties(crosscheck.fp32.bump_normalize.${geometry} PROPERTIES LABELS "crosscheck;conformance.fp32")
+  set_tests_properties(crosscheck.fp32.bump_normalize.${geometry} PROPERTIES LABELS "crosscheck;conformance.fp32"
+                                                                         FIXTURES_REQUIRED crosscheck_textures)
 endforeach()

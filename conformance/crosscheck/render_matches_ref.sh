@@ -3,7 +3,7 @@
 # and the specification matches the fp64 reference to 1e-4 max abs, on a lit sphere and on the quad.
 # isl+ shaders whose math goes through lookup tables match within a bound given with --bound, derived from
 # the documented table errors (core/select/README.md, "isl+ math"; conformance/CMakeLists.txt says how).
-# Usage: render_matches_ref.sh [--bound B] [--first-light SPEC] PATH/TO/mpshade SHADER GEOMETRY [EXTRA OPTIONS...]
+# Usage: render_matches_ref.sh [--bound B] [--first-light SPEC] [--textures DIR] PATH/TO/mpshade SHADER GEOMETRY [EXTRA OPTIONS...]
 # --first-light replaces the first light (distant:1,1,2:…): a surface shader's lightVector is light 0's direction
 # in the reference and (0, 0, 1, 0) in the compiler, so a shader that reads lightVector is checked under
 # distant:0,0,1:… (the two agree there; the compiler does not yet take lightVector from the scene's lights).
@@ -19,6 +19,11 @@ if [[ ${1:-} == --first-light ]]; then
   first_light=$2
   shift 2
 fi
+textures=
+if [[ ${1:-} == --textures ]]; then  # a folder made by make_textures.sh
+  textures=$2
+  shift 2
+fi
 mpshade=$1
 shader=$2
 geometry=$3
@@ -26,24 +31,10 @@ shift 3
 extra=("$@")
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-
-textures="$work/textures"
-mkdir -p "$textures"
-make_texture() {  # NAME PATTERN
-  oiiotool --pattern "$2" 64x64 4 -d float -o "$textures/$1.exr" >/dev/null 2>&1 ||
-    { echo "FAIL: oiiotool could not make texture $1"; exit 1; }
-}
-make_texture celtic checker:width=8:height=8:color1=0.9,0.8,0.2,1:color2=0.1,0.3,0.6,1
-make_texture silk "noise:type=uniform:min=0.2:max=0.8:seed=3"
-make_texture noisebw.tx "noise:type=gaussian:mean=0.5:stddev=0.15:mono=1:seed=7"
-make_texture park.env fill:top=0.8,0.9,1,1:bottom=0.3,0.25,0.2,1
-make_texture env fill:top=0.9,0.9,1,1:bottom=0.2,0.2,0.3,1
-make_texture sun "noise:type=uniform:min=0:max=0.3:seed=5"
-# bump_normalize's normal map: two normals, (0, 0, 1) and (0.6, 0, 0.4) (length 0.72, above normalize's 1/8);
-# its diffuse term is 1 and 0.55 on the cells, so few pixels lie near its `lambert > 0.9` test.
-make_texture bump checker:width=8:height=8:color1=0.5,0.5,1,1:color2=0.8,0.5,0.7,1
-make_texture wood "noise:type=uniform:min=0.3:max=0.7:seed=17"
-for name in leaves moss rock rot t1 t2 tex; do make_texture "$name" "noise:type=uniform:min=0:max=1:seed=11"; done
+if [[ -z $textures ]]; then
+  textures="$work/textures"
+  bash "$(dirname "$0")/make_textures.sh" "$textures" || exit 1
+fi
 
 scene=(--shader "$shader" --geometry "$geometry" --size 48x48 --texture-dir "$textures"
        --light "$first_light" --light point:-2,1,3:0.3,0.3,0.5 --light ambient:0.1,0.1,0.12

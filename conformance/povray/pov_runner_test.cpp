@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <set>
 #include <string>
 
@@ -109,10 +110,21 @@ TEST(PovRunner, RunawaySceneIsKilledAtTheTimeout) {
 }
 
 TEST(PovRunner, LeavesNothingBehind) {
-  // Every run's folder is made under TMPDIR; this process (ctest runs each case alone) points TMPDIR at a
+  // Every run's folder is made under TMPDIR; this case points TMPDIR at a
   // fresh folder, so that whatever a run leaves there is visible.
   fs::path tmpdir = fs::path(::testing::TempDir()) / ("mpshade-povray-runner-" + std::to_string(getpid()));
   fs::create_directories(tmpdir);
+  // The suite runs in one process: the next case must find TMPDIR as it was.
+  struct RestoreTmpdir {
+    std::optional<std::string> saved;
+    ~RestoreTmpdir() {
+      if (saved) {
+        setenv("TMPDIR", saved->c_str(), 1);
+      } else {
+        unsetenv("TMPDIR");
+      }
+    }
+  } restore{std::getenv("TMPDIR") ? std::optional<std::string>(std::getenv("TMPDIR")) : std::nullopt};
   ASSERT_EQ(setenv("TMPDIR", tmpdir.c_str(), 1), 0);
   std::set<std::string> working_directory_before = listing(fs::current_path());
   PovRenderRequest request;

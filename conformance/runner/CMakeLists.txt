@@ -1,35 +1,63 @@
-# conformance/runner: runs the corpus (issue 7). The case runner (one test file at one precision against the
-# reference) serves both the GoogleTest runner below and `mpshade conform`.
+# conformance/runner: runs the corpus. The case runner (one test file at one precision against the
+# reference) runs in the supervised worker processes of `mpshade conform` and `mpshade sweep`.
 mpshade_add_library(mpshade_conformance_runner
-  SOURCES case_evaluation.cpp case_runner.cpp corpus_index.cpp case_report.cpp corpus_run.cpp
+  SOURCES case_evaluation.cpp case_runner.cpp corpus_index.cpp case_report.cpp corpus_run.cpp supervised_run.cpp
+          baseline.cpp shard.cpp run_comparison.cpp
   DEPENDS mpshade_metrics mpshade_reference mpshade_render mpshade_testfile mpshade_gl mpshade_image mpshade_support
           nlohmann_json::nlohmann_json)
 
-# One ctest case per test file × precision, discovered when ctest starts (PRE_TEST), so that a new or
-# renamed test file needs no re-configure. Labels come from the case name: conformance, conformance.P,
-# conformance.quick for the Quick suite.
-add_executable(conformance_tests conformance_test_main.cpp)
-mpshade_target_defaults(conformance_tests)
-target_link_libraries(conformance_tests PRIVATE mpshade_conformance_runner GTest::gtest)
-target_compile_definitions(conformance_tests PRIVATE
-  MPSHADE_DEFAULT_CORPUS="${PROJECT_SOURCE_DIR}/corpus"
-  MPSHADE_DEFAULT_ARTIFACTS="${CMAKE_BINARY_DIR}/conformance-failures")
-gtest_discover_tests(conformance_tests
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-  TEST_LIST conformance_tests_TESTS
-  DISCOVERY_MODE PRE_TEST
-  DISCOVERY_TIMEOUT 120)
-set(label_script ${CMAKE_CURRENT_BINARY_DIR}/conformance_tests_labels.cmake)
-file(WRITE ${label_script} [=[
-foreach(case IN LISTS conformance_tests_TESTS)
-  set(labels conformance)
-  if(case MATCHES "^Quick\\.")
-    list(APPEND labels conformance.quick)
+# The corpus under ctest: a few dozen batches, each one `mpshade conform` process running a category at one
+# precision (large categories split into shards of about 250 tests, so that `ctest -j2` stays balanced), each
+# writing per-case JUnit and JSON into build/conformance-results/. A test file added to an existing
+# category needs no re-configure (the batch's filter picks it up); a new category folder re-globs at the next
+# build. Labels: conformance, conformance.<precision>, conformance.<category>; conformance.quick for the
+# three quick batches (the tests marked `quick: yes`, at each precision). One case:
+#   build/bin/mpshade conform --filter '^language/add_beyond_one/fp16$'
+# With GTEST_TOTAL_SHARDS and GTEST_SHARD_INDEX set (one machine of N), every batch runs only that machine's
+# part of its tests.
+set(corpus_root ${PROJECT_SOURCE_DIR}/corpus)
+set(results_dir ${CMAKE_BINARY_DIR}/conformance-results)
+add_test(NAME conformance.results-folder COMMAND ${CMAKE_COMMAND} -E make_directory ${results_dir})
+set_tests_properties(conformance.results-folder PROPERTIES FIXTURES_SETUP conformance_results
+                                                           LABELS "conformance;conformance.quick")
+file(GLOB corpus_folders LIST_DIRECTORIES true CONFIGURE_DEPENDS ${corpus_root}/*)
+foreach(folder IN LISTS corpus_folders)
+  if(NOT IS_DIRECTORY ${folder})
+    continue()
   endif()
-  if(case MATCHES "/(rgba8|fp16|fp32)$")
-    list(APPEND labels conformance.${CMAKE_MATCH_1})
+  file(GLOB_RECURSE category_tests CONFIGURE_DEPENDS ${folder}/*.shader_test)
+  list(LENGTH category_tests test_count)
+  if(test_count EQUAL 0)
+    continue()
   endif()
-  set_tests_properties("${case}" PROPERTIES LABELS "${labels}")
+  get_filename_component(category ${folder} NAME)
+  math(EXPR shard_count "(${test_count} + 249) / 250")
+  foreach(precision rgba8 fp16 fp32)
+    foreach(shard RANGE 1 ${shard_count})
+      set(name conformance.${category}.${precision})
+      set(shard_arguments)
+      if(shard_count GREATER 1)
+        set(name ${name}.${shard})
+        set(shard_arguments --shard ${shard}/${shard_count})
+      endif()
+      add_test(NAME ${name}
+               COMMAND mpshade conform --corpus ${corpus_root} --precision ${precision}
+                       --filter "^${category}/" ${shard_arguments} -j1 --timeout 120
+                       --junit ${results_dir}/${name}.xml --json ${results_dir}/${name}.json
+                       --artifacts ${CMAKE_BINARY_DIR}/conformance-failures
+               WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+      set_tests_properties(${name} PROPERTIES LABELS "conformance;conformance.${precision};conformance.${category}"
+                                              FIXTURES_REQUIRED conformance_results)
+    endforeach()
+  endforeach()
 endforeach()
-]=])
-set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${label_script})
+foreach(precision rgba8 fp16 fp32)
+  add_test(NAME conformance.quick.${precision}
+           COMMAND mpshade conform --corpus ${corpus_root} --precision ${precision} --quick -j1 --timeout 120
+                   --junit ${results_dir}/conformance.quick.${precision}.xml
+                   --json ${results_dir}/conformance.quick.${precision}.json
+                   --artifacts ${CMAKE_BINARY_DIR}/conformance-failures
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(conformance.quick.${precision} PROPERTIES LABELS "conformance.quick;conformance.${precision}"
+                                                                FIXTURES_REQUIRED conformance_results)
+endforeach()

@@ -54,8 +54,22 @@ std::string_view case_status_name(CaseStatus status) {
     case CaseStatus::expected_divergence: return "expected-divergence";
     case CaseStatus::fail: return "fail";
     case CaseStatus::error: return "error";
+    case CaseStatus::crash: return "crash";
+    case CaseStatus::timeout: return "timeout";
+    case CaseStatus::resource_error: return "resource-error";
+    case CaseStatus::not_supported: return "not-supported";
   }
   return "?";
+}
+
+std::optional<CaseStatus> parse_case_status(std::string_view name) {
+  for (CaseStatus status : all_case_statuses)
+    if (case_status_name(status) == name) return status;
+  return std::nullopt;
+}
+
+bool case_status_is_good(CaseStatus status) {
+  return status == CaseStatus::pass || status == CaseStatus::expected_divergence || status == CaseStatus::not_supported;
 }
 
 image::Image stored_reference(const image::Image& reference, Precision precision) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 
 #include "conformance/metrics/flip.h"
@@ -14,13 +15,28 @@
 
 namespace mpshade::conformance {
 
+// The verdicts of a case, after dEQP's statuses. The first four come from rendering and judging the case;
+// the last four from the corpus runner's supervision of the worker process that ran it
+// (conformance/runner/supervised_run.h).
 enum class CaseStatus {
   pass,                 // every bound of the expectation holds
   expected_divergence,  // the expectation declares a divergence (with its reason), and its bounds hold
   fail,                 // a bound or the non-finite rule is violated
   error,                // the test could not be rendered (a shader, scene or driver problem)
+  crash,                // the worker died while running the case (a signal, or an internal error of mpshade)
+  timeout,              // the case ran longer than the per-case timeout; its worker was killed
+  resource_error,       // the case ran out of memory (the worker's limit, or the kernel killed it)
+  not_supported,        // the target cannot run the case (no target refuses a case this way yet)
 };
-std::string_view case_status_name(CaseStatus status);  // "pass", "expected-divergence", "fail", "error"
+inline constexpr CaseStatus all_case_statuses[] = {CaseStatus::pass,           CaseStatus::expected_divergence,
+                                                   CaseStatus::fail,           CaseStatus::error,
+                                                   CaseStatus::crash,          CaseStatus::timeout,
+                                                   CaseStatus::resource_error, CaseStatus::not_supported};
+// "pass", "expected-divergence", "fail", "error", "crash", "timeout", "resource-error", "not-supported".
+std::string_view case_status_name(CaseStatus status);
+std::optional<CaseStatus> parse_case_status(std::string_view name);
+// Whether the status is a good result: pass, an expected divergence, or not supported (nothing to judge).
+bool case_status_is_good(CaseStatus status);
 
 struct CaseEvaluation {
   CaseStatus status = CaseStatus::pass;

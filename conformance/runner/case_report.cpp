@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <fstream>
 #include <map>
 
 namespace mpshade::conformance {
@@ -30,20 +31,75 @@ std::string xml_escaped(const std::string& text) {
   return out;
 }
 
-std::optional<CaseStatus> parse_status(const std::string& name) {
-  for (CaseStatus status : {CaseStatus::pass, CaseStatus::expected_divergence, CaseStatus::fail, CaseStatus::error})
-    if (case_status_name(status) == name) return status;
-  return std::nullopt;
+}  // namespace
+
+nlohmann::json run_json(const RunDocument& run) {
+  nlohmann::json cases = nlohmann::json::array();
+  for (const CaseResult& result : run.cases) cases.push_back(case_json(result));
+  nlohmann::json document = {{"corpus", run.corpus}, {"target", run.target}};
+  if (!run.shard.empty()) document["shard"] = run.shard;
+  document["cases"] = std::move(cases);
+  return document;
 }
 
-}  // namespace
+std::variant<RunDocument, std::string> read_run_document(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return "'" + path + "': cannot read the file";
+  nlohmann::json document;
+  try {
+    document = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& failure) {
+    return "'" + path + "': not the JSON of mpshade conform --json (" + failure.what() + ")";
+  }
+  RunDocument run;
+  if (!document.is_object() || !document.contains("cases") || !document["cases"].is_array())
+    return "'" + path + "': not the JSON of mpshade conform --json (field 'cases': missing or not an array)";
+  try {
+    if (document.contains("corpus")) run.corpus = document["corpus"].get<std::string>();
+    if (document.contains("target")) run.target = document["target"].get<std::string>();
+    if (document.contains("shard")) run.shard = document["shard"].get<std::string>();
+  } catch (const std::exception& failure) {
+    return "'" + path + "': field 'corpus', 'target' or 'shard': " + failure.what();
+  }
+  const nlohmann::json& cases = document["cases"];
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    try {
+      run.cases.push_back(case_from_json(cases[i]));
+    } catch (const std::exception& failure) {
+      return "'" + path + "': field 'cases[" + std::to_string(i) + "]': " + failure.what();
+    }
+  }
+  return run;
+}
+
+std::variant<std::vector<CaseResult>, std::string> merge_runs(const std::vector<std::string>& paths,
+                                                              const std::vector<RunDocument>& runs) {
+  std::map<std::pair<std::string, int>, std::size_t> source;  // case → index of the document holding it
+  std::vector<CaseResult> merged;
+  for (std::size_t d = 0; d < runs.size(); ++d) {
+    for (const CaseResult& result : runs[d].cases) {
+      auto [found, inserted] = source.emplace(std::make_pair(result.test_id, static_cast<int>(result.precision)), d);
+      if (!inserted)
+        return "case " + result.test_id + "/" + std::string(precision_name(result.precision)) + " is in both " +
+               paths[found->second] + " and " + paths[d] + ": merge the results of disjoint shards only";
+      merged.push_back(result);
+    }
+  }
+  std::stable_sort(merged.begin(), merged.end(), [](const CaseResult& a, const CaseResult& b) {
+    if (a.test_id != b.test_id) return a.test_id < b.test_id;
+    return static_cast<int>(a.precision) < static_cast<int>(b.precision);
+  });
+  return merged;
+}
 
 std::string category_of(const std::string& test_id) { return test_id.substr(0, test_id.find('/')); }
 
 nlohmann::json case_json(const CaseResult& result) {
   nlohmann::json json = {{"test", result.test_id},
                          {"precision", std::string(precision_name(result.precision))},
+                         {"target", result.target},
                          {"status", std::string(case_status_name(result.status))},
+                         {"outcome", std::string(case_outcome_name(result.outcome))},
                          {"message", result.message},
                          {"passes", result.pass_count},
                          {"pixels_filled", result.pixels_filled},
@@ -52,6 +108,7 @@ nlohmann::json case_json(const CaseResult& result) {
                          {"gpu_ms", result.gpu_milliseconds},
                          {"metrics_ms", result.metrics_milliseconds},
                          {"reproduce", result.reproduce}};
+  if (result.first_status) json["first_status"] = std::string(case_status_name(*result.first_status));
   if (result.divergence) json["divergence"] = *result.divergence;
   if (!result.artifacts.empty()) json["artifacts"] = result.artifacts;
   if (result.evaluation) {
@@ -73,7 +130,17 @@ CaseResult case_from_json(const nlohmann::json& json) {
   CaseResult result;
   result.test_id = json.at("test").get<std::string>();
   result.precision = parse_precision(json.at("precision").get<std::string>()).value_or(Precision::fp32);
-  result.status = parse_status(json.at("status").get<std::string>()).value_or(CaseStatus::error);
+  const std::string status = json.at("status").get<std::string>();
+  result.status = parse_case_status(status).value_or(CaseStatus::error);
+  if (!parse_case_status(status)) throw std::invalid_argument("field 'status': '" + status + "' is not a case status");
+  if (json.contains("target")) result.target = json["target"].get<std::string>();
+  if (json.contains("outcome")) {
+    const std::string outcome = json["outcome"].get<std::string>();
+    if (!parse_case_outcome(outcome))
+      throw std::invalid_argument("field 'outcome': '" + outcome + "' is not a case outcome");
+    result.outcome = *parse_case_outcome(outcome);
+  }
+  if (json.contains("first_status")) result.first_status = parse_case_status(json["first_status"].get<std::string>());
   result.message = json.at("message").get<std::string>();
   result.pass_count = json.at("passes").get<int>();
   result.pixels_filled = json.at("pixels_filled").get<long long>();
@@ -106,12 +173,14 @@ CaseResult case_from_json(const nlohmann::json& json) {
 
 std::string summary_table(const std::vector<CaseResult>& results) {
   struct Row {
-    std::array<int, 4> counts{};  // by CaseStatus
+    std::array<int, std::size(all_case_statuses)> counts{};  // by CaseStatus
     double worst_flip = 0, worst_max_abs = 0;
     std::string worst_flip_case;
   };
   std::map<std::pair<std::string, int>, Row> rows;  // (category, precision)
+  std::array<int, 6> outcomes{};                    // by CaseOutcome
   for (const CaseResult& result : results) {
+    ++outcomes[static_cast<std::size_t>(result.outcome)];
     for (const std::string& category : {category_of(result.test_id), std::string("(all)")}) {
       Row& row = rows[{category, static_cast<int>(result.precision)}];
       ++row.counts[static_cast<std::size_t>(result.status)];
@@ -129,19 +198,33 @@ std::string summary_table(const std::vector<CaseResult>& results) {
   for (const auto& [key, row] : rows) width = std::max(width, static_cast<int>(key.first.size()));
   std::string text;
   char line[512];
-  std::snprintf(line, sizeof line, "%-*s %-6s %6s %9s %6s %6s %11s %11s  %s\n", width, "category", "prec", "pass",
-                "exp-div", "fail", "error", "worst FLIP", "worst |Δ|", "worst FLIP case (passing cases)");
+  std::snprintf(line, sizeof line, "%-*s %-6s %6s %9s %6s %6s %6s %7s %6s %11s %11s  %s\n", width, "category", "prec",
+                "pass", "exp-div", "fail", "error", "crash", "timeout", "other", "worst FLIP", "worst |Δ|",
+                "worst FLIP case (passing cases)");
   text += line;
   auto add = [&](const std::pair<std::string, int>& key, const Row& row) {
-    std::snprintf(line, sizeof line, "%-*s %-6s %6d %9d %6d %6d %11.5f %11.3g  %s\n", width, key.first.c_str(),
-                  std::string(precision_name(static_cast<Precision>(key.second))).c_str(), row.counts[0], row.counts[1],
-                  row.counts[2], row.counts[3], row.worst_flip, row.worst_max_abs, row.worst_flip_case.c_str());
+    auto count = [&](CaseStatus status) { return row.counts[static_cast<std::size_t>(status)]; };
+    std::snprintf(line, sizeof line, "%-*s %-6s %6d %9d %6d %6d %6d %7d %6d %11.5f %11.3g  %s\n", width,
+                  key.first.c_str(), std::string(precision_name(static_cast<Precision>(key.second))).c_str(),
+                  count(CaseStatus::pass), count(CaseStatus::expected_divergence), count(CaseStatus::fail),
+                  count(CaseStatus::error), count(CaseStatus::crash), count(CaseStatus::timeout),
+                  count(CaseStatus::resource_error) + count(CaseStatus::not_supported), row.worst_flip,
+                  row.worst_max_abs, row.worst_flip_case.c_str());
     text += line;
   };
   for (const auto& [key, row] : rows)
     if (key.first != "(all)") add(key, row);
   for (const auto& [key, row] : rows)
     if (key.first == "(all)") add(key, row);
+  auto outcome = [&](CaseOutcome which) { return outcomes[static_cast<std::size_t>(which)]; };
+  std::snprintf(line, sizeof line,
+                "%zu cases: %d unexpected (%d failures, %d passes the baseline expected to fail), %d flaky (%d known), "
+                "%d expected failures\n",
+                results.size(), outcome(CaseOutcome::unexpected_failure) + outcome(CaseOutcome::unexpected_pass),
+                outcome(CaseOutcome::unexpected_failure), outcome(CaseOutcome::unexpected_pass),
+                outcome(CaseOutcome::flake) + outcome(CaseOutcome::known_flake), outcome(CaseOutcome::known_flake),
+                outcome(CaseOutcome::expected_failure));
+  text += line;
   return text;
 }
 
@@ -149,7 +232,7 @@ std::string junit_xml(const std::vector<CaseResult>& results) {
   std::string xml = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"mpshade conform\">\n";
   for (Precision precision : all_precisions) {
     std::string cases;
-    int count = 0, failures = 0, errors = 0;
+    int count = 0, failures = 0, errors = 0, skipped = 0;
     double seconds = 0;
     for (const CaseResult& result : results) {
       if (result.precision != precision) continue;
@@ -161,23 +244,39 @@ std::string junit_xml(const std::vector<CaseResult>& results) {
       std::snprintf(attributes, sizeof attributes, "%.3f", time);
       cases += "    <testcase classname=\"" + xml_escaped(category_of(result.test_id)) + "\" name=\"" +
                xml_escaped(name) + "\" time=\"" + attributes + "\">";
-      if (result.status == CaseStatus::fail) {
+      const std::string status(case_status_name(result.status));
+      if (result.outcome == CaseOutcome::expected_failure || result.outcome == CaseOutcome::known_flake) {
+        ++skipped;
+        cases +=
+            "<skipped message=\"" + std::string(case_outcome_name(result.outcome)) + " (baseline): " + status + "\"/>";
+      } else if (result.outcome == CaseOutcome::unexpected_pass) {
+        ++failures;
+        cases += "<failure message=\"unexpected pass\">the baseline expects this case to fail; it is " + status +
+                 " now: update the baseline</failure>";
+      } else if (result.status == CaseStatus::fail) {
         ++failures;
         cases += "<failure message=\"bound violated\">" +
                  xml_escaped(result.message + "reproduce: " + result.reproduce) + "</failure>";
-      } else if (result.status == CaseStatus::error) {
+      } else if (result.status == CaseStatus::not_supported) {
+        ++skipped;
+        cases += "<skipped message=\"not supported\">" + xml_escaped(result.message) + "</skipped>";
+      } else if (!case_status_is_good(result.status)) {
         ++errors;
-        cases += "<error message=\"not rendered\">" + xml_escaped(result.message) + "</error>";
+        cases += "<error message=\"" + status + "\">" + xml_escaped(result.message) + "</error>";
       } else if (result.status == CaseStatus::expected_divergence) {
         cases += "<system-out>expected divergence: " + xml_escaped(result.divergence.value_or("")) + "</system-out>";
       }
+      if (result.outcome == CaseOutcome::flake)
+        cases += "<system-out>flake: " + std::string(case_status_name(result.first_status.value_or(CaseStatus::fail))) +
+                 " at the first run, " + status + " when rerun</system-out>";
       cases += "</testcase>\n";
     }
     if (count == 0) continue;
     char header[256];
     std::snprintf(header, sizeof header,
-                  "  <testsuite name=\"conformance.%s\" tests=\"%d\" failures=\"%d\" errors=\"%d\" time=\"%.3f\">\n",
-                  std::string(precision_name(precision)).c_str(), count, failures, errors, seconds);
+                  "  <testsuite name=\"conformance.%s\" tests=\"%d\" failures=\"%d\" errors=\"%d\" skipped=\"%d\" "
+                  "time=\"%.3f\">\n",
+                  std::string(precision_name(precision)).c_str(), count, failures, errors, skipped, seconds);
     xml += header + cases + "  </testsuite>\n";
   }
   return xml + "</testsuites>\n";

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "conformance/runner/case_runner.h"
@@ -14,6 +15,21 @@ namespace mpshade::conformance {
 nlohmann::json case_json(const CaseResult& result);
 // The inverse of case_json for what the summary and JUnit need (worker processes hand results over as JSON).
 CaseResult case_from_json(const nlohmann::json& json);
+
+// A whole run as `mpshade conform --json` writes it: {"corpus", "target", "shard" (when sharded), "cases"}.
+struct RunDocument {
+  std::string corpus;
+  std::string target = "gl12";
+  std::string shard;  // "I/N", or empty for a whole run
+  std::vector<CaseResult> cases;
+};
+nlohmann::json run_json(const RunDocument& run);
+// Reads a run document; on failure a message naming the file and the field ("cases[12].status: ...").
+std::variant<RunDocument, std::string> read_run_document(const std::string& path);
+// Joins the cases of shard runs into one run in corpus order (test id, then precision); a case found in two
+// documents is an error naming both files.
+std::variant<std::vector<CaseResult>, std::string> merge_runs(const std::vector<std::string>& paths,
+                                                              const std::vector<RunDocument>& runs);
 
 // A test's category: the first folder of its id ("language/add_beyond_one" → "language").
 std::string category_of(const std::string& test_id);

@@ -25,6 +25,29 @@ std::string reproduce_commands(const std::string& path, Precision precision) {
 
 }  // namespace
 
+std::string_view case_outcome_name(CaseOutcome outcome) {
+  switch (outcome) {
+    case CaseOutcome::as_expected: return "as-expected";
+    case CaseOutcome::expected_failure: return "expected-failure";
+    case CaseOutcome::known_flake: return "known-flake";
+    case CaseOutcome::flake: return "flake";
+    case CaseOutcome::unexpected_failure: return "unexpected-failure";
+    case CaseOutcome::unexpected_pass: return "unexpected-pass";
+  }
+  return "?";
+}
+
+std::optional<CaseOutcome> parse_case_outcome(std::string_view name) {
+  for (CaseOutcome outcome : {CaseOutcome::as_expected, CaseOutcome::expected_failure, CaseOutcome::known_flake,
+                              CaseOutcome::flake, CaseOutcome::unexpected_failure, CaseOutcome::unexpected_pass})
+    if (case_outcome_name(outcome) == name) return outcome;
+  return std::nullopt;
+}
+
+bool case_outcome_is_unexpected(CaseOutcome outcome) {
+  return outcome == CaseOutcome::unexpected_failure || outcome == CaseOutcome::unexpected_pass;
+}
+
 scene::TextureResolver builtin_textures_only() {
   return [](const std::string& name) { return scene::builtin_texture(name); };
 }

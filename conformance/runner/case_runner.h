@@ -17,18 +17,35 @@
 
 namespace mpshade::conformance {
 
+// How a case's status compares with the run's baseline and its rerun (conformance/runner/baseline.h). Only
+// the two `unexpected` outcomes fail a run.
+enum class CaseOutcome {
+  as_expected,         // a good status, and no baseline rule expects otherwise
+  expected_failure,    // a bad status that a baseline rule names
+  known_flake,         // a bad status, on a case a baseline rule calls a flake
+  flake,               // a bad status that passed when rerun once: reported, not counted as a pass
+  unexpected_failure,  // a bad status, not in the baseline, and bad again when rerun
+  unexpected_pass,     // a good status where the baseline expects a failure: update the baseline
+};
+std::string_view case_outcome_name(CaseOutcome outcome);  // "as-expected", "expected-failure", …
+std::optional<CaseOutcome> parse_case_outcome(std::string_view name);
+bool case_outcome_is_unexpected(CaseOutcome outcome);
+
 struct CaseResult {
   std::string test_id;  // the test's path below the corpus root, without ".shader_test"
   Precision precision = Precision::fp32;
+  std::string target = "gl12";  // the machine the compiler targeted
   CaseStatus status = CaseStatus::error;
-  std::string message;                       // the failure's explanation, or the render error's diagnostics
-  std::optional<std::string> divergence;     // the declared reason, for expected divergences
-  std::optional<CaseEvaluation> evaluation;  // absent when the case could not be rendered
-  int pass_count = 0;                        // passes the compiler emitted
-  long long pixels_filled = 0;               // fragments written over all passes (occlusion queries)
-  double reference_milliseconds = 0;         // 0 when the reference came from the cache
-  double render_milliseconds = 0;            // compile + execute, wall clock
-  double gpu_milliseconds = 0;               // GL_TIME_ELAPSED over the passes
+  CaseOutcome outcome = CaseOutcome::as_expected;  // set by the corpus runner
+  std::optional<CaseStatus> first_status;          // a flake's status in its first run
+  std::string message;                             // the failure's explanation, or the render error's diagnostics
+  std::optional<std::string> divergence;           // the declared reason, for expected divergences
+  std::optional<CaseEvaluation> evaluation;        // absent when the case could not be rendered
+  int pass_count = 0;                              // passes the compiler emitted
+  long long pixels_filled = 0;                     // fragments written over all passes (occlusion queries)
+  double reference_milliseconds = 0;               // 0 when the reference came from the cache
+  double render_milliseconds = 0;                  // compile + execute, wall clock
+  double gpu_milliseconds = 0;                     // GL_TIME_ELAPSED over the passes
   double metrics_milliseconds = 0;
   std::vector<std::string> artifacts;  // images written for a failure
   std::string reproduce;               // commands that reproduce the case from a shell

@@ -1,59 +1,21 @@
-// Running a corpus in worker processes (see corpus_run.h). Workers hand their results back as JSON lines in
-// temporary files that the parent merges in corpus order.
+// Selecting, running and judging the cases of a corpus (see corpus_run.h).
 #include "conformance/runner/corpus_run.h"
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <optional>
 #include <regex>
-#include <sstream>
 
-#include "conformance/runner/case_report.h"
 #include "conformance/runner/corpus_index.h"
 
 namespace mpshade::conformance {
 
-namespace {
-
-struct PlannedTest {
-  CorpusEntry entry;
-  std::vector<Precision> precisions;  // the cases of this test that the filter keeps
-};
-
-// Runs `tests` (every `stride`-th from `first`) in this process, one result per line of JSON into `out`.
-void run_tests(const std::vector<PlannedTest>& tests, std::size_t first, std::size_t stride,
-               const CorpusRunOptions& options, std::ostream& out, std::vector<CaseResult>* kept) {
-  CaseRunner runner(options.artifacts);
-  for (std::size_t i = first; i < tests.size(); i += stride) {
-    const PlannedTest& planned = tests[i];
-    auto read = testfile::read_test_file(planned.entry.path);
-    for (Precision precision : planned.precisions) {
-      CaseResult result;
-      if (const auto* failure = std::get_if<testfile::ReadFailure>(&read)) {
-        result.test_id = planned.entry.id;
-        result.precision = precision;
-        result.message = failure->render();
-      } else {
-        result = runner.run(std::get<testfile::TestFile>(read), planned.entry.id, precision);
-      }
-      if (options.report_failures && (result.status == CaseStatus::fail || result.status == CaseStatus::error)) {
-        std::string line = std::string(case_status_name(result.status)) + ": " + result.test_id + " at " +
-                           std::string(precision_name(precision)) + "\n" + result.message +
-                           "  reproduce: " + result.reproduce + "\n";
-        std::fputs(line.c_str(), stderr);
-      }
-      out << case_json(result).dump() << "\n";
-      if (kept) kept->push_back(std::move(result));
-    }
-  }
+CaseOutcome outcome_against_baseline(const CaseResult& result, const BaselineRule* rule) {
+  const bool good = case_status_is_good(result.status);
+  if (!rule) return good ? CaseOutcome::as_expected : CaseOutcome::unexpected_failure;
+  if (rule->flake) return good ? CaseOutcome::as_expected : CaseOutcome::known_flake;
+  if (good) return CaseOutcome::unexpected_pass;
+  return result.status == rule->expected ? CaseOutcome::expected_failure : CaseOutcome::unexpected_failure;
 }
-
-}  // namespace
 
 std::variant<std::vector<CaseResult>, std::string> run_corpus(const CorpusRunOptions& options) {
   std::vector<Precision> precisions = options.precisions;
@@ -74,10 +36,9 @@ std::variant<std::vector<CaseResult>, std::string> run_corpus(const CorpusRunOpt
     return problems;
   }
 
-  std::vector<PlannedTest> tests;
-  std::size_t case_count = 0;
+  std::vector<WorkItem> selected;
   for (const CorpusEntry& entry : listing.entries) {
-    PlannedTest planned{entry, {}};
+    WorkItem item{entry.path, entry.id, {}};
     if (options.quick) {
       auto read = testfile::read_test_file(entry.path);
       const auto* test = std::get_if<testfile::TestFile>(&read);
@@ -85,68 +46,75 @@ std::variant<std::vector<CaseResult>, std::string> run_corpus(const CorpusRunOpt
     }
     for (Precision precision : precisions) {
       std::string name = entry.id + "/" + std::string(precision_name(precision));
-      if (!filter || std::regex_search(name, *filter)) planned.precisions.push_back(precision);
+      if (!filter || std::regex_search(name, *filter)) item.precisions.push_back(precision);
     }
-    if (planned.precisions.empty()) continue;
-    case_count += planned.precisions.size();
-    tests.push_back(std::move(planned));
+    if (!item.precisions.empty()) selected.push_back(std::move(item));
   }
-  if (tests.empty()) return "no test of '" + options.corpus + "' matches (see --filter, --precision, --quick)";
+  if (selected.empty()) return "no test of '" + options.corpus + "' matches (see --filter, --precision, --quick)";
 
-  std::vector<CaseResult> results;
-  const std::size_t jobs = static_cast<std::size_t>(std::max(1, options.jobs));
-  if (jobs == 1) {
-    std::ostringstream ignored;
-    run_tests(tests, 0, 1, options, ignored, &results);
-    return results;
+  std::vector<WorkItem> items = std::move(selected);
+  for (const Shard& shard : options.shards) {
+    if (shard.count <= 1) continue;
+    std::vector<std::string> ids;
+    for (const WorkItem& item : items) ids.push_back(item.id);
+    std::vector<int> assigned = assign_shards(ids, shard.count, options.shard_seconds);
+    std::vector<WorkItem> part;
+    for (std::size_t i = 0; i < items.size(); ++i)
+      if (assigned[i] == shard.index) part.push_back(std::move(items[i]));
+    items = std::move(part);
   }
-  std::filesystem::path scratch =
-      std::filesystem::temp_directory_path() / ("mpshade-corpus-run-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(scratch);
-  std::vector<pid_t> workers;
-  for (std::size_t worker = 0; worker < jobs; ++worker) {
-    std::fflush(nullptr);
-    pid_t pid = ::fork();
-    if (pid < 0) return std::string("cannot start worker processes (fork failed)");
-    if (pid == 0) {
-      int status = 0;
-      try {
-        std::ofstream out(scratch / (std::to_string(worker) + ".jsonl"));
-        run_tests(tests, worker, jobs, options, out, nullptr);
-        if (!out) status = 1;
-      } catch (const std::exception& failure) {
-        std::fprintf(stderr, "worker %zu: %s\n", worker, failure.what());
-        status = 3;
-      }
-      std::fflush(nullptr);
-      ::_exit(status);
-    }
-    workers.push_back(pid);
+  if (items.empty()) return std::vector<CaseResult>{};  // more shards than tests: this one has none
+
+  CaseFunctionFactory factory = options.case_function ? options.case_function : case_runner_factory(options.artifacts);
+  SupervisorOptions supervision;
+  supervision.jobs = options.jobs;
+  supervision.timeout_seconds = options.timeout_seconds;
+  supervision.memory_limit_bytes = options.memory_limit_bytes;
+  auto judge = [&](CaseResult& result) {
+    result.target = options.target;
+    const BaselineRule* rule =
+        options.baseline ? options.baseline->rule_for(options.target, result.precision, result.test_id) : nullptr;
+    result.outcome = outcome_against_baseline(result, rule);
+  };
+  supervision.on_result = [&](const CaseResult& result, std::size_t done, std::size_t total) {
+    CaseResult judged = result;
+    judge(judged);
+    if (options.on_result) options.on_result(judged, done, total, false);
+  };
+  auto outcome = run_supervised(items, factory, supervision);
+  if (const auto* problem = std::get_if<std::string>(&outcome)) return *problem;
+  std::vector<CaseResult> results = std::move(std::get<std::vector<CaseResult>>(outcome));
+  for (CaseResult& result : results) judge(result);
+
+  // Unexpected failures run once more, each in a fresh worker: a pass then is a flake, not a pass.
+  if (!options.rerun_failures) return results;
+  std::vector<std::size_t> rerun_indices;
+  std::vector<WorkItem> rerun_items;
+  std::map<std::string, const WorkItem*> item_by_id;
+  for (const WorkItem& item : items) item_by_id[item.id] = &item;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (results[i].outcome != CaseOutcome::unexpected_failure) continue;
+    const WorkItem& item = *item_by_id.at(results[i].test_id);
+    rerun_items.push_back({item.path, item.id, {results[i].precision}});
+    rerun_indices.push_back(i);
   }
-  bool workers_ok = true;
-  for (pid_t pid : workers) {
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    workers_ok = workers_ok && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  if (rerun_items.empty()) return results;
+  supervision.jobs = std::min<int>(options.jobs, static_cast<int>(rerun_items.size()));
+  supervision.on_result = [&](const CaseResult& result, std::size_t done, std::size_t total) {
+    if (options.on_result) options.on_result(result, done, total, true);
+  };
+  auto rerun = run_supervised(rerun_items, factory, supervision);
+  if (const auto* problem = std::get_if<std::string>(&rerun)) return *problem;
+  std::vector<CaseResult>& second = std::get<std::vector<CaseResult>>(rerun);
+  for (std::size_t k = 0; k < rerun_indices.size(); ++k) {
+    CaseResult& first = results[rerun_indices[k]];
+    if (!case_status_is_good(second[k].status)) continue;  // failed again: the first result stands
+    CaseStatus first_status = first.status;
+    first = std::move(second[k]);
+    first.target = options.target;
+    first.outcome = CaseOutcome::flake;
+    first.first_status = first_status;
   }
-  // Merge in corpus order: worker k ran tests k, k + jobs, …
-  std::vector<std::vector<CaseResult>> by_worker(jobs);
-  for (std::size_t worker = 0; worker < jobs; ++worker) {
-    std::ifstream in(scratch / (std::to_string(worker) + ".jsonl"));
-    std::string line;
-    while (std::getline(in, line)) by_worker[worker].push_back(case_from_json(nlohmann::json::parse(line)));
-  }
-  std::error_code ignored;
-  std::filesystem::remove_all(scratch, ignored);
-  std::vector<std::size_t> next(jobs, 0);
-  for (std::size_t i = 0; i < tests.size(); ++i) {
-    std::vector<CaseResult>& mine = by_worker[i % jobs];
-    for (std::size_t k = 0; k < tests[i].precisions.size() && next[i % jobs] < mine.size(); ++k)
-      results.push_back(std::move(mine[next[i % jobs]++]));
-  }
-  if (!workers_ok || results.size() != case_count)
-    return "a worker process failed: " + std::to_string(results.size()) + " of " + std::to_string(case_count) +
-           " cases reported";
   return results;
 }
 

@@ -1,29 +1,48 @@
-// Runs a whole corpus, or the part a filter keeps, at chosen precisions: in this process or in N worker
-// processes (forked before any GL context exists: one OSMesa context per process), each handed whole tests
-// so that a test's reference is rendered once for all its precisions. `mpshade conform` and `mpshade sweep`
-// both run cases through this one function.
+// Runs a whole corpus, or the part a filter and a shard keep, at chosen precisions, in supervised worker
+// processes (supervised_run.h: a crash, a hang or a runaway allocation is that case's verdict, and the run
+// goes on), then judges every result against a baseline and reruns unexpected failures once to tell flakes
+// from failures (baseline.h). `mpshade conform` and `mpshade sweep` both run cases through this one function.
 #pragma once
 
+#include <functional>
+#include <map>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
 
+#include "conformance/runner/baseline.h"
 #include "conformance/runner/case_runner.h"
+#include "conformance/runner/shard.h"
+#include "conformance/runner/supervised_run.h"
 
 namespace mpshade::conformance {
 
 struct CorpusRunOptions {
   std::string corpus = "corpus";
-  std::vector<Precision> precisions;  // empty: all three
-  std::string filter;                 // ECMAScript regex over "ID/PRECISION"; empty keeps every case
-  bool quick = false;                 // only the tests marked quick
-  std::string artifacts;              // failure images are written below it (none when empty)
-  int jobs = 1;                       // worker processes
-  bool report_failures = true;        // print each failing case to stderr as it happens
+  std::string target = "gl12";
+  std::vector<Precision> precisions;            // empty: all three
+  std::string filter;                           // ECMAScript regex over "ID/PRECISION"; empty keeps every case
+  bool quick = false;                           // only the tests marked quick
+  std::string artifacts;                        // failure images are written below it (none when empty)
+  int jobs = 1;                                 // worker processes
+  double timeout_seconds = 300;                 // per case (0: none)
+  long long memory_limit_bytes = 0;             // per worker (0: none)
+  std::optional<Baseline> baseline;             // expected failures and known flakes
+  bool rerun_failures = true;                   // rerun unexpected failures once; passing then makes them flakes
+  std::vector<Shard> shards;                    // only this part of the selected tests: each shard of the one before
+  std::map<std::string, double> shard_seconds;  // seconds per test id from an earlier run, to balance shards
+  // Called as each case's result arrives (the first run's, then the reruns'), with the count done and in
+  // all of that run: progress and failure reports.
+  std::function<void(const CaseResult& result, std::size_t done, std::size_t total, bool rerun)> on_result;
+  CaseFunctionFactory case_function;  // how a worker runs a case; empty: the real CaseRunner
 };
 
 // The results in corpus order, or what made the run impossible (a bad filter, an unreadable corpus, no case
-// selected, a worker that died), as one message naming the option or file.
+// selected, no worker process could start), as one message naming the option or file.
 std::variant<std::vector<CaseResult>, std::string> run_corpus(const CorpusRunOptions& options);
+
+// The outcome of one result given its baseline rule (or none), before any rerun.
+CaseOutcome outcome_against_baseline(const CaseResult& result, const BaselineRule* rule);
 
 }  // namespace mpshade::conformance

@@ -43,7 +43,10 @@ endforeach()
 foreach(case conform-passing-corpus-exit-0-with-json-and-junit conform-failing-bound-exit-1-with-images-and-reproduce
              conform-divergence-is-reported-not-failed conform-bad-inputs-exit-1-naming-file-and-option
              conform-workers-give-the-same-results ref-and-render-take-a-test-file
-             sweep-writes-cost-and-loss-per-precision)
+             sweep-writes-cost-and-loss-per-precision conform-a-crashing-case-is-its-own-verdict-and-the-run-goes-on
+             conform-timeout-kills-the-case-not-the-run conform-shards-partition-the-run-and-merge-to-it
+             conform-baseline-decides-what-is-unexpected compare-runs-lists-fixes-regressions-and-drift
+             conform-progress-line-only-on-a-terminal)
   add_test(NAME cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/conform_test.sh $<TARGET_FILE:mpshade> ${case})
   set_tests_properties(cli.${case} PROPERTIES LABELS "unit;cli;runner")
 endforeach()

@@ -113,6 +113,127 @@ PY
     [[ ! -e "$work/none/precision_sweep.md" ]] || fail "a report was written after an error"
     run sweep --corpus "$work/corpus"
     [[ $status -eq 2 ]] || fail "missing -o exited $status" ;;
+  conform-a-crashing-case-is-its-own-verdict-and-the-run-goes-on)
+    # A slow case (a 2000-pass chain on 256x256: seconds, where the others take milliseconds) comes first in
+    # corpus order, so the one worker is running it when the test kills that worker with SIGSEGV, as a
+    # segfault in the compiler or the driver would. Every other case must still run and be reported, the
+    # crash must be named with its signal, JSON and JUnit written, and the exit status 1.
+    mkdir -p "$work/corpus/a"
+    printf '[test]\npurpose: slow\n\n[scene]\nsize: 256x256\n\n[surface]\nsurface s() { FB = 0.5; repeat (2000) FB *= 0.9999; }\n\n[expect all]\nmax-abs: 0.1\n' \
+      >"$work/corpus/a/slow.shader_test"
+    for i in 1 2 3; do test_file b/good$i "FB = 0.$i;" '[expect all]\nmax-abs: 0.004\n'; done
+    "$mpshade" conform --corpus "$work/corpus" --precision fp32 -j1 --no-rerun --json "$work/r.json" \
+      --junit "$work/r.xml" >"$out" 2>"$err" &
+    parent=$!
+    worker=
+    for _ in $(seq 100); do
+      worker=$(pgrep -P "$parent" | head -n 1)
+      [[ -n $worker ]] && break
+      sleep 0.05
+    done
+    [[ -n $worker ]] || fail "no worker process appeared"
+    sleep 0.3
+    kill -SEGV "$worker"
+    wait "$parent"
+    status=$?
+    [[ $status -eq 1 ]] || fail "exited $status"
+    [[ $(jq -r '.cases[] | select(.test == "a/slow") | .status' "$work/r.json") == crash ]] || fail "no crash verdict"
+    jq -r '.cases[] | select(.test == "a/slow") | .message' "$work/r.json" | grep -q 'signal 11' ||
+      fail "the crash does not name its signal"
+    [[ $(jq '[.cases[] | select(.status == "pass")] | length' "$work/r.json") -eq 3 ]] || fail "the good cases were not all run"
+    grep -q 'crash: a/slow at fp32' "$err" || fail "the crash is not reported on stderr"
+    grep -q '<error message="crash">' "$work/r.xml" || fail "JUnit has no crash"
+    grep -q '<testsuite name="conformance.fp32" tests="4"' "$work/r.xml" || fail "JUnit does not hold the four cases" ;;
+  conform-timeout-kills-the-case-not-the-run)
+    mkdir -p "$work/corpus/a"
+    printf '[test]\npurpose: slow\n\n[scene]\nsize: 256x256\n\n[surface]\nsurface s() { FB = 0.5; repeat (2000) FB *= 0.9999; }\n\n[expect all]\nmax-abs: 0.1\n' \
+      >"$work/corpus/a/slow.shader_test"
+    test_file b/good 'FB = 0.25;' '[expect all]\nmax-abs: 0.004\n'
+    run conform --corpus "$work/corpus" --precision fp16 --precision fp32 -j2 --timeout 3 --json "$work/r.json"
+    [[ $status -eq 1 ]] || fail "exited $status"
+    [[ $(jq -r '[.cases[] | select(.test == "a/slow") | .status] | unique | join(",")' "$work/r.json") == timeout ]] ||
+      fail "the slow case is not a timeout at both precisions"
+    grep -q 'per-case timeout of 3 s' "$err" || fail "the timeout is not explained"
+    [[ $(jq '[.cases[] | select(.test == "b/good" and .status == "pass")] | length' "$work/r.json") -eq 2 ]] ||
+      fail "the good test did not pass at both precisions" ;;
+  conform-shards-partition-the-run-and-merge-to-it)
+    for i in 1 2 3 4 5 6 7; do test_file s/t$i "FB = 0.$i;" '[expect all]\nmax-abs: 0.004\n'; done
+    run conform --corpus "$work/corpus" --json "$work/whole.json"
+    [[ $status -eq 0 ]] || fail "the whole run exited $status"
+    cp "$out" "$work/whole.txt"
+    for i in 1 2 3; do
+      run conform --corpus "$work/corpus" --shard $i/3 --json "$work/shard$i.json"
+      [[ $status -eq 0 ]] || fail "shard $i exited $status"
+      [[ $(jq -r .shard "$work/shard$i.json") == "$i/3" ]] || fail "shard $i does not record its shard"
+    done
+    names() { jq -r '.cases[] | .test + "/" + .precision' "$@" | sort; }
+    [[ $(names "$work/shard1.json" "$work/shard2.json" "$work/shard3.json" | uniq -d | wc -l) -eq 0 ]] ||
+      fail "shards overlap"
+    diff <(names "$work/shard1.json" "$work/shard2.json" "$work/shard3.json") <(names "$work/whole.json") >/dev/null ||
+      fail "the shards together are not the whole run"
+    for i in 1 2 3; do  # 7 tests dealt to 3 shards: 3, 2, 2 tests, 3 precisions each
+      [[ $(jq '.cases | length' "$work/shard$i.json") -ge 6 && $(jq '.cases | length' "$work/shard$i.json") -le 9 ]] ||
+        fail "shard $i is unbalanced"
+    done
+    run conform --merge "$work/shard3.json" "$work/shard1.json" "$work/shard2.json" --json "$work/merged.json" \
+      --junit "$work/merged.xml"
+    [[ $status -eq 0 ]] || fail "merge exited $status"
+    diff "$out" "$work/whole.txt" >"$work/diff" || fail "the merged summary differs: $(cat "$work/diff")"
+    strip='[.cases[] | {test, precision, status, metrics, passes}]'
+    diff <(jq "$strip" "$work/merged.json") <(jq "$strip" "$work/whole.json") >/dev/null || fail "merged JSON differs"
+    run conform --merge "$work/shard1.json" "$work/shard1.json"
+    [[ $status -eq 1 ]] && grep -q "is in both" "$err" || fail "overlapping shards were merged"
+    GTEST_TOTAL_SHARDS=3 GTEST_SHARD_INDEX=1 "$mpshade" conform --corpus "$work/corpus" --json "$work/env.json" >"$out" 2>"$err"
+    diff <(names "$work/env.json") <(names "$work/shard2.json") >/dev/null || fail "GTEST_SHARD_INDEX=1 is not --shard 2/3"
+    run conform --corpus "$work/corpus" --shard 4/3
+    [[ $status -eq 1 ]] && grep -q -- "--shard '4/3'" "$err" || fail "a bad --shard is not named" ;;
+  conform-baseline-decides-what-is-unexpected)
+    # rgba8 stores 0.3 as 77/255: 0.00196 off, over a bound of 0 (a real failure at rgba8 only).
+    test_file basic/third 'FB = 0.3;' "$exact"
+    test_file basic/half 'FB = 0.5;' '[expect all]\nmax-abs: 0.002\n'
+    printf '# known\nfail gl12/rgba8 basic/th.*\n' >"$work/baseline.txt"
+    run conform --corpus "$work/corpus" --precision rgba8 --precision fp32 --baseline "$work/baseline.txt" \
+      --json "$work/r.json" --junit "$work/r.xml"
+    [[ $status -eq 0 ]] || fail "an expected failure exited $status"
+    [[ $(jq -r '.cases[] | select(.test == "basic/third" and .precision == "rgba8") | .outcome' "$work/r.json") == expected-failure ]] ||
+      fail "outcome is not expected-failure"
+    grep -q 'skipped message="expected-failure (baseline): fail"' "$work/r.xml" || fail "JUnit does not skip it"
+    printf 'fail gl12/* basic/half\n' >"$work/baseline.txt"
+    run conform --corpus "$work/corpus" --precision fp32 --baseline "$work/baseline.txt"
+    [[ $status -eq 1 ]] && grep -q 'unexpected pass (the baseline expects a failure): pass: basic/half at fp32' "$err" ||
+      fail "an unexpected pass is not reported as such"
+    printf 'fail gl12/rgba9 x\n' >"$work/baseline.txt"
+    run conform --corpus "$work/corpus" --baseline "$work/baseline.txt"
+    [[ $status -eq 1 ]] && grep -q 'baseline.txt:1:11: error:' "$err" || fail "a bad baseline is not located" ;;
+  compare-runs-lists-fixes-regressions-and-drift)
+    test_file c/steady 'FB = 0.5;' '[expect all]\nmax-abs: 0.002\n'
+    test_file c/breaks 'FB = 0.25;' '[expect all]\nmax-abs: 0.002\n'
+    test_file c/gone 'FB = 0.25;' '[expect all]\nmax-abs: 0.002\n'
+    run conform --corpus "$work/corpus" --precision rgba8 --json "$work/a.json"
+    [[ $status -eq 0 ]] || fail "first run exited $status"
+    # 0.3 at rgba8 is 0.00196 off: over 0.001, so c/breaks regresses; c/gone leaves, c/new arrives.
+    test_file c/breaks 'FB = 0.3;' '[expect all]\nmax-abs: 0.001\n'
+    rm "$work/corpus/c/gone.shader_test"
+    test_file c/new 'FB = 0.5;' '[expect all]\nmax-abs: 0.002\n'
+    run conform --corpus "$work/corpus" --precision rgba8 --json "$work/b.json" --compare "$work/a.json" \
+      --compare-json "$work/cmp.json"
+    [[ $status -eq 1 ]] || fail "the failing second run exited $status"
+    grep -q '0 fixed, 1 regressed, 0 changed failure, 1 new, 1 removed' "$out" || fail "conform --compare table"
+    [[ $(jq -r '.regressions[0].case' "$work/cmp.json") == c/breaks/rgba8 ]] || fail "comparison JSON"
+    run compare-runs "$work/a.json" "$work/b.json"
+    [[ $status -eq 1 ]] && grep -q '  c/breaks/rgba8 .* pass .* -> fail' "$out" || fail "compare-runs A B"
+    run compare-runs "$work/b.json" "$work/a.json" --json "$work/back.json"
+    [[ $status -eq 0 ]] && [[ $(jq -r '.fixes[0].case' "$work/back.json") == c/breaks/rgba8 ]] || fail "compare-runs B A"
+    run compare-runs "$work/a.json" "$work/missing.json"
+    [[ $status -eq 1 ]] && grep -q "missing.json': cannot read" "$err" || fail "a missing file is not named" ;;
+  conform-progress-line-only-on-a-terminal)
+    for i in 1 2 3; do test_file p/t$i "FB = 0.$i;" '[expect all]\nmax-abs: 0.004\n'; done
+    run conform --corpus "$work/corpus"
+    grep -q '\[[0-9]*/9\]' "$err" && fail "progress printed off a terminal"
+    [[ ! -s $err ]] || fail "stderr is not empty off a terminal with nothing to report"
+    script -qec "'$mpshade' conform --corpus '$work/corpus'" "$work/tty.log" >/dev/null
+    grep -q '\[9/9\] 0 unexpected' "$work/tty.log" || fail "no progress line on a terminal"
+    grep -q 'category .*prec .*pass' "$work/tty.log" || fail "no summary on a terminal" ;;
   *) echo "unknown case $case_name"; exit 2 ;;
 esac
 echo "PASS: $case_name"

@@ -1,4 +1,4 @@
 mpshade_add_gtest(runner_tests
-  SOURCES case_evaluation_test.cpp corpus_index_test.cpp
+  SOURCES case_evaluation_test.cpp corpus_index_test.cpp supervised_run_test.cpp run_tools_test.cpp
   DEPENDS mpshade_conformance_runner
   LABELS "unit;runner")
