@@ -20,6 +20,7 @@
 #include "core/image/image.h"
 #include "core/image/image_io.h"
 #include "core/render/multipass_render.h"
+#include "core/support/quantiles.h"
 #include "core/support/text_file.h"
 #include "core/textures/texture_files.h"
 
@@ -34,6 +35,7 @@ struct RenderOptions {
   CompilerOptions compiler;
   bool check_gl = false;
   double max_texture_mb = 0;
+  int frames = 1;
   std::string stats_path;
   std::string dump_directory;
   std::string output;
@@ -46,9 +48,16 @@ int error(const std::string& message) {
   return exit_failure;
 }
 
-nlohmann::json statistics_json(const gl::FrameStatistics& frame, const scene::Scene& scene, Precision precision) {
+nlohmann::json spread_json(const Quantiles& q) { return {{"median", q.median}, {"min", q.min}, {"max", q.max}}; }
+
+// Per-pass figures of one frame, the frame's work (the same every frame), the timed warm frames' spread and
+// the rate from their median, and the cold first frame and the compile time on their own.
+nlohmann::json statistics_json(const render::MultipassRendering& rendering, const scene::Scene& scene,
+                               Precision precision) {
+  const gl::FrameStatistics& cold = rendering.statistics;
+  const gl::FrameStatistics& last = rendering.timed_frames.empty() ? cold : rendering.timed_frames.back();
   nlohmann::json passes = nlohmann::json::array();
-  for (const gl::PassStatistics& p : frame.passes) {
+  for (const gl::PassStatistics& p : last.passes) {
     passes.push_back({{"pass", p.pass_index},
                       {"kind", p.kind},
                       {"file", p.origin.file},
@@ -57,21 +66,35 @@ nlohmann::json statistics_json(const gl::FrameStatistics& frame, const scene::Sc
                       {"gpu_ms", p.gpu_milliseconds},
                       {"wall_ms", p.wall_milliseconds}});
   }
-  double mpix = static_cast<double>(frame.pixels_touched) / 1e6;
-  double seconds = frame.wall_milliseconds / 1e3;
+  nlohmann::json timed = nlohmann::json::array();
+  std::vector<double> wall, gpu;
+  for (const gl::FrameStatistics& frame : rendering.timed_frames) {
+    timed.push_back(
+        {{"wall_ms", frame.wall_milliseconds}, {"gpu_ms", frame.gpu_milliseconds}, {"pixels", frame.pixels_touched}});
+    wall.push_back(frame.wall_milliseconds);
+    gpu.push_back(frame.gpu_milliseconds);
+  }
+  const Quantiles wall_spread = quantiles_of(wall), gpu_spread = quantiles_of(gpu);
+  const double mpix = static_cast<double>(last.pixels_touched) / 1e6;
+  const double median_seconds = wall_spread.median / 1e3;
   return {{"target", "gl12"},
           {"precision", std::string(precision_name(precision))},
           {"width", scene.width},
           {"height", scene.height},
           {"passes", passes},
           {"frame",
-           {{"pass_count", frame.passes.size()},
-            {"pixels", frame.pixels_touched},
+           {{"pass_count", last.passes.size()},
+            {"pixels", last.pixels_touched},
             {"mpix_filled", mpix},
-            {"gpu_ms", frame.gpu_milliseconds},
-            {"wall_ms", frame.wall_milliseconds},
-            {"mpix_per_second", seconds > 0 ? mpix / seconds : 0.0},
-            {"texture_bytes", frame.texture_bytes}}}};
+            {"texture_bytes", last.texture_bytes},
+            {"timed_frames", rendering.timed_frames.size()},
+            {"wall_ms", spread_json(wall_spread)},
+            {"gpu_ms", spread_json(gpu_spread)},
+            {"mpix_per_second", median_seconds > 0 ? mpix / median_seconds : 0.0},
+            {"frames_per_second", median_seconds > 0 ? 1 / median_seconds : 0.0}}},
+          {"timed", timed},
+          {"cold_frame", {{"wall_ms", cold.wall_milliseconds}, {"gpu_ms", cold.gpu_milliseconds}}},
+          {"compile_ms", rendering.compile_milliseconds}};
 }
 
 int run_render(const RenderOptions& options, bool scene_flags) {
@@ -100,6 +123,7 @@ int run_render(const RenderOptions& options, bool scene_flags) {
   settings.include_directories = options.include_directories;
   settings.check_gl_after_every_pass = options.check_gl;
   settings.max_texture_bytes = static_cast<long long>(options.max_texture_mb * 1024 * 1024);
+  settings.timed_frames = options.frames;
   int dumped = 0;
   if (!options.dump_directory.empty()) {
     settings.after_pass = [&](int pass_index, const pass::SourceOrigin& origin, const gl::RenderTarget& target) {
@@ -124,7 +148,7 @@ int run_render(const RenderOptions& options, bool scene_flags) {
     if (!options.png.empty()) image::write_png(rendering.image, options.png);
     if (!options.stats_path.empty()) {
       if (!write_text_file_atomically(options.stats_path,
-                                      statistics_json(rendering.statistics, scene, precision).dump(2) + "\n"))
+                                      statistics_json(rendering, scene, precision).dump(2) + "\n"))
         return error("--stats '" + options.stats_path + "': cannot write");
     }
   } catch (const gl::GlError& failure) {
@@ -142,7 +166,9 @@ Command add_render_command(CLI::App& parent) {
   auto options = std::make_shared<RenderOptions>();
   CLI::App* app = parent.add_subcommand("render", "Render a scene with the multipass compiler on OpenGL (OSMesa)");
   app->footer(
-      "Compiles each --shader (or the surface shaders of TESTFILE) for gl12 and runs its passes on llvmpipe.\n"
+      "Compiles each --shader (or the surface shaders of TESTFILE) for gl12 and runs its passes on llvmpipe:\n"
+      "one cold frame (it pays llvmpipe's shader JIT; its image is the one written), then --frames warm\n"
+      "frames, whose median gives the rates in --stats.\n"
       "Exit status: 0 rendered, 1 a shader or scene error (nothing written), 2 usage errors.");
   add_scene_options(*app, options->scene);
   app->add_option("--precision", options->precision, "Framebuffer precision: rgba8, fp16 or fp32")
@@ -153,7 +179,14 @@ Command add_render_command(CLI::App& parent) {
   app->add_flag("--check-gl", options->check_gl, "Check for GL errors after every pass");
   app->add_option("--max-texture-mb", options->max_texture_mb,
                   "Texture memory limit for texture variables and tables, in MiB (0: no limit)");
-  app->add_option("--stats", options->stats_path, "Write per-pass and frame statistics as JSON")->type_name("OUT.json");
+  app->add_option("--frames", options->frames,
+                  "Frames timed after the first (cold) one; --stats reports their median, min and max")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  app->add_option("--stats", options->stats_path,
+                  "Write per-pass statistics (of the last timed frame), warm-frame timing, the cold frame and the "
+                  "compile time as JSON")
+      ->type_name("OUT.json");
   app->add_option("--dump-passes", options->dump_directory, "Write the framebuffer after every pass as EXR into DIR")
       ->type_name("DIR");
   app->add_option("-I", options->include_directories, "Folder searched by #include after the including file's")

@@ -6,9 +6,16 @@ target_link_libraries(flip_benchmark PRIVATE mpshade_metrics benchmark::benchmar
 add_test(NAME perf.flip_benchmark COMMAND flip_benchmark --benchmark_min_time=0.01)
 set_tests_properties(perf.flip_benchmark PROPERTIES LABELS "nightly;perf")
 
+# What the GL benchmarks share: one-kind pass programs, the bare-OpenGL reference frames, corpus tests
+# loaded and compiled.
+mpshade_add_library(mpshade_perf_support
+  SOURCES benchmark_main.cpp pass_programs.cpp bare_gl.cpp corpus_cases.cpp
+  DEPENDS mpshade_render mpshade_testfile mpshade_gl mpshade_scene mpshade_support benchmark::benchmark)
+target_compile_definitions(mpshade_perf_support PRIVATE MPSHADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 add_executable(pass_kind_benchmark pass_kind_benchmark.cpp)
 mpshade_target_defaults(pass_kind_benchmark)
-target_link_libraries(pass_kind_benchmark PRIVATE mpshade_gl benchmark::benchmark)
+target_link_libraries(pass_kind_benchmark PRIVATE mpshade_perf_support mpshade_gl benchmark::benchmark)
 add_test(NAME perf.pass_kind_benchmark COMMAND pass_kind_benchmark --benchmark_min_time=0.01)
 set_tests_properties(perf.pass_kind_benchmark PROPERTIES LABELS "nightly;perf")
 
@@ -20,6 +27,26 @@ set_tests_properties(perf.interpreter_benchmark PROPERTIES LABELS "nightly;perf"
 
 add_executable(cost_model_benchmark cost_model_benchmark.cpp)
 mpshade_target_defaults(cost_model_benchmark)
-target_link_libraries(cost_model_benchmark PRIVATE mpshade_render mpshade_gl benchmark::benchmark)
+target_link_libraries(cost_model_benchmark PRIVATE mpshade_perf_support mpshade_render mpshade_gl benchmark::benchmark)
 add_test(NAME perf.cost_model_benchmark COMMAND cost_model_benchmark --benchmark_min_time=0.01)
 set_tests_properties(perf.cost_model_benchmark PROPERTIES LABELS "nightly;perf")
+
+add_executable(fill_rate_benchmark fill_rate_benchmark.cpp)
+mpshade_target_defaults(fill_rate_benchmark)
+target_link_libraries(fill_rate_benchmark PRIVATE mpshade_perf_support mpshade_gl benchmark::benchmark)
+add_test(NAME perf.fill_rate_benchmark COMMAND fill_rate_benchmark --benchmark_min_time=0.01 --benchmark_filter=/256/)
+set_tests_properties(perf.fill_rate_benchmark PROPERTIES LABELS "nightly;perf")
+
+add_executable(shader_frame_benchmark shader_frame_benchmark.cpp)
+mpshade_target_defaults(shader_frame_benchmark)
+target_link_libraries(shader_frame_benchmark PRIVATE mpshade_perf_support mpshade_gl benchmark::benchmark)
+add_test(NAME perf.shader_frame_benchmark COMMAND shader_frame_benchmark --benchmark_min_time=0.01
+                                                  --benchmark_filter=^table1/.*/fp16/|diffuse_sphere)
+set_tests_properties(perf.shader_frame_benchmark PROPERTIES LABELS "nightly;perf")
+
+add_executable(compile_benchmark compile_benchmark.cpp)
+mpshade_target_defaults(compile_benchmark)
+target_link_libraries(compile_benchmark PRIVATE mpshade_perf_support mpshade_conformance_runner mpshade_support
+                      benchmark::benchmark)
+add_test(NAME perf.compile_benchmark COMMAND compile_benchmark --corpus ${PROJECT_SOURCE_DIR}/corpus/published)
+set_tests_properties(perf.compile_benchmark PROPERTIES LABELS "nightly;perf")

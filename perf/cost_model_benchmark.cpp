@@ -18,6 +18,7 @@
 #include "core/gl/pass_executor.h"
 #include "core/render/shader_compilation.h"
 #include "core/select/gl12.h"
+#include "perf/benchmark_main.h"
 
 namespace {
 
@@ -134,9 +135,5 @@ void register_all() {
 
 int main(int argc, char** argv) {
   register_all();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return mpshade::perf::run_registered_benchmarks(argc, argv);
 }

@@ -49,12 +49,19 @@ void BM_InterpretQuad256(benchmark::State& state) {
   reference::SurfaceSamples samples = reference::ray_cast_samples(scene);
   reference::ObjectShaders surfaces{{&*shader.program}};
   scene::TextureResolver resolver = textures::texture_resolver("");
+  long long node_evaluations = 0;
   for (auto _ : state) {
     reference::Rendering image = reference::interpret(scene, surfaces, samples, resolver);
     benchmark::DoNotOptimize(image.pixels.data());
+    node_evaluations += image.node_evaluations;
   }
   state.counters["MPix_per_s"] =
       benchmark::Counter(256.0 * 256.0 * static_cast<double>(state.iterations()) / 1e6, benchmark::Counter::kIsRate);
+  // Throughput in the interpreter's own unit: syntax-tree nodes evaluated per second of CPU time.
+  state.counters["node_evaluations_per_s"] =
+      benchmark::Counter(static_cast<double>(node_evaluations), benchmark::Counter::kIsRate);
+  state.counters["nodes_per_frame_pixel"] =
+      static_cast<double>(node_evaluations) / (256.0 * 256.0 * static_cast<double>(state.iterations()));
 }
 BENCHMARK(BM_InterpretQuad256)->Unit(benchmark::kMillisecond);
 

@@ -12,123 +12,23 @@
 #include <chrono>
 #include <string>
 
-#include "core/gl/offscreen_context.h"
 #include "core/gl/pass_executor.h"
-#include "core/pass/pass.h"
+#include "perf/benchmark_main.h"
+#include "perf/pass_programs.h"
 
 namespace {
 
 using namespace mpshade;
+using perf::PassKind;
 
 constexpr int size = 256;
 constexpr int passes_per_program = 32;
 
-gl::OffscreenContext& context() {
-  static gl::OffscreenContext instance;
-  return instance;
-}
-
-scene::Scene quad_scene() {
-  scene::Scene scene;
-  scene.width = size;
-  scene.height = size;
-  scene.objects.push_back({scene::GeometryKind::quad, scene::Matrix4::identity(), {}, {}});
-  scene.lights.push_back(scene::distant_light_toward({1, 1, 2}));
-  return scene;
-}
-
-pass::PassState geometry_state(bool blend) {
-  pass::PassState state;
-  state.depth = {true, pass::Comparison::equal, false};
-  if (blend)
-    state.blend = {true, pass::BlendEquation::add, pass::BlendFactor::destination_colour, pass::BlendFactor::zero};
-  return state;
-}
-
-enum class PassKind {
-  constant,
-  constant_blended,
-  texture,
-  diffuse,
-  specular,
-  colour_matrix,
-  lookup,
-  scale_bias,
-  dependent_read,
-  save,
-  restore
-};
-
-const char* kind_name(PassKind kind) {
-  switch (kind) {
-    case PassKind::constant: return "geom_constant";
-    case PassKind::constant_blended: return "geom_constant_blended";
-    case PassKind::texture: return "geom_texture";
-    case PassKind::diffuse: return "geom_diffuse";
-    case PassKind::specular: return "geom_specular";
-    case PassKind::colour_matrix: return "copy_colour_matrix";
-    case PassKind::lookup: return "copy_lookup";
-    case PassKind::scale_bias: return "copy_scale_bias";
-    case PassKind::dependent_read: return "copy_dependent_read";
-    case PassKind::save: return "copytex";
-    case PassKind::restore: return "geom_restore";
-  }
-  return "?";
-}
-
-// The frame of `kind` with `count` passes of it (0: the baseline the marginal cost is measured against).
-pass::PassProgram program_of(PassKind kind, int count) {
-  pass::PassProgram program;
-  program.texture_variable_count = 1;
-  pass::LookupTable table{"identity", 256, {}};
-  for (auto& channel : table.entries)
-    for (int i = 0; i < 256; ++i) channel.push_back(i / 255.0);
-  program.lookup_tables.push_back(table);
-  program.passes.emplace_back(pass::CopyTexturePass{0, {}});  // so restores read a defined texture
-  for (int i = 0; i < count; ++i) {
-    switch (kind) {
-      case PassKind::constant:
-        program.passes.emplace_back(
-            pass::GeomPass{pass::ConstantColour{{0.5, 0.5, 0.5, 1}, -1}, {}, geometry_state(false), {}});
-        break;
-      case PassKind::constant_blended:
-        program.passes.emplace_back(
-            pass::GeomPass{pass::ConstantColour{{0.99, 0.99, 0.99, 1}, -1}, {}, geometry_state(true), {}});
-        break;
-      case PassKind::texture:
-        program.passes.emplace_back(pass::GeomPass{
-            pass::TextureLookup{"noise", scene::Matrix4::identity(), {1, 1, 1, 1}}, {}, geometry_state(false), {}});
-        break;
-      case PassKind::diffuse:
-        program.passes.emplace_back(
-            pass::GeomPass{pass::Lighting{pass::LightingTerm::diffuse, 0, {}}, {}, geometry_state(false), {}});
-        break;
-      case PassKind::specular:
-        program.passes.emplace_back(
-            pass::GeomPass{pass::Lighting{pass::LightingTerm::specular, 30, {}}, {}, geometry_state(false), {}});
-        break;
-      case PassKind::colour_matrix: program.passes.emplace_back(pass::CopyPass{pass::ColourMatrix{}, {}, {}}); break;
-      case PassKind::lookup: program.passes.emplace_back(pass::CopyPass{pass::ChannelLookup{0}, {}, {}}); break;
-      case PassKind::scale_bias:
-        program.passes.emplace_back(pass::CopyPass{pass::ScaleBias{{0.5, 0.5, 0.5, 1}, {0.25, 0.25, 0.25, 0}}, {}, {}});
-        break;
-      case PassKind::dependent_read:
-        program.passes.emplace_back(pass::CopyPass{pass::DependentRead{"noise"}, {}, {}});
-        break;
-      case PassKind::save: program.passes.emplace_back(pass::CopyTexturePass{0, {}}); break;
-      case PassKind::restore:
-        program.passes.emplace_back(pass::GeomPass{pass::RestoreVariable{0}, {}, geometry_state(false), {}});
-        break;
-    }
-  }
-  return program;
-}
-
 void run_pass_kind(benchmark::State& state, PassKind kind, Precision precision) {
-  context();
-  scene::Scene scene = quad_scene();
-  pass::PassProgram program = program_of(kind, passes_per_program);
-  pass::PassProgram baseline = program_of(kind, 0);
+  perf::benchmark_context();
+  scene::Scene scene = perf::quad_scene(size);
+  pass::PassProgram program = perf::program_of(kind, passes_per_program);
+  pass::PassProgram baseline = perf::program_of(kind, 0);
   gl::PassExecutor executor(scene, scene::builtin_texture);
   gl::ExecutionOptions options;
   options.precision = precision;
@@ -161,7 +61,7 @@ void register_all() {
     for (PassKind kind : {PassKind::constant, PassKind::constant_blended, PassKind::texture, PassKind::diffuse,
                           PassKind::specular, PassKind::colour_matrix, PassKind::lookup, PassKind::scale_bias,
                           PassKind::dependent_read, PassKind::save, PassKind::restore}) {
-      std::string name = std::string("pass/") + kind_name(kind) + "/" + std::string(precision_name(precision));
+      std::string name = std::string("pass/") + perf::kind_name(kind) + "/" + std::string(precision_name(precision));
       benchmark::RegisterBenchmark(name.c_str(), run_pass_kind, kind, precision)
           ->Unit(benchmark::kMillisecond)
           ->UseManualTime();  // wall time of the frame alone: llvmpipe renders on its own threads
@@ -172,9 +72,5 @@ void register_all() {
 
 int main(int argc, char** argv) {
   register_all();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return mpshade::perf::run_registered_benchmarks(argc, argv);
 }

@@ -272,6 +272,13 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
   }
 
   long long while_bound_hits = 0;
+  long long node_evaluations = 0;
+
+  // Every node evaluated passes here: counted for the throughput figure (interpreter_benchmark).
+  Value dispatch(const ast::Node& node) {
+    ++node_evaluations;
+    return ast::ConstVisitor<Interpreter, Value>::dispatch(node);
+  }
 
   // Runs the light shaders of the scene at one pixel: each light's colour becomes the FB its shader
   // leaves (intensity 1) and its placement the lightVector the shader leaves (README: "Light shaders").
@@ -1049,6 +1056,7 @@ Rendering interpret(const scene::Scene& scene, const ObjectShaders& shaders, con
       }
     }
   out.while_bound_hits = interpreter.while_bound_hits;
+  out.node_evaluations = interpreter.node_evaluations;
   return out;
 }
 

@@ -48,6 +48,7 @@ struct Rendering {
   long long nan_pixels = 0;        // pixels with at least one NaN channel
   long long infinite_pixels = 0;   // pixels with an infinite channel and no NaN
   long long while_bound_hits = 0;  // pixel-loops of isl+ `while` stopped by the iteration bound
+  long long node_evaluations = 0;  // syntax-tree nodes evaluated over every pixel (statements included)
 
   const std::array<double, 4>& at(int x, int y) const {
     return pixels[static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)];

@@ -18,15 +18,6 @@ using testfile::Metric;
 
 const std::string all_categories = "(all)";
 
-Quantiles quantiles_of(const std::vector<double>& values) {
-  Quantiles q;
-  q.count = static_cast<int>(values.size());
-  q.median = nearest_rank(values, 0.5);
-  q.p95 = nearest_rank(values, 0.95);
-  q.max = values.empty() ? 0 : *std::max_element(values.begin(), values.end());
-  return q;
-}
-
 std::string number(double value) {
   if (value == 0) return "0";
   char text[32];
@@ -61,14 +52,6 @@ nlohmann::json row_json(const SweepRow& row) {
 }
 
 }  // namespace
-
-double nearest_rank(std::vector<double> values, double p) {
-  if (values.empty()) return 0;
-  const auto rank = static_cast<std::size_t>(std::ceil(p * static_cast<double>(values.size())));
-  const std::size_t index = std::min(values.size(), std::max<std::size_t>(rank, 1)) - 1;
-  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(index), values.end());
-  return values[index];
-}
 
 PrecisionSweep summarise_sweep(const std::vector<CaseResult>& results, int worst_count) {
   PrecisionSweep sweep;
@@ -152,8 +135,10 @@ PrecisionSweep summarise_sweep(const std::vector<CaseResult>& results, int worst
 std::string sweep_markdown(const PrecisionSweep& sweep, const std::string& corpus) {
   std::string out = "# Precision sweep\n\nCorpus `" + corpus + "`: " + std::to_string(sweep.tests) +
                     " tests. Errors are against the fp64 reference (medians and 95th percentiles by nearest rank "
-                    "over the rendered cases); GPU time is GL_TIME_ELAPSED summed over the passes, relative to fp32 "
-                    "over the tests run at every precision of the sweep.\n\n";
+                    "over the rendered cases); GPU time is GL_TIME_ELAPSED summed over the passes of the one (cold) frame "
+                    "each case renders, relative to fp32 over the tests run at every precision of the sweep: a cost "
+                    "comparison, not a frame rate (warm frame rates: `mpshade render --frames N --stats`, "
+                    "perf/shader_frame_benchmark).\n\n";
   out += "## What each precision costs and loses\n\n";
   out +=
       "| precision | cases | pass | divergence | fail | error | passes | MPix filled | GPU ms | GPU vs fp32 | "

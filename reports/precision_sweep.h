@@ -9,16 +9,13 @@
 #include <vector>
 
 #include "conformance/runner/case_runner.h"
+#include "core/support/quantiles.h"
 
 namespace mpshade::reports {
 
 // Nearest-rank quantiles of a metric over the cases that have it (rendered cases).
-struct Quantiles {
-  int count = 0;
-  double median = 0, p95 = 0, max = 0;
-};
-// The p-quantile (0 < p ≤ 1) by nearest rank: the ⌈p·n⌉-th smallest value; 0 for no values.
-double nearest_rank(std::vector<double> values, double p);
+using mpshade::nearest_rank;
+using mpshade::Quantiles;
 
 struct SweepRow {
   std::string category;  // "(all)" for the row over every category

@@ -27,8 +27,8 @@ struct CaseResult {
   int pass_count = 0;                        // passes the compiler emitted
   long long pixels_filled = 0;               // fragments written over all passes (occlusion queries)
   double reference_milliseconds = 0;         // 0 when the reference came from the cache
-  double render_milliseconds = 0;            // compile + execute, wall clock
-  double gpu_milliseconds = 0;               // GL_TIME_ELAPSED over the passes
+  double render_milliseconds = 0;            // compile + one cold frame, wall clock (not a frame time)
+  double gpu_milliseconds = 0;               // GL_TIME_ELAPSED over the passes of that one cold frame
   double metrics_milliseconds = 0;
   std::vector<std::string> artifacts;  // images written for a failure
   std::string reproduce;               // commands that reproduce the case from a shell

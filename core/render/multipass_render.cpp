@@ -1,6 +1,7 @@
 // Compile every surface shader, check the textures its passes read, execute (see multipass_render.h).
 #include "core/render/multipass_render.h"
 
+#include <chrono>
 #include <optional>
 
 #include "core/gl/gl_error.h"
@@ -90,16 +91,28 @@ std::variant<CompiledRequest, RenderFailure> compile_request(const scene::SceneR
   return compiled;
 }
 
+std::vector<pass::ObjectProgram> object_programs(const CompiledRequest& compiled) {
+  std::vector<pass::ObjectProgram> objects;
+  objects.reserve(compiled.shaders.size());
+  for (const CompiledShader& shader : compiled.shaders)
+    objects.push_back(pass::ObjectProgram{0, &shader.selection.program, shader.lowered.hidden_parameter_values()});
+  return objects;
+}
+
 std::variant<MultipassRendering, RenderFailure> render_multipass(const scene::SceneRequest& request,
                                                                  const MultipassSettings& settings,
                                                                  const scene::TextureResolver& resolve_texture) {
+  const auto compile_start = std::chrono::steady_clock::now();
   std::variant<CompiledRequest, RenderFailure> compiled_request = compile_request(request, settings);
+  const double compile_milliseconds =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - compile_start).count();
   if (auto* failure = std::get_if<RenderFailure>(&compiled_request)) return *failure;
   CompiledRequest& compiled = std::get<CompiledRequest>(compiled_request);
   const scene::Scene& scene = compiled.scene;
   std::vector<CompiledShader>& shaders = compiled.shaders;
   MultipassRendering rendering;
   rendering.messages = compiled.messages;
+  rendering.compile_milliseconds = compile_milliseconds;
 
   // Every texture a pass reads must exist before anything runs: the error names the pass's source line.
   for (const CompiledShader& shader : shaders) {
@@ -123,12 +136,8 @@ std::variant<MultipassRendering, RenderFailure> render_multipass(const scene::Sc
     }
   }
 
-  std::vector<pass::ObjectProgram> objects;
-  objects.reserve(shaders.size());
-  for (CompiledShader& shader : shaders) {
-    objects.push_back(pass::ObjectProgram{0, &shader.selection.program, shader.lowered.hidden_parameter_values()});
-    rendering.pass_count += static_cast<int>(shader.selection.program.passes.size());
-  }
+  const std::vector<pass::ObjectProgram> objects = object_programs(compiled);
+  for (const pass::ObjectProgram& object : objects) rendering.pass_count += static_cast<int>(object.program->passes.size());
 
   gl::PassExecutor executor(scene, resolve_texture);
   gl::ExecutionOptions execution;
@@ -139,6 +148,10 @@ std::variant<MultipassRendering, RenderFailure> render_multipass(const scene::Sc
   gl::FrameResult frame;
   try {
     frame = executor.run(objects, execution);
+    // Warm frames draw the same image again: only the first one is dumped and returned.
+    execution.after_pass = nullptr;
+    for (int timed = 0; timed < settings.timed_frames; ++timed)
+      rendering.timed_frames.push_back(executor.run(objects, execution).statistics);
   } catch (const gl::GlError&) {
     throw;
   } catch (const std::exception& failure) {

@@ -24,13 +24,18 @@ struct MultipassSettings {
   std::vector<std::string> include_directories;
   bool check_gl_after_every_pass = false;
   long long max_texture_bytes = 0;  // 0: no limit
-  // Called after every pass with the framebuffer (for --dump-passes).
+  // Called after every pass of the first frame with the framebuffer (for --dump-passes).
   std::function<void(int pass_index, const pass::SourceOrigin&, const gl::RenderTarget&)> after_pass;
+  // Frames rendered again after the first (cold) one, for steady-state timing (render --frames). The first
+  // frame pays llvmpipe's shader JIT and the first touch of every texture, so rates come from these.
+  int timed_frames = 0;
 };
 
 struct MultipassRendering {
-  image::Image image;  // top row first
-  gl::FrameStatistics statistics;
+  image::Image image;              // top row first (of the first frame)
+  gl::FrameStatistics statistics;  // of the first frame: cold, it includes llvmpipe's shader JIT
+  std::vector<gl::FrameStatistics> timed_frames;  // settings.timed_frames warm frames, in order
+  double compile_milliseconds = 0;                 // front end, lowering and selection of every shader
   int pass_count = 0;    // passes the compiler emitted, over all surface shaders (the executor's pre-pass aside)
   std::string messages;  // warnings from the compiler, if any
 };
@@ -52,6 +57,10 @@ struct CompiledRequest {
 // scene problems are a RenderFailure.
 std::variant<CompiledRequest, RenderFailure> compile_request(const scene::SceneRequest& request,
                                                              const MultipassSettings& settings);
+
+// The executor's input for `compiled`: each surface shader's program, in turn on object 0, with its hidden
+// parameters' values. The programs point into `compiled`, which must outlive the result.
+std::vector<pass::ObjectProgram> object_programs(const CompiledRequest& compiled);
 
 // Renders `request` (its scene's first object with every surface shader in turn). Requires a current
 // gl::OffscreenContext. Shader, texture and scene problems are a RenderFailure; driver failures throw

@@ -32,7 +32,7 @@ foreach(case compile-paper-shaders-match-golden compile-precision-decides-the-cl
              compile-usage-errors-exit-2 compile-cost-model-time-saves-a-lighting-value-used-twice
              render-constant-colour-exact render-writes-stats-png-and-pass-dumps render-errors-leave-no-output
              render-light-shaders
-             render-every-paper-shader-at-every-precision
+             render-every-paper-shader-at-every-precision render-frames-report-warm-timing
              render-usage-errors-exit-2)
   add_test(NAME cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compile_render_test.sh $<TARGET_FILE:mpshade> ${case}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -233,6 +233,44 @@ PY
     run render --shader "$paper/leaves.isl" --precision fp32 -o "$work/x.exr" --size 64
     [[ $status -eq 1 ]] || fail "bad --size exited $status"
     grep -q -- '--size' "$err" || fail "error does not name --size" ;;
+  render-frames-report-warm-timing)
+    # --frames N: one cold frame, then N timed warm frames. Times are never asserted (the machine is shared);
+    # what must hold is the bookkeeping: N frames listed, min <= median <= max with the median one of the
+    # measured times (nearest rank), every frame filling the same pixels as the per-pass counts add up to,
+    # and the rate computed from the median.
+    printf 'surface t() {\n  FB = texture("ramp");\n  FB *= diffuse();\n  FB += .25;\n}\n' >"$work/t.isl"
+    for frames in 1 5; do
+      args=(--frames "$frames")
+      [[ $frames -eq 1 ]] && args=()  # the default is one timed frame
+      run render --shader "$work/t.isl" --light distant:0,0,1 --precision fp32 --size 32x32 -o "$work/t.exr" \
+        --stats "$work/t.json" "${args[@]}"
+      [[ $status -eq 0 ]] || fail "render --frames $frames exited $status"
+      python3 - "$work/t.json" "$frames" <<'PY' || fail "--frames $frames: stats fields missing or inconsistent"
+import json, sys
+s = json.load(open(sys.argv[1]))
+n = int(sys.argv[2])
+f = s["frame"]
+assert f["timed_frames"] == n and len(s["timed"]) == n, (f["timed_frames"], len(s["timed"]))
+for key in ("wall_ms", "gpu_ms"):
+    spread = f[key]
+    assert spread["min"] <= spread["median"] <= spread["max"], (key, spread)
+    times = [frame[key] for frame in s["timed"]]
+    assert spread["min"] == min(times) and spread["max"] == max(times), (key, spread, times)
+    assert spread["median"] == sorted(times)[(n + 1) // 2 - 1], (key, spread, times)  # nearest rank
+assert f["pixels"] > 0 and f["pixels"] == sum(p["pixels"] for p in s["passes"]), f
+assert all(frame["pixels"] == f["pixels"] for frame in s["timed"]), s["timed"]
+assert abs(f["mpix_filled"] - f["pixels"] / 1e6) < 1e-12
+median_s = f["wall_ms"]["median"] / 1e3
+assert abs(f["mpix_per_second"] - f["mpix_filled"] / median_s) <= 1e-9 * f["mpix_per_second"]
+assert abs(f["frames_per_second"] - 1 / median_s) <= 1e-9 * f["frames_per_second"]
+assert f["pass_count"] == len(s["passes"]) > 0, s["passes"]
+cold = s["cold_frame"]
+assert cold["wall_ms"] > 0 and cold["gpu_ms"] >= 0 and s["compile_ms"] > 0, (cold, s["compile_ms"])
+PY
+    done
+    run render --shader "$work/t.isl" --precision fp32 -o "$work/u.exr" --frames 0
+    [[ $status -eq 2 ]] || fail "--frames 0 exited $status"
+    grep -q -- '--frames' "$err" || fail "usage error does not name --frames" ;;
   *) echo "unknown case $case_name"; exit 2 ;;
 esac
 echo "PASS: $case_name"

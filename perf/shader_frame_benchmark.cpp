@@ -1,0 +1,110 @@
+// Warm frame time of whole shaders: the five shaders of Peercy et al. 2000 Table 1 (celtic, leaves, bump,
+// shipRockRot, toon, as ported in corpus/published) and twelve corpus tests chosen for spread (lighting,
+// light shaders, varying loops and nested ifs, many live texture variables, long chains, lookup tables,
+// two shaders in turn), each at 512 × 512 and each precision. Every iteration is one warm frame of the
+// executor (the cold first frame and llvmpipe's JIT are outside the timing), read-back included.
+// Counters: passes (the compiler's, per frame, pre-pass aside), MPix_filled (fragments written over all
+// passes, occlusion queries), texture_MiB (texture variables, tables and the copy scratch), fps and
+// MPix_per_s from the wall time, gpu_ms (GL_TIME_ELAPSED of the frame). ci/main prints the Table 1 rows.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "core/gl/pass_executor.h"
+#include "core/scene/texture.h"
+#include "perf/benchmark_main.h"
+#include "perf/corpus_cases.h"
+#include "perf/pass_programs.h"
+
+namespace {
+
+using namespace mpshade;
+using Clock = std::chrono::steady_clock;
+
+constexpr int frame_size = 512;
+
+struct ShaderCase {
+  const char* name;  // the benchmark's name
+  const char* test;  // below corpus/
+};
+
+// Table 1 of the paper, in its order.
+const ShaderCase table1[] = {{"celtic", "published/paper_celtic_sphere"},
+                             {"leaves", "published/paper_leaves_f0"},
+                             {"bump", "published/paper_bump_quad"},
+                             {"shipRockRot", "published/paper_shiprockrot_f0"},
+                             {"toon", "published/paper_toon_sphere"}};
+
+const ShaderCase spread[] = {{"diffuse_sphere", "smoke/diffuse_sphere"},
+                             {"two_shaders_in_turn", "smoke/two_shaders_in_turn"},
+                             {"marble_sphere", "published/paper_marble_sphere"},
+                             {"project_on_cylinder", "lighting/0240_project_noise_identity_on_cylinder"},
+                             {"spot_light_shader", "lights/light_shader_spot_falloff"},
+                             {"dot_length", "varying_floats/dot_length"},
+                             {"varying_while_loop", "control/0175_while_grow_below_12_16"},
+                             {"varying_if_depth7", "control/0075_varying_if_depth7_with_else_0"},
+                             {"eight_lights", "stress/0027_eight_lights_120_statements_0"},
+                             {"live_variables_32", "stress/0026_live_variables_32"},
+                             {"chain_400", "stress/0012_chain_400_pattern0"},
+                             {"generated_125ops", "generated/0160_program_125ops_quad"}};
+
+void shader_frame(benchmark::State& state, std::string test, Precision precision) {
+  perf::benchmark_context();
+  auto loaded = perf::load_case(perf::source_corpus() + "/" + test + ".shader_test", frame_size);
+  if (const auto* error = std::get_if<std::string>(&loaded)) {
+    state.SkipWithError(error->c_str());
+    return;
+  }
+  auto compiled = perf::compile_case(std::get<perf::LoadedCase>(loaded), precision);
+  if (const auto* error = std::get_if<std::string>(&compiled)) {
+    state.SkipWithError(error->c_str());
+    return;
+  }
+  const perf::CompiledCase& shader = *std::get<std::unique_ptr<perf::CompiledCase>>(compiled);
+  gl::PassExecutor executor(shader.compiled.scene, scene::builtin_texture);
+  gl::ExecutionOptions options;
+  options.precision = precision;
+  gl::FrameResult cold = executor.run(shader.objects, options);  // JIT and first touch, untimed
+
+  double seconds = 0, gpu_milliseconds = 0;
+  for (auto _ : state) {
+    const Clock::time_point start = Clock::now();
+    gl::FrameResult frame = executor.run(shader.objects, options);
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    benchmark::DoNotOptimize(frame.pixels.data());
+    state.SetIterationTime(elapsed);
+    seconds += elapsed;
+    gpu_milliseconds += frame.statistics.gpu_milliseconds;
+  }
+  const double iterations = static_cast<double>(state.iterations());
+  int passes = 0;
+  for (const pass::ObjectProgram& object : shader.objects) passes += static_cast<int>(object.program->passes.size());
+  const double mpix = static_cast<double>(cold.statistics.pixels_touched) / 1e6;
+  state.counters["passes"] = passes;
+  state.counters["MPix_filled"] = mpix;
+  state.counters["texture_MiB"] = static_cast<double>(cold.statistics.texture_bytes) / (1024.0 * 1024.0);
+  state.counters["fps"] = iterations / seconds;
+  state.counters["MPix_per_s"] = mpix * iterations / seconds;
+  state.counters["gpu_ms"] = gpu_milliseconds / iterations;
+}
+
+void register_set(const char* prefix, const ShaderCase* begin, const ShaderCase* end) {
+  for (Precision precision : all_precisions)
+    for (const ShaderCase* c = begin; c != end; ++c) {
+      std::string name = std::string(prefix) + "/" + c->name + "/" + std::string(precision_name(precision)) + "/" +
+                         std::to_string(frame_size);
+      benchmark::RegisterBenchmark(name.c_str(), shader_frame, std::string(c->test), precision)
+          ->Unit(benchmark::kMillisecond)
+          ->UseManualTime();
+    }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  register_set("table1", std::begin(table1), std::end(table1));
+  register_set("corpus", std::begin(spread), std::end(spread));
+  return mpshade::perf::run_registered_benchmarks(argc, argv);
+}
