@@ -20,6 +20,7 @@
 #include "core/image/image.h"
 #include "core/image/image_io.h"
 #include "core/render/multipass_render.h"
+#include "core/support/internal_error.h"
 #include "core/support/quantiles.h"
 #include "core/support/text_file.h"
 #include "core/textures/texture_files.h"
@@ -57,7 +58,8 @@ nlohmann::json statistics_json(const render::MultipassRendering& rendering, cons
   const gl::FrameStatistics& cold = rendering.statistics;
   const gl::FrameStatistics& last = rendering.timed_frames.empty() ? cold : rendering.timed_frames.back();
   nlohmann::json passes = nlohmann::json::array();
-  for (const gl::PassStatistics& p : last.passes) {
+  MPSHADE_ASSERT(rendering.per_pass.has_value(), "render --stats without the per-pass frame");
+  for (const gl::PassStatistics& p : rendering.per_pass->passes) {
     passes.push_back({{"pass", p.pass_index},
                       {"kind", p.kind},
                       {"file", p.origin.file},
@@ -124,6 +126,10 @@ int run_render(const RenderOptions& options, bool scene_flags) {
   settings.check_gl_after_every_pass = options.check_gl;
   settings.max_texture_bytes = static_cast<long long>(options.max_texture_mb * 1024 * 1024);
   settings.timed_frames = options.frames;
+  // Without --stats nothing is reported: the frames run without queries. With it, the timed frames count
+  // fragments and time the frame, and one more frame times each pass.
+  settings.statistics = options.stats_path.empty() ? gl::StatisticsLevel::none : gl::StatisticsLevel::frame;
+  settings.per_pass_statistics = !options.stats_path.empty();
   int dumped = 0;
   if (!options.dump_directory.empty()) {
     settings.after_pass = [&](int pass_index, const pass::SourceOrigin& origin, const gl::RenderTarget& target) {
@@ -147,8 +153,7 @@ int run_render(const RenderOptions& options, bool scene_flags) {
     image::write_exr(rendering.image, options.output);
     if (!options.png.empty()) image::write_png(rendering.image, options.png);
     if (!options.stats_path.empty()) {
-      if (!write_text_file_atomically(options.stats_path,
-                                      statistics_json(rendering, scene, precision).dump(2) + "\n"))
+      if (!write_text_file_atomically(options.stats_path, statistics_json(rendering, scene, precision).dump(2) + "\n"))
         return error("--stats '" + options.stats_path + "': cannot write");
     }
   } catch (const gl::GlError& failure) {
@@ -184,8 +189,8 @@ Command add_render_command(CLI::App& parent) {
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   app->add_option("--stats", options->stats_path,
-                  "Write per-pass statistics (of the last timed frame), warm-frame timing, the cold frame and the "
-                  "compile time as JSON")
+                  "Write warm-frame timing, the cold frame, the compile time and per-pass statistics (of one more "
+                  "frame, in which each pass waits for its own timer) as JSON")
       ->type_name("OUT.json");
   app->add_option("--dump-passes", options->dump_directory, "Write the framebuffer after every pass as EXR into DIR")
       ->type_name("DIR");

@@ -18,31 +18,6 @@ namespace mpshade::perf {
 
 namespace {
 
-const char* mesh_vertex = R"(#version 450 compatibility
-layout(location = 0) in vec3 in_position;
-layout(location = 1) in vec3 in_normal;
-layout(location = 3) in vec2 in_texcoord;
-uniform mat4 world_to_clip;
-invariant gl_Position;
-out vec3 v_position;
-out vec3 v_normal;
-out vec2 v_texcoord;
-void main() {
-  v_position = in_position;
-  v_normal = in_normal;
-  v_texcoord = in_texcoord;
-  gl_Position = world_to_clip * vec4(in_position, 1.0);
-}
-)";
-
-// A full-box rectangle from gl_VertexID, as the executor's box passes draw.
-const char* box_vertex = R"(#version 450 compatibility
-uniform vec4 rectangle;
-void main() {
-  gl_Position = vec4((gl_VertexID & 1) != 0 ? rectangle.z : rectangle.x, (gl_VertexID & 2) != 0 ? rectangle.w : rectangle.y, 0.0, 1.0);
-}
-)";
-
 const char* header =
     "#version 450 compatibility\nin vec3 v_position;\nin vec3 v_normal;\nin vec2 v_texcoord;\nout vec4 colour;\n";
 
@@ -151,7 +126,7 @@ struct BareFrame::State {
   float eye[3];
   gl::RenderTarget target;
   gl::MeshBuffer mesh;
-  gl::InternalProgram prepass{"bare pre-pass", mesh_vertex, fragment_for(PassKind::constant)};
+  gl::InternalProgram prepass{"bare pre-pass", gl::mesh_pass_vertex_source(), fragment_for(PassKind::constant)};
   gl::InternalProgram program;
   gl::TextureObject noise{*scene::builtin_texture("noise")};
   gl::TextureObject sky{*scene::builtin_texture("sky")};
@@ -168,7 +143,8 @@ struct BareFrame::State {
             static_cast<float>(scene.camera.eye.z)},
         target(precision, scene.width, scene.height),
         mesh(world_mesh),
-        program("bare " + std::string(kind_name(kind_in)), draws_mesh(kind_in) ? mesh_vertex : box_vertex,
+        program("bare " + std::string(kind_name(kind_in)),
+                draws_mesh(kind_in) ? gl::mesh_pass_vertex_source() : gl::rectangle_pass_vertex_source(),
                 fragment_for(kind_in)) {
     scratch = texture_at(precision, width, height, GL_NEAREST);
     table = texture_at(precision, 256, 1, GL_LINEAR);

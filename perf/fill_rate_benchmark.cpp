@@ -38,9 +38,11 @@ void fill_rate(benchmark::State& state, PassKind kind, Precision precision, int 
   perf::BareFrame bare(scene, kind, precision);
   gl::ExecutionOptions options;
   options.precision = precision;
+  options.statistics = gl::StatisticsLevel::frame;
 
   // Warm-up frames (llvmpipe's JIT, first touch of every texture), and the check that both sides fill alike.
   gl::FrameResult first = executor.run(objects, options);
+  options.statistics = gl::StatisticsLevel::none;  // timed frames: no queries, as a user's render without --stats
   const long long executor_pixels = first.statistics.passes.back().pixels_touched;
   const long long bare_pixels = bare.run(passes_per_frame);
   if (executor_pixels != bare_pixels) {

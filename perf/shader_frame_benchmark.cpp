@@ -5,7 +5,8 @@
 // executor (the cold first frame and llvmpipe's JIT are outside the timing), read-back included.
 // Counters: passes (the compiler's, per frame, pre-pass aside), MPix_filled (fragments written over all
 // passes, occlusion queries), texture_MiB (texture variables, tables and the copy scratch), fps and
-// MPix_per_s from the wall time, gpu_ms (GL_TIME_ELAPSED of the frame). ci/main prints the Table 1 rows.
+// MPix_per_s from the wall time, gpu_ms (GL_TIME_ELAPSED of the frame). Timed frames run without queries; the
+// counts and the GPU time come from one untimed warm frame with them. ci/main prints the Table 1 rows.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -66,9 +67,13 @@ void shader_frame(benchmark::State& state, std::string test, Precision precision
   gl::PassExecutor executor(shader.compiled.scene, scene::builtin_texture);
   gl::ExecutionOptions options;
   options.precision = precision;
-  gl::FrameResult cold = executor.run(shader.objects, options);  // JIT and first touch, untimed
+  options.statistics = gl::StatisticsLevel::frame;
+  executor.run(shader.objects, options);  // cold: JIT and first touch, untimed
+  // One warm frame with fragment counts and the frame timer, untimed; the timed frames run without queries.
+  const gl::FrameResult counted = executor.run(shader.objects, options);
+  options.statistics = gl::StatisticsLevel::none;
 
-  double seconds = 0, gpu_milliseconds = 0;
+  double seconds = 0;
   for (auto _ : state) {
     const Clock::time_point start = Clock::now();
     gl::FrameResult frame = executor.run(shader.objects, options);
@@ -76,18 +81,17 @@ void shader_frame(benchmark::State& state, std::string test, Precision precision
     benchmark::DoNotOptimize(frame.pixels.data());
     state.SetIterationTime(elapsed);
     seconds += elapsed;
-    gpu_milliseconds += frame.statistics.gpu_milliseconds;
   }
   const double iterations = static_cast<double>(state.iterations());
   int passes = 0;
   for (const pass::ObjectProgram& object : shader.objects) passes += static_cast<int>(object.program->passes.size());
-  const double mpix = static_cast<double>(cold.statistics.pixels_touched) / 1e6;
+  const double mpix = static_cast<double>(counted.statistics.pixels_touched) / 1e6;
   state.counters["passes"] = passes;
   state.counters["MPix_filled"] = mpix;
-  state.counters["texture_MiB"] = static_cast<double>(cold.statistics.texture_bytes) / (1024.0 * 1024.0);
+  state.counters["texture_MiB"] = static_cast<double>(counted.statistics.texture_bytes) / (1024.0 * 1024.0);
   state.counters["fps"] = iterations / seconds;
   state.counters["MPix_per_s"] = mpix * iterations / seconds;
-  state.counters["gpu_ms"] = gpu_milliseconds / iterations;
+  state.counters["gpu_ms"] = counted.statistics.gpu_milliseconds;
 }
 
 void register_set(const char* prefix, const ShaderCase* begin, const ShaderCase* end) {

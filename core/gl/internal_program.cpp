@@ -1,6 +1,7 @@
 // Compiles and links internal GLSL programs, turning driver logs into internal errors.
 #include "core/gl/internal_program.h"
 
+#include <cstring>
 #include <vector>
 
 #include "core/gl/gl_api.h"
@@ -55,7 +56,68 @@ InternalProgram::~InternalProgram() { glDeleteProgram(program_); }
 
 void InternalProgram::use() const { glUseProgram(program_); }
 
-int InternalProgram::uniform(const char* name) const { return glGetUniformLocation(program_, name); }
+InternalProgram::Uniform& InternalProgram::uniform_entry(const char* name) const {
+  auto found = uniforms_.find(std::string_view(name));
+  if (found != uniforms_.end()) return found->second;
+  Uniform entry;
+  entry.location = glGetUniformLocation(program_, name);
+  return uniforms_.emplace(name, entry).first->second;
+}
+
+int InternalProgram::uniform(const char* name) const { return uniform_entry(name).location; }
+
+bool InternalProgram::unchanged(Uniform& entry, const float* values, std::size_t count) const {
+  if (entry.location < 0) return true;  // removed by the compiler: nothing to set
+  if (entry.value.size() == count && std::memcmp(entry.value.data(), values, count * sizeof(float)) == 0) return true;
+  entry.value.assign(values, values + count);
+  return false;
+}
+
+void InternalProgram::set_float(const char* name, float value) const {
+  Uniform& entry = uniform_entry(name);
+  if (!unchanged(entry, &value, 1)) glProgramUniform1f(program_, entry.location, value);
+}
+
+void InternalProgram::set_int(const char* name, int value) const {
+  Uniform& entry = uniform_entry(name);
+  const auto as_float = static_cast<float>(value);  // exact for the small integers (units, flags) we set
+  if (!unchanged(entry, &as_float, 1)) glProgramUniform1i(program_, entry.location, value);
+}
+
+void InternalProgram::set_vectors(const char* name, int components, int count, const float* values) const {
+  Uniform& entry = uniform_entry(name);
+  if (unchanged(entry, values, static_cast<std::size_t>(components * count))) return;
+  switch (components) {
+    case 3: glProgramUniform3fv(program_, entry.location, count, values); break;
+    case 4: glProgramUniform4fv(program_, entry.location, count, values); break;
+    default: MPSHADE_UNREACHABLE("uniform vectors of 3 or 4 components");
+  }
+}
+
+void InternalProgram::set_matrix(const char* name, const float* column_major) const {
+  Uniform& entry = uniform_entry(name);
+  if (!unchanged(entry, column_major, 16))
+    glProgramUniformMatrix4fv(program_, entry.location, 1, GL_FALSE, column_major);
+}
+
+namespace {
+std::map<std::string, std::unique_ptr<InternalProgram>>& shared_programs() {
+  static std::map<std::string, std::unique_ptr<InternalProgram>> programs;
+  return programs;
+}
+}  // namespace
+
+const InternalProgram& shared_program(const std::string& name, const std::string& vertex_source,
+                                      const std::string& fragment_source) {
+  std::string key = vertex_source + '\0' + fragment_source;
+  auto& programs = shared_programs();
+  auto found = programs.find(key);
+  if (found != programs.end()) return *found->second;
+  return *programs.emplace(std::move(key), std::make_unique<InternalProgram>(name, vertex_source, fragment_source))
+              .first->second;
+}
+
+void release_shared_programs() { shared_programs().clear(); }
 
 LazyProgram::LazyProgram(std::string name, std::string vertex_source, std::string fragment_source)
     : name_(std::move(name)), vertex_source_(std::move(vertex_source)), fragment_source_(std::move(fragment_source)) {}
@@ -63,7 +125,7 @@ LazyProgram::LazyProgram(std::string name, std::string vertex_source, std::strin
 LazyProgram::~LazyProgram() = default;
 
 const InternalProgram& LazyProgram::operator*() const {
-  if (!program_) program_ = std::make_unique<InternalProgram>(name_, vertex_source_, fragment_source_);
+  if (!program_) program_ = &shared_program(name_, vertex_source_, fragment_source_);
   return *program_;
 }
 

@@ -6,6 +6,7 @@
 
 #include "core/gl/gl_api.h"
 #include "core/gl/gl_error.h"
+#include "core/gl/internal_program.h"
 
 namespace mpshade::gl {
 
@@ -69,6 +70,7 @@ OffscreenContext::OffscreenContext() : state_(std::make_unique<State>()) {
 }
 
 OffscreenContext::~OffscreenContext() {
+  if (state_ && state_->context) release_shared_programs();  // while the context is still current
   if (state_ && state_->context) {
     OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
     OSMesaDestroyContext(state_->context);

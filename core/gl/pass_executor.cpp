@@ -90,34 +90,37 @@ void main() {
 )";
 }
 
-// The formulas of refrender/lighting.h. pow(0, e) is spelled out because GLSL leaves pow(0, 0) undefined
-// while the reference (C's pow) gives 1.
-std::string lighting_fragment() {
-  return std::string(fragment_header) + R"(uniform int light_count;
-uniform vec3 light_colour[8];
-uniform vec4 light_vector[8];
-uniform vec3 eye;
-uniform vec3 to_viewer_orthographic;
-uniform bool orthographic;
-uniform bool specular_term;
-uniform float exponent;
-float power(float x, float e) { return x > 0.0 ? pow(x, e) : (e == 0.0 ? 1.0 : 0.0); }
-void main() {
-  vec3 n = normalize(v_normal);
-  vec3 v = orthographic ? to_viewer_orthographic : normalize(eye - v_position);
-  vec3 sum = vec3(0.0);
-  for (int i = 0; i < light_count; ++i) {
-    vec3 l = light_vector[i].w == 0.0 ? normalize(light_vector[i].xyz) : normalize(light_vector[i].xyz - v_position);
-    float n_dot_l = dot(n, l);
-    if (!specular_term) {
-      sum += light_colour[i] * max(0.0, n_dot_l);
-    } else if (n_dot_l > 0.0) {
-      sum += light_colour[i] * power(max(0.0, dot(n, normalize(l + v))), exponent);
-    }
+// The formulas of refrender/lighting.h, specialised to the lights a pass sums (their number and kinds are written
+// into the source, so the loop is unrolled and nothing is tested per fragment that the scene fixes) and to the term.
+// pow(0, e) is spelled out because GLSL leaves pow(0, 0) undefined while the reference (C's pow) gives 1. Each
+// light's operations are those of the general form, in the same order, so the specialisation changes no result.
+std::string lighting_fragment(bool specular, const std::vector<scene::Light>& lights, bool orthographic) {
+  std::string source = fragment_header;
+  const std::string count = std::to_string(lights.size());
+  if (!lights.empty())
+    source += "uniform vec3 light_colour[" + count + "];\nuniform vec4 light_vector[" + count + "];\n";
+  if (specular) {
+    source += orthographic ? "uniform vec3 to_viewer_orthographic;\n" : "uniform vec3 eye;\n";
+    source +=
+        "uniform float exponent;\n"
+        "float power(float x, float e) { return x > 0.0 ? pow(x, e) : (e "
+        "== 0.0 ? 1.0 : 0.0); }\n";
   }
-  colour = vec4(sum, 1.0);
-}
-)";
+  source += "void main() {\n  vec3 n = normalize(v_normal);\n";
+  if (specular)
+    source += orthographic ? "  vec3 v = to_viewer_orthographic;\n" : "  vec3 v = normalize(eye - v_position);\n";
+  source += "  vec3 sum = vec3(0.0);\n";
+  for (std::size_t i = 0; i < lights.size(); ++i) {
+    const std::string k = std::to_string(i);
+    source += "  {\n    vec3 l = normalize(light_vector[" + k + "].xyz" +
+              (lights[i].kind == scene::LightKind::distant ? ");\n" : " - v_position);\n");
+    source += "    float n_dot_l = dot(n, l);\n";
+    source += specular ? "    if (n_dot_l > 0.0) sum += light_colour[" + k +
+                             "] * power(max(0.0, dot(n, normalize(l + v))), exponent);\n"
+                       : "    sum += light_colour[" + k + "] * max(0.0, n_dot_l);\n";
+    source += "  }\n";
+  }
+  return source + "  colour = vec4(sum, 1.0);\n}\n";
 }
 
 std::string restore_fragment() {
@@ -256,12 +259,13 @@ void upload_matrix(const InternalProgram& program, const char* name, const scene
   // Row-major, row-vector matrices read column-major are GL's column-vector matrices (vector_math.h).
   float values[16];
   for (int i = 0; i < 16; ++i) values[i] = static_cast<float>(m[i / 4][i % 4]);
-  glUniformMatrix4fv(program.uniform(name), 1, GL_FALSE, values);
+  program.set_matrix(name, values);
 }
 
 void upload_colour(const InternalProgram& program, const char* name, const pass::Colour& c) {
-  glUniform4f(program.uniform(name), static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]),
-              static_cast<float>(c[3]));
+  const float values[4] = {static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]),
+                           static_cast<float>(c[3])};
+  program.set_vectors(name, 4, 1, values);
 }
 
 const char* pass_kind(const pass::Pass& pass) {
@@ -323,25 +327,52 @@ void check_texture_budget(const pass::PassProgram& program, const ExecutionOptio
                            "the image size or the precision, or save fewer varying variables at once");
 }
 
-// Owns GL textures and queries of one frame, so that an error thrown mid-frame (an unknown texture, a
-// loop past its bound) releases them instead of leaving them to the context's destruction.
-class FrameResources {
+// Owns GL textures, so that an error thrown mid-frame (an unknown texture, a loop past its bound) releases them
+// instead of leaving them to the context's destruction.
+class TextureList {
  public:
-  FrameResources() { glGenQueries(2, queries); }
-  ~FrameResources() {
-    glDeleteQueries(2, queries);
-    glDeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
-  }
-  FrameResources(const FrameResources&) = delete;
-  FrameResources& operator=(const FrameResources&) = delete;
+  TextureList() = default;
+  ~TextureList() { clear(); }
+  TextureList(const TextureList&) = delete;
+  TextureList& operator=(const TextureList&) = delete;
   GLuint keep(GLuint texture) {
-    textures.push_back(texture);
+    textures_.push_back(texture);
     return texture;
   }
-  GLuint queries[2] = {0, 0};
+  void clear() {
+    glDeleteTextures(static_cast<GLsizei>(textures_.size()), textures_.data());
+    textures_.clear();
+  }
+  std::size_t size() const { return textures_.size(); }
+  GLuint operator[](std::size_t index) const { return textures_[index]; }
 
  private:
-  std::vector<GLuint> textures;
+  std::vector<GLuint> textures_;
+};
+
+// Query objects reused frame after frame: a frame takes a fresh one for each pass it counts, so that no query is
+// reused before its result has been read (llvmpipe would have to finish the frame first).
+class QueryPool {
+ public:
+  QueryPool() = default;
+  ~QueryPool() {
+    if (!queries_.empty()) glDeleteQueries(static_cast<GLsizei>(queries_.size()), queries_.data());
+  }
+  QueryPool(const QueryPool&) = delete;
+  QueryPool& operator=(const QueryPool&) = delete;
+  void restart() { used_ = 0; }
+  GLuint next() {
+    if (used_ == queries_.size()) {
+      const std::size_t grown = std::max<std::size_t>(64, queries_.size() * 2);
+      queries_.resize(grown);
+      glGenQueries(static_cast<GLsizei>(grown - used_), queries_.data() + used_);
+    }
+    return queries_[used_++];
+  }
+
+ private:
+  std::vector<GLuint> queries_;
+  std::size_t used_ = 0;
 };
 
 }  // namespace
@@ -360,7 +391,6 @@ struct PassExecutor::State {
   LazyProgram texture{"texture", mesh_vertex_source, texture_fragment()};
   LazyProgram project{"project", mesh_vertex_source, project_fragment()};
   LazyProgram environment{"environment", mesh_vertex_source, environment_fragment()};
-  LazyProgram lighting{"lighting", mesh_vertex_source, lighting_fragment()};
   LazyProgram restore{"restore", mesh_vertex_source, restore_fragment()};
   LazyProgram restore_rectangle{"restore (bounding box)", rectangle_vertex_source, restore_fragment()};
   LazyProgram colour_matrix{"colour matrix", rectangle_vertex_source, colour_matrix_fragment()};
@@ -368,6 +398,17 @@ struct PassExecutor::State {
   LazyProgram dependent_read{"dependent read", rectangle_vertex_source, dependent_read_fragment()};
   LazyProgram scale_bias{"scale and bias", rectangle_vertex_source, scale_bias_fragment()};
   GLuint empty_vertex_array = 0;
+
+  // Kept across frames (a frame allocates nothing the previous one had): the framebuffer, the copy scratch and the
+  // texture variables at the last frame's precision, and the query objects.
+  std::unique_ptr<RenderTarget> target;
+  TextureList frame_textures;              // [0] the copy scratch, then the texture variables
+  QueryPool count_queries, timer_queries;  // a query object keeps the target it was first used with
+  GLuint frame_timer = 0;
+
+  // What the GL holds now, so that a pass sets only what differs from the pass before it.
+  std::optional<pass::PassState> applied_state;
+  const InternalProgram* current_program = nullptr;
 
   State(const scene::Scene& scene_in, scene::TextureResolver resolver)
       : scene(scene_in), resolve_texture(std::move(resolver)) {
@@ -381,8 +422,35 @@ struct PassExecutor::State {
       meshes.push_back(std::make_unique<MeshBuffer>(mesh));
     }
     glGenVertexArrays(1, &empty_vertex_array);
+    glGenQueries(1, &frame_timer);
   }
-  ~State() { glDeleteVertexArrays(1, &empty_vertex_array); }
+  ~State() {
+    glDeleteVertexArrays(1, &empty_vertex_array);
+    glDeleteQueries(1, &frame_timer);
+  }
+
+  // The framebuffer and `variables` texture variables at `precision`, made on first need.
+  void prepare_frame_storage(Precision precision, int variables) {
+    if (!target || target->precision() != precision) {
+      target = std::make_unique<RenderTarget>(precision, scene.width, scene.height);
+      frame_textures.clear();
+    }
+    while (frame_textures.size() < static_cast<std::size_t>(variables) + 1)
+      frame_textures.keep(new_texture(precision, scene.width, scene.height, GL_NEAREST));
+  }
+  GLuint scratch() const { return frame_textures[0]; }
+  GLuint variable(int index) const { return frame_textures[static_cast<std::size_t>(index) + 1]; }
+
+  void apply(const pass::PassState& state) {
+    if (applied_state && *applied_state == state) return;
+    apply_state(state);
+    applied_state = state;
+  }
+  void use(const InternalProgram& program) {
+    if (current_program == &program) return;
+    program.use();
+    current_program = &program;
+  }
 
   const TextureObject& texture_named(const std::string& name, int pass_index) {
     auto found = textures.find(name);
@@ -396,24 +464,39 @@ struct PassExecutor::State {
 
   void draw_rectangle(const InternalProgram& program, const scene::ScreenRectangle& r) const {
     double w = scene.width, h = scene.height;
-    glUniform4f(program.uniform("rectangle"), static_cast<float>(2 * r.x0 / w - 1),
-                static_cast<float>(2 * r.y0 / h - 1), static_cast<float>(2 * r.x1 / w - 1),
-                static_cast<float>(2 * r.y1 / h - 1));
+    const float corners[4] = {static_cast<float>(2 * r.x0 / w - 1), static_cast<float>(2 * r.y0 / h - 1),
+                              static_cast<float>(2 * r.x1 / w - 1), static_cast<float>(2 * r.y1 / h - 1)};
+    program.set_vectors("rectangle", 4, 1, corners);
     glBindVertexArray(empty_vertex_array);
     glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
     glBindVertexArray(0);
   }
 
-  void use_mesh_program(const InternalProgram& program) const {
-    program.use();
+  void use_mesh_program(const InternalProgram& program) {
+    use(program);
     upload_matrix(program, "world_to_clip", world_to_clip);
   }
 
-  void upload_lights(const InternalProgram& program, const pass::Lighting& term) const {
+  // The lighting program specialised to the lights `term` sums, current, with their uniforms set.
+  void use_lighting(const pass::Lighting& term) {
+    const std::vector<scene::Light> lights = pass::selected_lights(term.term, term.selection, scene.lights);
+    MPSHADE_ASSERT(lights.size() <= static_cast<std::size_t>(max_lights),
+                   "more than 8 direct lights reached the executor");
+    const bool specular = term.term == pass::LightingTerm::specular;
+    const bool orthographic = scene.camera.projection == scene::Projection::orthographic;
+    const InternalProgram& program =
+        shared_program(specular ? "lighting (specular)" : "lighting (diffuse)", mesh_vertex_source,
+                       lighting_fragment(specular, lights, orthographic));
+    use_mesh_program(program);
+    upload_lights(program, term, lights);
+  }
+
+  void upload_lights(const InternalProgram& program, const pass::Lighting& term,
+                     const std::vector<scene::Light>& lights) const {
     float colours[max_lights * 3] = {};
     float vectors[max_lights * 4] = {};
     int count = 0;
-    for (const scene::Light& light : pass::selected_lights(term.term, term.selection, scene.lights)) {
+    for (const scene::Light& light : lights) {
       MPSHADE_ASSERT(count < max_lights, "more than 8 direct lights reached the executor");
       colours[count * 3 + 0] = static_cast<float>(light.colour.x * light.intensity);
       colours[count * 3 + 1] = static_cast<float>(light.colour.y * light.intensity);
@@ -425,18 +508,20 @@ struct PassExecutor::State {
       vectors[count * 4 + 3] = light.kind == scene::LightKind::distant ? 0.0f : 1.0f;
       ++count;
     }
-    glUniform1i(program.uniform("light_count"), count);
-    glUniform3fv(program.uniform("light_colour"), max_lights, colours);
-    glUniform4fv(program.uniform("light_vector"), max_lights, vectors);
+    if (count > 0) {
+      program.set_vectors("light_colour", 3, count, colours);
+      program.set_vectors("light_vector", 4, count, vectors);
+    }
+    if (term.term != pass::LightingTerm::specular) return;
     const scene::Camera& camera = scene.camera;
-    glUniform3f(program.uniform("eye"), static_cast<float>(camera.eye.x), static_cast<float>(camera.eye.y),
-                static_cast<float>(camera.eye.z));
+    const float eye[3] = {static_cast<float>(camera.eye.x), static_cast<float>(camera.eye.y),
+                          static_cast<float>(camera.eye.z)};
+    program.set_vectors("eye", 3, 1, eye);
     scene::Vec3 to_viewer = scene::normalize(camera.eye - camera.target);
-    glUniform3f(program.uniform("to_viewer_orthographic"), static_cast<float>(to_viewer.x),
-                static_cast<float>(to_viewer.y), static_cast<float>(to_viewer.z));
-    glUniform1i(program.uniform("orthographic"), camera.projection == scene::Projection::orthographic);
-    glUniform1i(program.uniform("specular_term"), term.term == pass::LightingTerm::specular);
-    glUniform1f(program.uniform("exponent"), static_cast<float>(term.specular_exponent));
+    const float viewer[3] = {static_cast<float>(to_viewer.x), static_cast<float>(to_viewer.y),
+                             static_cast<float>(to_viewer.z)};
+    program.set_vectors("to_viewer_orthographic", 3, 1, viewer);
+    program.set_float("exponent", static_cast<float>(term.specular_exponent));
   }
 
   pass::Colour ambient_sum(const pass::Lighting& term) const {
@@ -450,6 +535,9 @@ struct PassExecutor::State {
   }
 };
 
+const char* mesh_pass_vertex_source() { return mesh_vertex_source; }
+const char* rectangle_pass_vertex_source() { return rectangle_vertex_source; }
+
 PassExecutor::PassExecutor(const scene::Scene& scene, scene::TextureResolver resolve_texture)
     : state_(std::make_unique<State>(scene, std::move(resolve_texture))) {
   check_gl_errors("PassExecutor: creating internal programs and meshes");
@@ -459,15 +547,16 @@ PassExecutor::~PassExecutor() = default;
 
 FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, const ExecutionOptions& options) {
   State& s = *state_;
+  const auto frame_start = std::chrono::steady_clock::now();
   const int width = s.scene.width, height = s.scene.height;
-  RenderTarget target(options.precision, width, height);
-  target.bind();
   FrameResult result;
 
-  // Texture variables and lookup tables live at the framebuffer's precision (DESIGN.md).
-  // Every texture a program names is resolved before any pass runs: an unknown one is reported before
-  // the frame has changed any GL state.
+  // Texture variables and lookup tables live at the framebuffer's precision (DESIGN.md). Every texture a program
+  // names is resolved before any pass runs: an unknown one is reported before the frame has changed any GL state.
+  int variables_needed = 0;
   for (const pass::ObjectProgram& object : objects) {
+    MPSHADE_ASSERT(object.program != nullptr, "object without a pass program");
+    variables_needed = std::max(variables_needed, object.program->texture_variable_count);
     for (size_t index = 0; index < object.program->passes.size(); ++index) {
       const pass::Pass& current = object.program->passes[index];
       std::string name;
@@ -481,10 +570,17 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
       if (!name.empty()) s.texture_named(name, static_cast<int>(index));
     }
   }
+  if (options.max_texture_bytes > 0) {
+    for (const pass::ObjectProgram& object : objects) check_texture_budget(*object.program, options, width, height);
+  }
 
-  FrameResources frame;
-  GLuint scratch = frame.keep(new_texture(options.precision, width, height, GL_NEAREST));
-  result.statistics.texture_bytes += bytes_per_texel(options.precision) * width * height;
+  s.prepare_frame_storage(options.precision, variables_needed);
+  const RenderTarget& target = *s.target;
+  target.bind();
+  const GLuint scratch = s.scratch();
+  const long long texel_bytes = bytes_per_texel(options.precision);
+  result.statistics.texture_bytes = texel_bytes * width * height * (1 + static_cast<long long>(variables_needed));
+  TextureList tables_of_frame;
 
   glDisable(GL_SCISSOR_TEST);
   glClearColor(static_cast<float>(options.background[0]), static_cast<float>(options.background[1]),
@@ -495,20 +591,23 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
   glClearDepth(1.0);
   glClearStencil(0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+  // Whatever ran before this frame (another executor, the G-buffer) may have changed state and program.
+  s.applied_state.reset();
+  s.current_program = nullptr;
 
-  GLuint* queries = frame.queries;
-  auto frame_start = std::chrono::steady_clock::now();
-
-  if (options.max_texture_bytes > 0) {
-    for (const pass::ObjectProgram& object : objects) check_texture_budget(*object.program, options, width, height);
-  }
+  const bool count_fragments = options.statistics != StatisticsLevel::none;
+  const bool time_each_pass = options.statistics == StatisticsLevel::per_pass;
+  s.count_queries.restart();
+  s.timer_queries.restart();
+  // Occlusion counts are read after the frame (pass statistics index, query), never while it runs.
+  std::vector<std::pair<std::size_t, GLuint>> pending_counts;
+  if (options.statistics == StatisticsLevel::frame) glBeginQuery(GL_TIME_ELAPSED, s.frame_timer);
 
   int previous_object_index = -1;
   for (const pass::ObjectProgram& object : objects) {
-    MPSHADE_ASSERT(object.program != nullptr, "object without a pass program");
-    // Surface shaders applied in turn to one object are consecutive programs of the same object: only the
-    // first draws the pre-pass. (A second pre-pass would fail its LESS depth test against the first one's
-    // depth everywhere, leave the coverage bit clear, and mask out every pass of the later shader.)
+    // Surface shaders applied in turn to one object are consecutive programs of the same object: only the first draws
+    // the pre-pass. (A second pre-pass would fail its LESS depth test against the first one's depth everywhere, leave
+    // the coverage bit clear, and mask out every pass of the later shader.)
     const bool same_object_as_before = object.object_index == previous_object_index;
     previous_object_index = object.object_index;
     MPSHADE_ASSERT(object.object_index >= 0 && static_cast<size_t>(object.object_index) < s.meshes.size(),
@@ -518,24 +617,21 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
     const MeshBuffer& mesh = *s.meshes[static_cast<size_t>(object.object_index)];
     const scene::ScreenRectangle& box = s.rectangles[static_cast<size_t>(object.object_index)];
 
-    std::vector<GLuint> variables;
-    variables.reserve(static_cast<size_t>(program.texture_variable_count));
-    for (int v = 0; v < program.texture_variable_count; ++v)
-      variables.push_back(frame.keep(new_texture(options.precision, width, height, GL_NEAREST)));
     std::vector<GLuint> tables;
     for (const pass::LookupTable& table : program.lookup_tables) {
       MPSHADE_ASSERT(table.size >= 2, "lookup table '" + table.function + "' has fewer than two entries");
       std::vector<float> texels;
       for (int i = 0; i < table.size; ++i)
         for (size_t c = 0; c < 4; ++c) texels.push_back(static_cast<float>(table.entries[c][static_cast<size_t>(i)]));
-      GLuint texture = frame.keep(new_texture(options.precision, table.size, 1, GL_LINEAR));
+      GLuint texture = tables_of_frame.keep(new_texture(options.precision, table.size, 1, GL_LINEAR));
       glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, table.size, 1, GL_RGBA, GL_FLOAT, texels.data());
       tables.push_back(texture);
+      result.statistics.texture_bytes += texel_bytes * table.size;
     }
-    result.statistics.texture_bytes +=
-        bytes_per_texel(options.precision) * (static_cast<long long>(variables.size()) * width * height);
-    for (const pass::LookupTable& table : program.lookup_tables)
-      result.statistics.texture_bytes += bytes_per_texel(options.precision) * table.size;
+    auto variable = [&](int index) {
+      MPSHADE_ASSERT(index >= 0 && index < program.texture_variable_count, "use of an unallocated texture variable");
+      return s.variable(index);
+    };
 
     // Pre-pass: nearest depth of this object, and its visible pixels marked in the coverage bit.
     if (!same_object_as_before) {
@@ -552,7 +648,8 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
                          pass::StencilOperation::keep,
                          pass::StencilOperation::keep,
                          pass::StencilOperation::replace};
-      apply_state(prepass);
+      s.applied_state.reset();  // the clear above set the stencil write mask behind apply()'s back
+      s.apply(prepass);
       s.use_mesh_program(*s.constant);
       mesh.draw();
     }
@@ -561,19 +658,22 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
     int loop_start = -1;
     for (int index = 0; index < static_cast<int>(program.passes.size()); ++index) {
       const pass::Pass& current = program.passes[static_cast<size_t>(index)];
+      const bool is_query = std::holds_alternative<pass::QueryPass>(current);
       auto pass_start = std::chrono::steady_clock::now();
-      glBeginQuery(GL_SAMPLES_PASSED, queries[0]);
-      glBeginQuery(GL_TIME_ELAPSED, queries[1]);
+      const GLuint count_query = count_fragments || is_query ? s.count_queries.next() : 0;
+      const GLuint timer = time_each_pass ? s.timer_queries.next() : 0;
+      if (count_query != 0) glBeginQuery(GL_SAMPLES_PASSED, count_query);
+      if (timer != 0) glBeginQuery(GL_TIME_ELAPSED, timer);
       int next = index + 1;
       pass::SourceOrigin origin;
 
       if (const auto* geom = std::get_if<pass::GeomPass>(&current)) {
         origin = geom->origin;
-        apply_state(geom->state);
+        s.apply(geom->state);
         bool rectangle = geom->coverage == pass::Coverage::bounding_box_under_stencil;
         if (const auto* constant = std::get_if<pass::ConstantColour>(&geom->source)) {
           const InternalProgram& p = rectangle ? *s.constant_rectangle : *s.constant;
-          rectangle ? p.use() : s.use_mesh_program(p);
+          rectangle ? s.use(p) : s.use_mesh_program(p);
           pass::Colour value = constant->value;
           if (constant->parameter_slot >= 0) {
             MPSHADE_ASSERT(static_cast<size_t>(constant->parameter_slot) < object.hidden_parameters.size(),
@@ -583,37 +683,33 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
           upload_colour(p, "value", value);
           rectangle ? s.draw_rectangle(p, box) : mesh.draw();
         } else if (const auto* restore = std::get_if<pass::RestoreVariable>(&geom->source)) {
-          MPSHADE_ASSERT(
-              restore->texture_variable >= 0 && static_cast<size_t>(restore->texture_variable) < variables.size(),
-              "restore of an unallocated texture variable");
           const InternalProgram& p = rectangle ? *s.restore_rectangle : *s.restore;
-          rectangle ? p.use() : s.use_mesh_program(p);
+          rectangle ? s.use(p) : s.use_mesh_program(p);
           glActiveTexture(GL_TEXTURE0);
-          glBindTexture(GL_TEXTURE_2D, variables[static_cast<size_t>(restore->texture_variable)]);
-          glUniform1i(p.uniform("variable"), 0);
+          glBindTexture(GL_TEXTURE_2D, variable(restore->texture_variable));
+          p.set_int("variable", 0);
           rectangle ? s.draw_rectangle(p, box) : mesh.draw();
         } else {
           MPSHADE_ASSERT(!rectangle, "a bounding-box pass needs a source without geometric attributes");
           if (const auto* lookup = std::get_if<pass::TextureLookup>(&geom->source)) {
             s.use_mesh_program(*s.texture);
             s.texture_named(lookup->texture, index).bind(0);
-            glUniform1i(s.texture->uniform("image"), 0);
+            s.texture->set_int("image", 0);
             upload_matrix(*s.texture, "coordinate_matrix", lookup->coordinate_matrix);
             upload_colour(*s.texture, "modulate", lookup->modulate);
             mesh.draw();
           } else if (const auto* projective = std::get_if<pass::ProjectiveLookup>(&geom->source)) {
             s.use_mesh_program(*s.project);
             s.texture_named(projective->texture, index).bind(0);
-            glUniform1i(s.project->uniform("image"), 0);
+            s.project->set_int("image", 0);
             upload_matrix(*s.project, "projection_matrix", projective->projection_matrix);
             mesh.draw();
           } else if (const auto* environment = std::get_if<pass::EnvironmentLookup>(&geom->source)) {
             s.use_mesh_program(*s.environment);
             s.texture_named(environment->texture, index).bind(0);
-            glUniform1i(s.environment->uniform("image"), 0);
+            s.environment->set_int("image", 0);
             upload_matrix(*s.environment, "world_to_view", s.world_to_view);
-            glUniform1i(s.environment->uniform("orthographic"),
-                        s.scene.camera.projection == scene::Projection::orthographic);
+            s.environment->set_int("orthographic", s.scene.camera.projection == scene::Projection::orthographic);
             mesh.draw();
           } else if (const auto* lighting = std::get_if<pass::Lighting>(&geom->source)) {
             if (lighting->term == pass::LightingTerm::ambient) {
@@ -621,8 +717,7 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
               s.use_mesh_program(*s.constant);
               upload_colour(*s.constant, "value", s.ambient_sum(*lighting));
             } else {
-              s.use_mesh_program(*s.lighting);
-              s.upload_lights(*s.lighting, *lighting);
+              s.use_lighting(*lighting);
             }
             mesh.draw();
           }
@@ -634,11 +729,11 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
           glBindTexture(GL_TEXTURE_2D, scratch);
           glCopyTexSubImage2D(GL_TEXTURE_2D, 0, box.x0, box.y0, box.x0, box.y0, box.width(), box.height());
         }
-        apply_state(copy->state);
+        s.apply(copy->state);
         const InternalProgram* p = nullptr;
         if (const auto* m = std::get_if<pass::ColourMatrix>(&copy->operation)) {
           p = &*s.colour_matrix;
-          p->use();
+          s.use(*p);
           upload_matrix(*p, "matrix", m->matrix);
           if (m->bias_parameter_slot >= 0) {
             MPSHADE_ASSERT(static_cast<size_t>(m->bias_parameter_slot) < object.hidden_parameters.size(),
@@ -650,33 +745,31 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
         } else if (const auto* l = std::get_if<pass::ChannelLookup>(&copy->operation)) {
           MPSHADE_ASSERT(l->table >= 0 && static_cast<size_t>(l->table) < tables.size(), "lookup of an unknown table");
           p = &*s.lookup;
-          p->use();
+          s.use(*p);
           glActiveTexture(GL_TEXTURE1);
           glBindTexture(GL_TEXTURE_2D, tables[static_cast<size_t>(l->table)]);
-          glUniform1i(p->uniform("table"), 1);
-          glUniform1f(p->uniform("table_size"),
-                      static_cast<float>(program.lookup_tables[static_cast<size_t>(l->table)].size));
+          p->set_int("table", 1);
+          p->set_float("table_size", static_cast<float>(program.lookup_tables[static_cast<size_t>(l->table)].size));
         } else if (const auto* d = std::get_if<pass::DependentRead>(&copy->operation)) {
           p = &*s.dependent_read;
-          p->use();
+          s.use(*p);
           s.texture_named(d->texture, index).bind(1);
-          glUniform1i(p->uniform("image"), 1);
+          p->set_int("image", 1);
         } else if (const auto* sb = std::get_if<pass::ScaleBias>(&copy->operation)) {
           p = &*s.scale_bias;
-          p->use();
+          s.use(*p);
           upload_colour(*p, "scale", sb->scale);
           upload_colour(*p, "bias", sb->bias);
         }
         glActiveTexture(GL_TEXTURE0);
         glBindTexture(GL_TEXTURE_2D, scratch);
-        glUniform1i(p->uniform("framebuffer_copy"), 0);
+        p->set_int("framebuffer_copy", 0);
         s.draw_rectangle(*p, box);
       } else if (const auto* save = std::get_if<pass::CopyTexturePass>(&current)) {
         origin = save->origin;
-        MPSHADE_ASSERT(save->texture_variable >= 0 && static_cast<size_t>(save->texture_variable) < variables.size(),
-                       "save into an unallocated texture variable");
+        const GLuint into = variable(save->texture_variable);
         if (box.width() > 0) {
-          glBindTexture(GL_TEXTURE_2D, variables[static_cast<size_t>(save->texture_variable)]);
+          glBindTexture(GL_TEXTURE_2D, into);
           glCopyTexSubImage2D(GL_TEXTURE_2D, 0, box.x0, box.y0, box.x0, box.y0, box.width(), box.height());
         }
       } else if (const auto* query = std::get_if<pass::QueryPass>(&current)) {
@@ -687,8 +780,8 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
         counting.blend.enabled = false;
         counting.alpha_test.enabled = false;
         counting.depth.enabled = false;
-        apply_state(counting);
-        s.constant_rectangle->use();
+        s.apply(counting);
+        s.use(*s.constant_rectangle);
         s.draw_rectangle(*s.constant_rectangle, box);
       } else if (const auto* clear = std::get_if<pass::ClearPass>(&current)) {
         origin = clear->origin;
@@ -698,21 +791,26 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
         glClearStencil(0);
         glClear(GL_STENCIL_BUFFER_BIT);
         glDisable(GL_SCISSOR_TEST);
+        s.applied_state.reset();  // the stencil write mask changed behind apply()'s back
       }
 
-      glEndQuery(GL_TIME_ELAPSED);
-      glEndQuery(GL_SAMPLES_PASSED);
-      std::uint64_t samples = query_result(queries[0]);
-      std::uint64_t nanoseconds = query_result(queries[1]);
-      auto pass_end = std::chrono::steady_clock::now();
-      PassStatistics statistics{index,
-                                pass_kind(current),
-                                origin,
-                                static_cast<long long>(samples),
-                                static_cast<double>(nanoseconds) * 1e-6,
-                                std::chrono::duration<double, std::milli>(pass_end - pass_start).count()};
-      result.statistics.pixels_touched += statistics.pixels_touched;
-      result.statistics.gpu_milliseconds += statistics.gpu_milliseconds;
+      if (timer != 0) glEndQuery(GL_TIME_ELAPSED);
+      if (count_query != 0) glEndQuery(GL_SAMPLES_PASSED);
+      PassStatistics statistics{index, pass_kind(current), origin, 0, 0, 0};
+      // A query pass needs its count now (it decides the next pass); other counts wait for the frame's end.
+      std::uint64_t samples = 0;
+      if (is_query) {
+        samples = query_result(count_query);
+        statistics.pixels_touched = static_cast<long long>(samples);
+      } else if (count_query != 0) {
+        pending_counts.emplace_back(result.statistics.passes.size(), count_query);
+      }
+      if (timer != 0) {
+        statistics.gpu_milliseconds = static_cast<double>(query_result(timer)) * 1e-6;
+        statistics.wall_milliseconds =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - pass_start).count();
+        result.statistics.gpu_milliseconds += statistics.gpu_milliseconds;
+      }
       result.statistics.passes.push_back(statistics);
 
       if (const auto* query = std::get_if<pass::QueryPass>(&current)) {
@@ -738,12 +836,22 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
     }
   }
 
+  if (options.statistics == StatisticsLevel::frame) glEndQuery(GL_TIME_ELAPSED);
   glClampColor(GL_CLAMP_FRAGMENT_COLOR, GL_FALSE);
   apply_state({});
   glUseProgram(0);
+  s.applied_state.reset();
+  s.current_program = nullptr;
+  result.pixels = target.read_pixels();
+  for (const auto& [pass_index, query] : pending_counts) {
+    const auto samples = static_cast<long long>(query_result(query));
+    result.statistics.passes[pass_index].pixels_touched = samples;
+  }
+  for (const PassStatistics& p : result.statistics.passes) result.statistics.pixels_touched += p.pixels_touched;
+  if (options.statistics == StatisticsLevel::frame)
+    result.statistics.gpu_milliseconds = static_cast<double>(query_result(s.frame_timer)) * 1e-6;
   result.statistics.wall_milliseconds =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frame_start).count();
-  result.pixels = target.read_pixels();
   check_gl_errors("PassExecutor::run");
   return result;
 }

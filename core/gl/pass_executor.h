@@ -23,25 +23,34 @@ namespace mpshade::gl {
 // Varying conditionals may use the other seven bits.
 inline constexpr unsigned coverage_stencil_bit = 0x80;
 
+// What a frame measures besides its image (perf/README.md, "Where the executor's time goes").
+enum class StatisticsLevel {
+  none,      // no queries but a query pass's own: the frame as fast as the GL runs it
+  frame,     // fragments per pass (occlusion queries, read after the frame) and one GPU timer over the frame
+  per_pass,  // also GPU and wall time per pass: each pass then waits for its timer (llvmpipe rasterises a batch of
+             // passes tile by tile, so a pass's time exists only if the pass is its own batch)
+};
+
 struct PassStatistics {
   int pass_index = 0;
   std::string kind;  // "geom", "copy", "copytex", "query", "clear", "prepass"
   pass::SourceOrigin origin;
-  long long pixels_touched = 0;  // fragments that passed every test (occlusion query)
-  double gpu_milliseconds = 0;   // GL_TIME_ELAPSED
-  double wall_milliseconds = 0;  // host clock around the pass, including glFinish
+  long long pixels_touched = 0;  // fragments that passed every test (occlusion query); level frame and up
+  double gpu_milliseconds = 0;   // GL_TIME_ELAPSED; level per_pass only
+  double wall_milliseconds = 0;  // host clock around the pass, waiting for it; level per_pass only
 };
 
 struct FrameStatistics {
-  std::vector<PassStatistics> passes;
-  long long pixels_touched = 0;
-  double gpu_milliseconds = 0;
-  double wall_milliseconds = 0;
-  long long texture_bytes = 0;  // texture variables, lookup tables and the copy scratch texture
+  std::vector<PassStatistics> passes;  // every pass run, loop iterations included, at every level
+  long long pixels_touched = 0;        // level frame and up
+  double gpu_milliseconds = 0;         // level frame and up: the frame's timer, or the sum over the passes
+  double wall_milliseconds = 0;        // the whole of run(): clear, passes and read-back
+  long long texture_bytes = 0;         // texture variables, lookup tables and the copy scratch texture
 };
 
 struct ExecutionOptions {
   Precision precision = Precision::fp32;
+  StatisticsLevel statistics = StatisticsLevel::per_pass;
   pass::Colour background{0, 0, 0, 0};
   bool check_gl_after_every_pass = false;
   // Texture variables, lookup tables and the copy scratch may use at most this many bytes (0: no
@@ -56,9 +65,17 @@ struct FrameResult {
   FrameStatistics statistics;
 };
 
+// The vertex stage of every program that draws the mesh in a pass (an invariant position, so that depth EQUAL
+// matches the pre-pass) and of every program that draws an object's screen rectangle (uniform `rectangle`:
+// x0, y0, x1, y1 in normalised device coordinates). Public for perf/bare_gl.h, whose bare-OpenGL frames
+// must rasterise exactly the executor's fragments.
+const char* mesh_pass_vertex_source();
+const char* rectangle_pass_vertex_source();
+
 class PassExecutor {
  public:
-  // Requires a current OffscreenContext. Textures are resolved on first use and kept across frames.
+  // Requires a current OffscreenContext. Textures are resolved on first use and kept across frames, as are the
+  // framebuffer, the copy scratch and the texture variables (a frame allocates nothing it had before).
   PassExecutor(const scene::Scene& scene, scene::TextureResolver resolve_texture);
   ~PassExecutor();
   PassExecutor(const PassExecutor&) = delete;

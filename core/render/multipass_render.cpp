@@ -137,7 +137,8 @@ std::variant<MultipassRendering, RenderFailure> render_multipass(const scene::Sc
   }
 
   const std::vector<pass::ObjectProgram> objects = object_programs(compiled);
-  for (const pass::ObjectProgram& object : objects) rendering.pass_count += static_cast<int>(object.program->passes.size());
+  for (const pass::ObjectProgram& object : objects)
+    rendering.pass_count += static_cast<int>(object.program->passes.size());
 
   gl::PassExecutor executor(scene, resolve_texture);
   gl::ExecutionOptions execution;
@@ -145,6 +146,7 @@ std::variant<MultipassRendering, RenderFailure> render_multipass(const scene::Sc
   execution.check_gl_after_every_pass = settings.check_gl_after_every_pass;
   execution.max_texture_bytes = settings.max_texture_bytes;
   execution.after_pass = settings.after_pass;
+  execution.statistics = settings.statistics;
   gl::FrameResult frame;
   try {
     frame = executor.run(objects, execution);
@@ -152,6 +154,10 @@ std::variant<MultipassRendering, RenderFailure> render_multipass(const scene::Sc
     execution.after_pass = nullptr;
     for (int timed = 0; timed < settings.timed_frames; ++timed)
       rendering.timed_frames.push_back(executor.run(objects, execution).statistics);
+    if (settings.per_pass_statistics) {
+      execution.statistics = gl::StatisticsLevel::per_pass;
+      rendering.per_pass = executor.run(objects, execution).statistics;
+    }
   } catch (const gl::GlError&) {
     throw;
   } catch (const std::exception& failure) {

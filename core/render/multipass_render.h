@@ -5,6 +5,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -29,13 +30,20 @@ struct MultipassSettings {
   // Frames rendered again after the first (cold) one, for steady-state timing (render --frames). The first
   // frame pays llvmpipe's shader JIT and the first touch of every texture, so rates come from these.
   int timed_frames = 0;
+  // What the first and the timed frames measure: fragments per pass and a frame timer by default (the
+  // conformance runner reports them); `none` for the fastest frames.
+  gl::StatisticsLevel statistics = gl::StatisticsLevel::frame;
+  // One more warm frame, after the timed ones, with GPU and wall time per pass (render --stats): each of
+  // its passes waits for its own timer, so it is never one of the timed frames.
+  bool per_pass_statistics = false;
 };
 
 struct MultipassRendering {
-  image::Image image;              // top row first (of the first frame)
-  gl::FrameStatistics statistics;  // of the first frame: cold, it includes llvmpipe's shader JIT
+  image::Image image;                             // top row first (of the first frame)
+  gl::FrameStatistics statistics;                 // of the first frame: cold, it includes llvmpipe's shader JIT
   std::vector<gl::FrameStatistics> timed_frames;  // settings.timed_frames warm frames, in order
-  double compile_milliseconds = 0;                 // front end, lowering and selection of every shader
+  std::optional<gl::FrameStatistics> per_pass;    // the per-pass frame, when settings ask for it
+  double compile_milliseconds = 0;                // front end, lowering and selection of every shader
   int pass_count = 0;    // passes the compiler emitted, over all surface shaders (the executor's pre-pass aside)
   std::string messages;  // warnings from the compiler, if any
 };
