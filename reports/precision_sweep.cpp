@@ -133,12 +133,13 @@ PrecisionSweep summarise_sweep(const std::vector<CaseResult>& results, int worst
 }
 
 std::string sweep_markdown(const PrecisionSweep& sweep, const std::string& corpus) {
-  std::string out = "# Precision sweep\n\nCorpus `" + corpus + "`: " + std::to_string(sweep.tests) +
-                    " tests. Errors are against the fp64 reference (medians and 95th percentiles by nearest rank "
-                    "over the rendered cases); GPU time is GL_TIME_ELAPSED summed over the passes of the one (cold) frame "
-                    "each case renders, relative to fp32 over the tests run at every precision of the sweep: a cost "
-                    "comparison, not a frame rate (warm frame rates: `mpshade render --frames N --stats`, "
-                    "perf/shader_frame_benchmark).\n\n";
+  std::string out =
+      "# Precision sweep\n\nCorpus `" + corpus + "`: " + std::to_string(sweep.tests) +
+      " tests. Errors are against the fp64 reference (medians and 95th percentiles by nearest rank "
+      "over the rendered cases); GPU time is GL_TIME_ELAPSED summed over the passes of the one (cold) frame "
+      "each case renders, relative to fp32 over the tests run at every precision of the sweep: a cost "
+      "comparison, not a frame rate (warm frame rates: `mpshade render --frames N --stats`, "
+      "perf/shader_frame_benchmark).\n\n";
   out += "## What each precision costs and loses\n\n";
   out +=
       "| precision | cases | pass | divergence | fail | error | passes | MPix filled | GPU ms | GPU vs fp32 | "

@@ -50,11 +50,12 @@ class ConformanceCase : public testing::Test {
       for (const auto& [metric, value] : result.evaluation->metrics)
         metrics += "  " + std::string(testfile::metric_name(metric)) + " = " + std::to_string(value) + "\n";
     }
-    std::printf("%s at %s: %s, %d passes, %lld pixels filled; reference %.1f ms, compile + first frame %.1f ms, metrics %.1f ms\n%s",
-                id_.c_str(), std::string(precision_name(precision_)).c_str(),
-                std::string(case_status_name(result.status)).c_str(), result.pass_count, result.pixels_filled,
-                result.reference_milliseconds, result.render_milliseconds, result.metrics_milliseconds,
-                metrics.c_str());
+    std::printf(
+        "%s at %s: %s, %d passes, %lld pixels filled; reference %.1f ms, compile + first frame %.1f ms, metrics %.1f "
+        "ms\n%s",
+        id_.c_str(), std::string(precision_name(precision_)).c_str(),
+        std::string(case_status_name(result.status)).c_str(), result.pass_count, result.pixels_filled,
+        result.reference_milliseconds, result.render_milliseconds, result.metrics_milliseconds, metrics.c_str());
     if (result.status == CaseStatus::expected_divergence)
       std::printf("expected divergence: %s\n", result.divergence->c_str());
     if (result.status == CaseStatus::pass || result.status == CaseStatus::expected_divergence) return;
