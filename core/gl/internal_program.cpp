@@ -101,9 +101,11 @@ void InternalProgram::set_matrix(const char* name, const float* column_major) co
 }
 
 namespace {
+// Never destroyed: the context's destructor empties it, and a context that is itself a static object may be
+// destroyed after every other static of the process (a destroyed map would then be cleared).
 std::map<std::string, std::unique_ptr<InternalProgram>>& shared_programs() {
-  static std::map<std::string, std::unique_ptr<InternalProgram>> programs;
-  return programs;
+  static auto* programs = new std::map<std::string, std::unique_ptr<InternalProgram>>;
+  return *programs;
 }
 }  // namespace
 
