@@ -14,12 +14,19 @@ namespace {
 
 // CLI11 reports usage errors in several shapes; we print one "error:" line and one hint line.
 int report_usage_error(const CLI::App& app, const CLI::ParseError& error) {
+  // The deepest subcommand that was being parsed owns the options the user got wrong ("mpshade perf check").
   const CLI::App* failed = &app;
-  // The deepest subcommand that was being parsed owns the options the user got wrong.
-  for (const CLI::App* sub : app.get_subcommands()) {
-    if (sub->parsed()) failed = sub;
+  std::string where = "mpshade";
+  for (bool deeper = true; deeper;) {
+    deeper = false;
+    for (const CLI::App* sub : failed->get_subcommands()) {
+      if (!sub->parsed()) continue;
+      failed = sub;
+      where += " " + sub->get_name();
+      deeper = true;
+      break;
+    }
   }
-  std::string where = failed == &app ? "mpshade" : "mpshade " + failed->get_name();
   std::fprintf(stderr, "%s: error: %s\n", where.c_str(), error.what());
   std::fprintf(stderr, "hint: run '%s --help' for the options it takes\n", where.c_str());
   return mpshade::cli::exit_usage;

@@ -2,6 +2,11 @@
 # declare libraries, executables and GoogleTest suites the same way everywhere.
 
 set(MPSHADE_WARNING_FLAGS -Wall -Wextra -Wpedantic -Werror)
+# GCC 12 at -O3 (the release preset) reports a false -Wrestrict inside std::string's inlined copy (GCC bug
+# 105329), which -Werror turns into a failed build of core/support/internal_error.cpp.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  list(APPEND MPSHADE_WARNING_FLAGS $<$<CONFIG:Release>:-Wno-restrict>)
+endif()
 
 if(MPSHADE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -1,5 +1,28 @@
 # perf/: Google Benchmark suites (see README.md). Benchmarks land in build/bin and are not run by ./ci/test;
 # each has a short "nightly"-labelled ctest so that the nightly run keeps them working.
+
+# The perf tracking library behind `mpshade perf`: pass-count gate, history, regression check, dashboard.
+set(dashboard_asset_files ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/index.html ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/dashboard.js
+                          ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/dashboard.css)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/dashboard_assets.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/dashboard_assets.cpp
+          "-DASSETS=index.html|${CMAKE_CURRENT_SOURCE_DIR}/dashboard/index.html|dashboard.js|${CMAKE_CURRENT_SOURCE_DIR}/dashboard/dashboard.js|dashboard.css|${CMAKE_CURRENT_SOURCE_DIR}/dashboard/dashboard.css"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_text_files.cmake
+  DEPENDS ${dashboard_asset_files} ${CMAKE_CURRENT_SOURCE_DIR}/embed_text_files.cmake
+  COMMENT "Embedding the perf dashboard's page, script and styles"
+  VERBATIM)
+mpshade_add_library(mpshade_perf
+  SOURCES mann_whitney.cpp run_inputs.cpp pass_count_gate.cpp history_database.cpp regression_check.cpp dashboard.cpp
+          ${CMAKE_CURRENT_BINARY_DIR}/dashboard_assets.cpp
+  DEPENDS mpshade_support nlohmann_json::nlohmann_json
+  PRIVATE_DEPENDS mpshade_render mpshade_testfile mpshade_conformance_runner mpshade_reports SQLite::SQLite3 fmt::fmt)
+
+# The pass-count gate (issue 13): deterministic, a few seconds, so part of ./ci/test.
+add_test(NAME perf.passcount
+         COMMAND mpshade perf passcount --corpus corpus --baseline perf/baselines/passcounts.txt
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(perf.passcount PROPERTIES LABELS "unit;perf")
 add_executable(flip_benchmark flip_benchmark.cpp)
 mpshade_target_defaults(flip_benchmark)
 target_link_libraries(flip_benchmark PRIVATE mpshade_metrics benchmark::benchmark)
@@ -23,3 +46,8 @@ mpshade_target_defaults(cost_model_benchmark)
 target_link_libraries(cost_model_benchmark PRIVATE mpshade_render mpshade_gl benchmark::benchmark)
 add_test(NAME perf.cost_model_benchmark COMMAND cost_model_benchmark --benchmark_min_time=0.01)
 set_tests_properties(perf.cost_model_benchmark PROPERTIES LABELS "nightly;perf")
+
+# `benchmarks`: every *_benchmark executable of this folder, so that ci/nightly builds what it runs and no tests.
+get_property(perf_targets DIRECTORY PROPERTY BUILDSYSTEM_TARGETS)
+list(FILTER perf_targets INCLUDE REGEX "_benchmark$")
+add_custom_target(benchmarks DEPENDS ${perf_targets})

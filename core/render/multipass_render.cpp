@@ -90,6 +90,13 @@ std::variant<CompiledRequest, RenderFailure> compile_request(const scene::SceneR
   return compiled;
 }
 
+int pass_count(const CompiledRequest& compiled) {
+  int passes = 0;
+  for (const CompiledShader& shader : compiled.shaders)
+    passes += static_cast<int>(shader.selection.program.passes.size());
+  return passes;
+}
+
 std::variant<MultipassRendering, RenderFailure> render_multipass(const scene::SceneRequest& request,
                                                                  const MultipassSettings& settings,
                                                                  const scene::TextureResolver& resolve_texture) {
@@ -127,8 +134,8 @@ std::variant<MultipassRendering, RenderFailure> render_multipass(const scene::Sc
   objects.reserve(shaders.size());
   for (CompiledShader& shader : shaders) {
     objects.push_back(pass::ObjectProgram{0, &shader.selection.program, shader.lowered.hidden_parameter_values()});
-    rendering.pass_count += static_cast<int>(shader.selection.program.passes.size());
   }
+  rendering.pass_count = pass_count(compiled);
 
   gl::PassExecutor executor(scene, resolve_texture);
   gl::ExecutionOptions execution;

@@ -53,6 +53,10 @@ struct CompiledRequest {
 std::variant<CompiledRequest, RenderFailure> compile_request(const scene::SceneRequest& request,
                                                              const MultipassSettings& settings);
 
+// The passes the compiler emitted for a request, over all its surface shaders (MultipassRendering::pass_count;
+// `mpshade perf passcount` counts this without rendering).
+int pass_count(const CompiledRequest& compiled);
+
 // Renders `request` (its scene's first object with every surface shader in turn). Requires a current
 // gl::OffscreenContext. Shader, texture and scene problems are a RenderFailure; driver failures throw
 // gl::GlError (an internal problem, not the user's).

@@ -47,3 +47,20 @@ foreach(case conform-passing-corpus-exit-0-with-json-and-junit conform-failing-b
   add_test(NAME cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/conform_test.sh $<TARGET_FILE:mpshade> ${case})
   set_tests_properties(cli.${case} PROPERTIES LABELS "unit;cli;runner")
 endforeach()
+
+# mpshade perf (issue 13): the pass-count gate, the history, the regression check, the dashboard.
+foreach(case perf-check-twenty-percent-slowdown-exit-1-naming-it perf-check-identical-and-two-percent-shift-exit-0
+             perf-check-window-and-against perf-compare-two-files-and-too-few-repetitions
+             perf-record-malformed-file-stores-nothing perf-record-concurrent-records-all-land
+             perf-record-imports-passcount-conform-and-sweep perf-record-newer-schema-is-refused
+             perf-passcount-lowered-baseline-exit-1-naming-the-test perf-passcount-drops-pass-new-and-gone-are-reported
+             perf-usage-errors-exit-2-with-hint perf-help-for-every-subcommand perf-dashboard-writes-a-self-contained-site)
+  add_test(NAME cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/perf_test.sh $<TARGET_FILE:mpshade> ${case}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.${case} PROPERTIES LABELS "unit;cli;perf")
+endforeach()
+# Headless Chromium takes seconds and depends on the browser: nightly.
+add_test(NAME perf.dashboard_in_chromium
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/perf_test.sh $<TARGET_FILE:mpshade> perf-dashboard-draws-every-chart-in-chromium
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(perf.dashboard_in_chromium PROPERTIES LABELS "nightly;perf")
