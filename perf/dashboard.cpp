@@ -75,12 +75,16 @@ nlohmann::json pass_count_data(const HistoryDatabase& database, const std::vecto
     row["delta"] = delta[key] ? nlohmann::json(*delta[key]) : nlohmann::json(nullptr);
     rows.push_back(row);
   }
-  // Changed counts first (rises before falls), then by test.
-  std::stable_sort(rows.begin(), rows.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
-    auto rank = [](const nlohmann::json& row) {
-      if (row["delta"].is_null()) return 2;
-      int change = row["delta"].get<int>();
-      return change > 0 ? 0 : change < 0 ? 1 : 3;
+  // Counts that changed in the latest run first (rises before falls), then those changed earlier (most recent
+  // first), then the rest; by test within each group.
+  const long long first_run = totals.empty() ? 0 : totals.front()["run"].get<long long>();
+  std::stable_sort(rows.begin(), rows.end(), [first_run](const nlohmann::json& a, const nlohmann::json& b) {
+    auto rank = [first_run](const nlohmann::json& row) -> std::pair<int, long long> {
+      if (!row["delta"].is_null() && row["delta"].get<int>() > 0) return {0, 0};
+      if (!row["delta"].is_null() && row["delta"].get<int>() < 0) return {1, 0};
+      const long long since_run = row["changed_run"].get<long long>();
+      if (since_run != first_run) return {2, -since_run};
+      return {3, 0};
     };
     return rank(a) < rank(b);
   });

@@ -205,8 +205,9 @@
     const changed = counts.rows.filter((r) => r.delta !== 0).length;
     document.getElementById("passcount-table").appendChild(element("p", {},
         counts.rows.length + " counts in run #" + counts.run + "; " + changed +
-        " differ from the run before (listed first); 'last changed' is the run whose count first differed."));
-    wrapper.appendChild(table(["test", "target", "precision", "passes", "Δ vs previous run", "last changed in"], rows,
+        " differ from the run before (listed first, then the counts changed in earlier runs); 'count since' is " +
+        "the run from which the count holds."));
+    wrapper.appendChild(table(["test", "target", "precision", "passes", "Δ vs previous run", "count since"], rows,
                               (index) => (counts.rows[index].delta > 0 ? "regression"
                                           : counts.rows[index].delta < 0 ? "improvement" : "")));
     document.getElementById("passcount-table").appendChild(wrapper);
