@@ -99,6 +99,13 @@ std::vector<pass::ObjectProgram> object_programs(const CompiledRequest& compiled
   return objects;
 }
 
+int pass_count(const CompiledRequest& compiled) {
+  int passes = 0;
+  for (const CompiledShader& shader : compiled.shaders)
+    passes += static_cast<int>(shader.selection.program.passes.size());
+  return passes;
+}
+
 std::variant<MultipassRendering, RenderFailure> render_multipass(const scene::SceneRequest& request,
                                                                  const MultipassSettings& settings,
                                                                  const scene::TextureResolver& resolve_texture) {
@@ -137,8 +144,7 @@ std::variant<MultipassRendering, RenderFailure> render_multipass(const scene::Sc
   }
 
   const std::vector<pass::ObjectProgram> objects = object_programs(compiled);
-  for (const pass::ObjectProgram& object : objects)
-    rendering.pass_count += static_cast<int>(object.program->passes.size());
+  rendering.pass_count = pass_count(compiled);
 
   gl::PassExecutor executor(scene, resolve_texture);
   gl::ExecutionOptions execution;

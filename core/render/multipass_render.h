@@ -70,6 +70,10 @@ std::variant<CompiledRequest, RenderFailure> compile_request(const scene::SceneR
 // parameters' values. The programs point into `compiled`, which must outlive the result.
 std::vector<pass::ObjectProgram> object_programs(const CompiledRequest& compiled);
 
+// The passes the compiler emitted for a request, over all its surface shaders (MultipassRendering::pass_count;
+// `mpshade perf passcount` counts this without rendering).
+int pass_count(const CompiledRequest& compiled);
+
 // Renders `request` (its scene's first object with every surface shader in turn). Requires a current
 // gl::OffscreenContext. Shader, texture and scene problems are a RenderFailure; driver failures throw
 // gl::GlError (an internal problem, not the user's).
