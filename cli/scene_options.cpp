@@ -80,7 +80,7 @@ std::variant<scene::SceneRequest, std::string> build_scene_request(const SceneOp
   auto geometry = scene::parse_geometry_setting(options.geometry);
   if (const std::string* error = error_of(geometry)) return "--geometry: " + *error;
   scene::GeometryKind kind = std::get<scene::GeometryKind>(geometry);
-  scene.camera = scene::default_camera_for(kind == scene::GeometryKind::quad);
+  scene.camera = scene::default_camera_for(kind);
   scene::SceneObject object;
   object.geometry = kind;
   for (const std::string& path : options.shader_paths)

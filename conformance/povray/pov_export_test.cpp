@@ -14,7 +14,7 @@ using scene::GeometryKind;
 
 scene::Scene one_object_scene(GeometryKind geometry) {
   scene::Scene s;
-  s.camera = scene::default_camera_for(geometry == GeometryKind::quad);
+  s.camera = scene::default_camera_for(geometry);
   scene::SceneObject object;
   object.geometry = geometry;
   s.objects.push_back(object);

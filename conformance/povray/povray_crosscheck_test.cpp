@@ -76,8 +76,8 @@ scene::Scene make_scene(int width, int height, const scene::Camera& camera, std:
 }
 
 // The default camera of every geometry but the quad: 45° from (0, 0, 4) toward the origin.
-const scene::Camera default_perspective = scene::default_camera_for(false);
-const scene::Camera default_quad_camera = scene::default_camera_for(true);
+const scene::Camera default_perspective = scene::default_camera_for(GeometryKind::sphere);
+const scene::Camera default_quad_camera = scene::default_camera_for(GeometryKind::quad);
 
 SurfaceMaterial matte(Vec3 colour, double ambient_weight, double diffuse_weight) {
   SurfaceMaterial m;

@@ -7,14 +7,14 @@
 
 namespace mpshade::scene {
 
-Camera default_camera_for(bool geometry_is_quad) {
+Camera default_camera_for(GeometryKind geometry) {
   Camera camera;
-  if (geometry_is_quad) {
+  if (geometry == GeometryKind::quad) {
     camera.projection = Projection::orthographic;
     camera.eye = {0, 0, 3};
   } else {
     camera.projection = Projection::perspective;
-    camera.eye = {0, 0, 4};
+    camera.eye = geometry == GeometryKind::plane ? Vec3{0, 4, 3} : Vec3{0, 0, 4};
     camera.field_of_view_degrees = 45;
   }
   return camera;

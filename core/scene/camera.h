@@ -1,6 +1,7 @@
 // The camera: a perspective look-at camera or an orthographic box, and the matrices it implies.
 #pragma once
 
+#include "core/scene/geometry.h"
 #include "core/scene/vector_math.h"
 
 namespace mpshade::scene {
@@ -22,8 +23,10 @@ struct Camera {
 
 // The camera for a geometry when the scene names none: `quad` gets the orthographic box [-1,1]² looking
 // down −z from (0, 0, 3), so the quad fills the image with s = 0 at the left edge and t = 0 at the
-// bottom; every other geometry gets a 45° perspective camera at (0, 0, 4) looking at the origin.
-Camera default_camera_for(bool geometry_is_quad);
+// bottom; `plane` (the square y = 0, which a camera on the z axis sees edge-on) a 45° perspective camera
+// at (0, 4, 3) looking at the origin, which sees nothing but the plane (core/scene/README.md derives
+// it); every other geometry a 45° perspective camera at (0, 0, 4) looking at the origin.
+Camera default_camera_for(GeometryKind geometry);
 
 // World → view (eye at the origin looking down −z, OpenGL's convention), row-vector form.
 Matrix4 view_matrix(const Camera& camera);

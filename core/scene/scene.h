@@ -54,7 +54,7 @@ struct ParameterSetting {
 struct Scene {
   int width = 64;
   int height = 64;
-  Camera camera = default_camera_for(true);
+  Camera camera = default_camera_for(GeometryKind::quad);
   std::vector<SceneObject> objects;
   std::vector<Light> lights;
   std::vector<ParameterSetting> parameters;

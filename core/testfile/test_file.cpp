@@ -251,8 +251,11 @@ class Reader {
       } else if (once("quick", line, key_column)) {
         test_.quick = value == "yes";
       }
+    } else if (key == "constant") {
+      if (once("constant", line, key_column)) test_.constant = std::string(value);
     } else {
-      error(line, key_column, "unknown key '" + std::string(key) + "' in [test]; keys are purpose, dialect, quick");
+      error(line, key_column,
+            "unknown key '" + std::string(key) + "' in [test]; keys are purpose, dialect, quick, constant");
     }
   }
 
@@ -405,6 +408,7 @@ std::string format_test_file(const TestFile& test) {
   std::ostringstream out;
   out << "[test]\npurpose: " << test.purpose << "\ndialect: " << test.dialect << "\n";
   if (test.quick) out << "quick: yes\n";
+  if (test.constant) out << "constant: " << *test.constant << "\n";
   out << "\n[scene]\nsize: " << test.size << "\ngeometry: " << test.geometry << "\n";
   for (const std::string& light : test.lights) out << "light: " << light << "\n";
   for (const std::string& parameter : test.parameters) out << "param: " << parameter << "\n";
@@ -455,7 +459,7 @@ scene::SceneRequest scene_request(const TestFile& test) {
   scene.height = size.height;
   scene::SceneObject object;
   object.geometry = parsed(scene::parse_geometry_setting(test.geometry));
-  scene.camera = scene::default_camera_for(object.geometry == scene::GeometryKind::quad);
+  scene.camera = scene::default_camera_for(object.geometry);
   auto padded = [&](const ShaderSection& section) {
     return scene::ShaderSource{
         test.path, std::string(static_cast<size_t>(section.first_line - 1), '\n') + section.source, test.dialect};

@@ -3,7 +3,7 @@
 // `mpshade ref`, `mpshade render`, `mpshade conform`, the GoogleTest conformance runner and the corpus
 // generator — goes through it. The format is documented, section by section, in corpus/README.md.
 //
-//   [test]                      purpose: one line; dialect: isl | isl+; quick: yes | no
+//   [test]                      purpose: one line; dialect: isl | isl+; quick: yes | no; constant: reason
 //   [scene]                     size, geometry, light (repeatable), param (repeatable), frame
 //   [surface]                   ISL source of a surface shader (repeatable: applied in turn)
 //   [light-shader at X,Y,Z]     ISL source of a light shader, placed by the optional "at"
@@ -75,6 +75,9 @@ struct TestFile {
   std::string purpose;
   std::string dialect = "isl";  // "isl" or "isl+"
   bool quick = false;           // member of the conformance.quick subset
+  // Why the reference is spatially trivial (one value, or one colour on the background), when it is on
+  // purpose; the corpus lint (conformance/lint) refuses a trivial reference without it.
+  std::optional<std::string> constant;
 
   // [scene], as written (validated by the reader with core/scene/scene_settings.h)
   std::string size = "32x32";

@@ -76,18 +76,29 @@ std::array<std::optional<testfile::Expectation>, 3> argued_expectations(const Er
   std::array<std::optional<testfile::Expectation>, 3> result;
   result[static_cast<size_t>(Precision::fp32)] = expectation({bound(Metric::max_abs, fp32)});
   result[static_cast<size_t>(Precision::fp16)] = expectation({bound(Metric::max_abs, fp16)});
-  result[static_cast<size_t>(Precision::rgba8)] =
-      budget.leaves_unit_range
-          ? expectation({}, testfile::NonFiniteRule::forbid,
-                        "isl+ values outside [0,1] are clamped by every rgba8 store, the reference keeps them")
-          : expectation({bound(Metric::max_abs, rgba8)});
+  if (!budget.leaves_unit_range) {
+    result[static_cast<size_t>(Precision::rgba8)] = expectation({bound(Metric::max_abs, rgba8)});
+  } else if (!budget.clamped_before_result) {
+    // Only the result leaves [0,1], from operands and earlier values inside it: rgba8 computes the result
+    // within the usual budget and clamps it once; clamping is 1-Lipschitz, so against store(reference) (the
+    // reference clamped, then rounded: one more half level) the same budget holds.
+    result[static_cast<size_t>(Precision::rgba8)] =
+        expectation({bound(Metric::stored_max_abs, rgba8 + rgba8_unit)}, testfile::NonFiniteRule::forbid,
+                    "isl+ results outside [0,1] are clamped by the rgba8 store, the reference keeps them");
+  } else {
+    result[static_cast<size_t>(Precision::rgba8)] =
+        expectation({}, testfile::NonFiniteRule::forbid,
+                    "isl+ values outside [0,1] are clamped by every rgba8 store, the reference keeps them");
+  }
   return result;
 }
 
 // ----------------------------------------------------------------------------------- TrackedShader
 
-Operand leaf(const Expression& value, double low, double high) { return Operand{value, low, high, 0, false}; }
-Operand drawn(const Expression& value, double low, double high) { return Operand{value, low, high, 0, true}; }
+Operand leaf(const Expression& value, double low, double high) {
+  return Operand{value, low, high, 0, false, false, {}};
+}
+Operand drawn(const Expression& value, double low, double high) { return Operand{value, low, high, 0, true, true, {}}; }
 
 TrackedShader::TrackedShader(std::string name, bool isl_plus)
     // The suffix keeps a shader named after what it tests ("texture", "repeat") clear of built-ins and keywords.
@@ -103,16 +114,59 @@ Expression TrackedShader::declare_table(BaseType base, const std::string& name,
   return builder_.declare_array(DataClass::uniform, base, name, entries);
 }
 
+void TrackedShader::note_operand(const Operand& operand) {
+  if (operand.low < 0 || operand.high > 1) clamped_before_result_ = true;
+}
+
 void TrackedShader::set_framebuffer(double units, double low, double high) {
   ++statements_;
+  // The FB this statement replaced or read was stored: outside [0,1], rgba8 clamped it.
+  if (fb_low_ < 0 || fb_high_ > 1) clamped_before_result_ = true;
   if (!isl_plus_) low = std::clamp(low, 0.0, 1.0), high = std::clamp(high, 0.0, 1.0);
   for (const OpenBranch& open : branches_) {
     if (open.while_iterations > 0) high = std::min(high, open.while_high), low = std::max(low, open.while_low);
   }
   fb_units_ = units + stores_per_statement;
   fb_low_ = low, fb_high_ = high;
+  if (low == high) fb_varies_ = false;  // isl's clamp made it one value (FB += 1 over a ramp is 1)
   magnitude_ = std::max({magnitude_, std::fabs(low), std::fabs(high)});
   if (low < 0 || high > 1) leaves_unit_range_ = true;
+}
+
+int TrackedShader::statement_id(const std::string& construct) {
+  if (!emitting_) return replay_cursor_++;
+  constructs_.push_back(construct);
+  return static_cast<int>(constructs_.size()) - 1;
+}
+
+Dependencies TrackedShader::all_channels() const {
+  Dependencies all;
+  for (const Dependencies& channel : fb_dependencies_) all.insert(channel.begin(), channel.end());
+  return all;
+}
+
+void TrackedShader::depend(const std::string& mask, const Dependencies& dependencies, int statement, bool replaces) {
+  static const std::string channel_names = "rgba";
+  for (size_t c = 0; c < 4; ++c) {
+    if (!mask.empty() && mask.find(channel_names[c]) == std::string::npos) continue;
+    if (replaces) fb_dependencies_[c].clear();
+    fb_dependencies_[c].insert(dependencies.begin(), dependencies.end());
+    fb_dependencies_[c].insert(statement);
+  }
+}
+
+std::vector<TrackedShader::StatementUse> TrackedShader::statement_uses() const {
+  Dependencies live = all_channels();
+  std::vector<StatementUse> uses;
+  for (size_t id = 0; id < constructs_.size(); ++id)
+    uses.push_back({constructs_[id], live.count(static_cast<int>(id)) > 0});
+  return uses;
+}
+
+int TrackedShader::dead_statements() const {
+  int dead = 0;
+  for (const StatementUse& use : statement_uses()) dead += use.live ? 0 : 1;
+  return dead;
 }
 
 namespace {
@@ -124,7 +178,10 @@ double largest(double low, double high) { return std::max(std::fabs(low), std::f
 
 void TrackedShader::assign(const Operand& operand, const std::string& mask) {
   MPSHADE_ASSERT(mask.empty() || !operand.drawn, "isl assigns a geometry-pass built-in to all of FB only");
+  // No note_operand: what FB = x stores is x itself, clamped as store(reference) is.
   if (emitting_) builder_.assign(target_of(builder_, mask), operand.value);
+  fb_varies_ = mask.empty() ? operand.varies : fb_varies_ || operand.varies;
+  depend(mask, operand.dependencies, statement_id(mask.empty() ? "FB = x" : "FB.mask = x"), true);
   // A mask keeps the other channels: the interval and error of both.
   if (mask.empty()) {
     set_framebuffer(operand.units, operand.low, operand.high);
@@ -137,6 +194,12 @@ void TrackedShader::assign(const Operand& operand, const std::string& mask) {
 void TrackedShader::combine(AssignOp op, const Operand& operand, const std::string& mask) {
   MPSHADE_ASSERT(mask.empty() || !operand.drawn, "isl combines a geometry-pass built-in into all of FB only");
   if (emitting_) builder_.assign(target_of(builder_, mask), op, operand.value);
+  if (op != AssignOp::divide) note_operand(operand);  // divide: the operand interval is the reciprocal's
+  fb_varies_ = fb_varies_ || operand.varies;
+  depend(
+      mask, operand.dependencies,
+      statement_id(std::string("FB") + (mask.empty() ? "" : ".mask") + " " + lang::ast::assign_op_spelling(op) + " x"),
+      false);
   double low = 0, high = 0, units = 0;
   switch (op) {
     case AssignOp::add:
@@ -163,6 +226,12 @@ void TrackedShader::combine(AssignOp op, const Operand& operand, const std::stri
 void TrackedShader::fb_function(const std::string& name, const Operand& operand) {
   MPSHADE_ASSERT(!operand.drawn, "isl composites FB with FB, a variable or a uniform value only");
   if (emitting_) builder_.assign(builder_.fb(), embedded::call(name, {operand.value}));
+  note_operand(operand);
+  fb_varies_ = fb_varies_ || operand.varies;
+  // blend, over and under mix FB's channels through the alpha channel: each result channel reads all of FB.
+  Dependencies read = all_channels();
+  read.insert(operand.dependencies.begin(), operand.dependencies.end());
+  depend("", read, statement_id(name + "(FB, x)"), true);
   // blend FB·(1−v)+v, over v·(1−FB.a)+FB·FB.a, under FB·(1−v.a)+v·v.a: convex mixes of [0,1] values,
   // so the interval is the hull. Gains: ∂blend/∂FB = 1 − v ≤ 1 − low(v), ∂blend/∂v = 1 − FB ≤ 1 − low(FB);
   // over and under as in the header comment, except that their mixing weight is bounded the same way.
@@ -176,6 +245,7 @@ void TrackedShader::fb_function(const std::string& name, const Operand& operand)
 
 void TrackedShader::transform(const Expression& matrix, const std::array<double, 16>& rows) {
   if (emitting_) builder_.assign(builder_.fb(), embedded::call("transform", {matrix}));
+  depend("", all_channels(), statement_id("transform"), true);
   // Output channel j is Σᵢ FBᵢ·m[i][j] with every FBᵢ in [fb_low, fb_high].
   double gain = 0, low = 0, high = 0;
   for (int j = 0; j < 4; ++j) {
@@ -195,6 +265,7 @@ void TrackedShader::transform(const Expression& matrix, const std::array<double,
 
 void TrackedShader::lookup(const Expression& table, double slope, double magnitude_after) {
   if (emitting_) builder_.assign(builder_.fb(), embedded::call("lookup", {table}));
+  depend("", {}, statement_id("lookup"), false);
   // The table's entries are stored at the framebuffer's precision too: one more unit.
   set_framebuffer(slope * fb_units_ + 1, 0, magnitude_after);
 }
@@ -202,20 +273,37 @@ void TrackedShader::lookup(const Expression& table, double slope, double magnitu
 Operand TrackedShader::save(const std::string& name) {
   if (emitting_) builder_.declare(DataClass::varying, BaseType::color, name, builder_.fb());
   ++statements_;
-  return Operand{embedded::variable(name), fb_low_, fb_high_, fb_units_ + stores_per_statement, false};
+  Dependencies dependencies = all_channels();
+  dependencies.insert(statement_id("varying v = FB"));
+  return Operand{
+      embedded::variable(name), fb_low_, fb_high_, fb_units_ + stores_per_statement, false, fb_varies_, dependencies};
+}
+
+TrackedShader::OpenBranch TrackedShader::open_branch() const {
+  OpenBranch branch;
+  branch.units_before = fb_units_, branch.low_before = fb_low_, branch.high_before = fb_high_;
+  return branch;
 }
 
 void TrackedShader::begin_if(const Expression& condition) {
   if (emitting_) builder_.begin_if(condition);
-  branches_.push_back(OpenBranch{fb_units_, fb_low_, fb_high_});
+  branches_.push_back(open_branch());
+  branches_.back().varies_before = fb_varies_;
+  branches_.back().condition_varies = fb_varies_;  // the categories' varying conditions test FB's channels
+  branches_.back().dependencies_before = fb_dependencies_;
+  branches_.back().condition = all_channels();
 }
 
 void TrackedShader::begin_else() {
   if (emitting_) builder_.begin_else();
   OpenBranch& branch = branches_.back();
   branch.then_units = fb_units_, branch.then_low = fb_low_, branch.then_high = fb_high_;
+  branch.then_varies = fb_varies_;
+  branch.then_dependencies = fb_dependencies_;
+  fb_dependencies_ = branch.dependencies_before;
   branch.in_else = true;
   fb_units_ = branch.units_before, fb_low_ = branch.low_before, fb_high_ = branch.high_before;
+  fb_varies_ = branch.varies_before;
 }
 
 void TrackedShader::end_if() {
@@ -228,14 +316,23 @@ void TrackedShader::end_if() {
   double other_high = branch.in_else ? branch.then_high : branch.high_before;
   fb_units_ = std::max(fb_units_, other_units);
   fb_low_ = std::min(fb_low_, other_low), fb_high_ = std::max(fb_high_, other_high);
+  fb_varies_ = fb_varies_ || (branch.in_else ? branch.then_varies : branch.varies_before) || branch.condition_varies;
+  const auto& other = branch.in_else ? branch.then_dependencies : branch.dependencies_before;
+  for (size_t c = 0; c < 4; ++c) {
+    fb_dependencies_[c].insert(other[c].begin(), other[c].end());
+    fb_dependencies_[c].insert(branch.condition.begin(), branch.condition.end());
+  }
 }
 
 void TrackedShader::begin_while(const Expression& condition, int max_iterations, double high, double low) {
   if (emitting_) builder_.begin_while(condition);
-  branches_.push_back(OpenBranch{fb_units_, fb_low_, fb_high_});
+  branches_.push_back(open_branch());
   branches_.back().while_iterations = max_iterations;
   branches_.back().while_high = high;
   branches_.back().while_low = low;
+  branches_.back().varies_before = branches_.back().condition_varies = fb_varies_;
+  branches_.back().dependencies_before = fb_dependencies_;
+  branches_.back().condition = all_channels();
 }
 
 void TrackedShader::end_while() {
@@ -247,12 +344,20 @@ void TrackedShader::end_while() {
   double growth = fb_units_ - loop.units_before;
   fb_units_ = loop.units_before + growth * loop.while_iterations;
   fb_low_ = std::min(fb_low_, loop.low_before), fb_high_ = std::max(fb_high_, loop.high_before);
+  fb_varies_ = fb_varies_ || loop.varies_before;
+  // Zero iterations keep FB; the loop's condition decides how many run.
+  for (size_t c = 0; c < 4; ++c) {
+    fb_dependencies_[c].insert(loop.dependencies_before[c].begin(), loop.dependencies_before[c].end());
+    fb_dependencies_[c].insert(loop.condition.begin(), loop.condition.end());
+  }
 }
 
 void TrackedShader::repeat(int count, const std::function<void()>& body) {
   if (emitting_) builder_.begin_repeat(Expression(count));
   bool was_emitting = emitting_;
+  const int body_start = emitting_ ? static_cast<int>(constructs_.size()) : replay_cursor_;
   for (int i = 0; i < std::max(count, 1); ++i) {
+    if (i > 0) replay_cursor_ = body_start;  // the replays are the body's own statements again
     // A count of 0 still writes the body once; its budget is then thrown away.
     double units = fb_units_, low = fb_low_, high = fb_high_;
     body();
@@ -264,14 +369,29 @@ void TrackedShader::repeat(int count, const std::function<void()>& body) {
 }
 
 ErrorBudget TrackedShader::budget() const {
-  return ErrorBudget{std::max(fb_units_, 1.0), std::max(magnitude_, 1.0), leaves_unit_range_};
+  return ErrorBudget{std::max(fb_units_, 1.0), std::max(magnitude_, 1.0), leaves_unit_range_, clamped_before_result_};
+}
+
+std::string TrackedShader::vary_if_constant() {
+  // An isl+ value outside [0,1] read by one more statement would be clamped by rgba8 first (see ErrorBudget).
+  if (fb_varies_ || fb_low_ < 0 || fb_high_ > 1) return "";
+  Operand ramp = drawn(embedded::texture("ramp"));
+  if (fb_low_ == 0 && fb_high_ == 0) {
+    combine(AssignOp::add, ramp);
+    return "; then FB += texture(\"ramp\"), so that the image varies";
+  }
+  combine(AssignOp::multiply, ramp);
+  return "; then FB *= texture(\"ramp\"), so that the image varies";
 }
 
 // -------------------------------------------------------------------------------------------- Cases
 
-Case make_case(std::string slug, std::string purpose, const TrackedShader& shader, bool isl_plus, std::string geometry,
+Case make_case(std::string slug, std::string purpose, TrackedShader& shader, bool isl_plus, std::string geometry,
                std::string size) {
+  purpose += shader.vary_if_constant();
   Case test;
+  if (!shader.varies())
+    test.file.constant = "an isl+ constant outside [0,1]: the test is how each format stores it (rgba8 clamps it)";
   test.slug = std::move(slug);
   test.file.purpose = std::move(purpose);
   test.file.dialect = isl_plus ? "isl+" : "isl";

@@ -21,7 +21,9 @@
 #include <cstdint>
 #include <functional>
 #include <initializer_list>
+#include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -71,6 +73,10 @@ struct ErrorBudget {
   double units = 1;                // rounding stores reaching the result, weighted by gains
   double magnitude = 1;            // bound on |value| of anything stored (1 in isl)
   bool leaves_unit_range = false;  // isl+: some stored value lies outside [0,1] (rgba8 cannot hold it)
+  // isl+: a value outside [0,1] is read by a later statement (an earlier FB, or an operand): rgba8 clamps it
+  // where the reference does not, and the difference can travel anywhere; when false, only the result leaves
+  // [0,1], and clamp(result) is 1-Lipschitz, so rgba8 is within the usual budget of store(reference).
+  bool clamped_before_result = false;
 };
 
 // The per-precision expectations the error model gives (formulas in corpus_case.cpp and README.md).
@@ -80,12 +86,17 @@ testfile::Expectation expectation(std::vector<testfile::Bound> bounds,
                                   testfile::NonFiniteRule non_finite = testfile::NonFiniteRule::reference,
                                   std::optional<std::string> divergence = std::nullopt);
 
+// The statements (ids given by TrackedShader in the order they are written) a value depends on.
+using Dependencies = std::set<int>;
+
 // An operand of an FB statement: its ISL expression and the error it brings.
 struct Operand {
   Expression value;
-  double low = 0, high = 1;  // the interval its channels lie in
-  double units = 0;          // 0: computed in the pass itself (constant, texture, lighting); a variable: its units
-  bool drawn = false;        // a geometry-pass built-in (texture, lighting): isl assigns it to all of FB only
+  double low = 0, high = 1;   // the interval its channels lie in
+  double units = 0;           // 0: computed in the pass itself (constant, texture, lighting); a variable: its units
+  bool drawn = false;         // a geometry-pass built-in (texture, lighting): isl assigns it to all of FB only
+  bool varies = false;        // may differ between pixels: drawn built-ins, variables saved from a varying FB
+  Dependencies dependencies;  // a variable: the statements its value depends on (its save among them)
 };
 // An operand computed in the pass, with values in [low, high]: a constant or a variable's value.
 Operand leaf(const Expression& value, double low = 0, double high = 1);
@@ -129,6 +140,24 @@ class TrackedShader {
   // A repeat with a uniform count: `body` is written once and its budget applied `count` times.
   void repeat(int count, const std::function<void()>& body);
 
+  // When nothing the result depends on varies from pixel to pixel (constants only), appends one statement that
+  // makes it vary: FB *= texture("ramp") (FB += it when FB is known to be 0), so that the test's image has
+  // spatial structure an executor can get wrong (corpus/README.md, "Every test can fail"). Returns what it
+  // appended, for the purpose line, or "" when the result already varies.
+  std::string vary_if_constant();
+  bool varies() const { return fb_varies_; }
+
+  // Liveness (corpus/README.md, "Programs that matter"): each statement written has an id and a construct
+  // name; each FB channel and each saved variable carries the ids its value depends on (a varying or uniform
+  // if adds what its condition read, both paths count). A statement is live when the final FB depends on
+  // it: only then can it change the image.
+  struct StatementUse {
+    std::string construct;
+    bool live = false;
+  };
+  std::vector<StatementUse> statement_uses() const;
+  int dead_statements() const;
+
   int statements() const { return statements_; }
   double fb_low() const { return fb_low_; }
   double fb_high() const { return fb_high_; }
@@ -138,6 +167,14 @@ class TrackedShader {
  private:
   // The FB value after a statement: its error and interval (isl clamps it to [0,1]).
   void set_framebuffer(double units, double low, double high);
+  // An operand read by a statement: outside [0,1] rgba8 may clamp it before it is used.
+  void note_operand(const Operand& operand);
+  // The id of the statement being written (a repeat's replays give its body's statements their first ids).
+  int statement_id(const std::string& construct);
+  Dependencies all_channels() const;
+  // FB's channels named by `mask` ("" all) now depend on `dependencies` and on `statement` (and, unless
+  // `replaces`, still on what they depended on).
+  void depend(const std::string& mask, const Dependencies& dependencies, int statement, bool replaces);
 
   embedded::ShaderBuilder builder_;
   bool isl_plus_;
@@ -146,15 +183,25 @@ class TrackedShader {
   double fb_low_ = 0, fb_high_ = 0;  // FB starts as the background (0, 0, 0, 0)
   double magnitude_ = 1;
   bool leaves_unit_range_ = false;
+  bool clamped_before_result_ = false;
+  bool fb_varies_ = false;               // FB starts as the background, the same at every pixel
+  std::vector<std::string> constructs_;  // by statement id
+  int replay_cursor_ = 0;                // the next id while a repeat body is replayed
+  std::array<Dependencies, 4> fb_dependencies_;
   int statements_ = 0;
   struct OpenBranch {
-    double units_before, low_before, high_before;
+    double units_before = 0, low_before = 0, high_before = 0;
     double then_units = 0, then_low = 0, then_high = 0;
+    bool varies_before = false, then_varies = false;
+    bool condition_varies = false;  // the condition reads a varying FB: pixels take different paths
+    std::array<Dependencies, 4> dependencies_before, then_dependencies;
+    Dependencies condition;
     bool in_else = false;
     int while_iterations = 0;  // > 0: a while loop
     double while_high = 0, while_low = 0;
   };
   std::vector<OpenBranch> branches_;
+  OpenBranch open_branch() const;  // FB's state where a branch or loop begins
 };
 
 // One test being put together.
@@ -163,8 +210,9 @@ struct Case {
   testfile::TestFile file;
 };
 
-// A test with the usual shape: one tracked surface shader, expectations from its budget.
-Case make_case(std::string slug, std::string purpose, const TrackedShader& shader, bool isl_plus,
+// A test with the usual shape: one tracked surface shader, expectations from its budget. A shader whose result
+// would be the same at every pixel is first made to vary (TrackedShader::vary_if_constant).
+Case make_case(std::string slug, std::string purpose, TrackedShader& shader, bool isl_plus,
                std::string geometry = "quad", std::string size = "16x16");
 
 // A category folder: numbers its cases in order, marks every tenth quick, writes them.

@@ -53,12 +53,15 @@ Expectations constant_expectations(double v, bool isl_clamped = false) {
   if (std::isnan(v) && isl_clamped) {
     // The reference keeps NaN through isl's clamp so that it stays visible (refrender/README.md); gl12
     // clamps the fragment colour with GL_CLAMP_FRAGMENT_COLOR, which gives 0 for NaN on llvmpipe (measured).
+    // Numerically: A (0.5) is stored exactly or to its level, and at rgba8 the NaN channels are the emulated
+    // store of NaN, 0 (stored-max-abs skips a NaN in store(ref), so at fp16 and fp32 it bounds A alone).
+    const double stored_bound[] = {rgba8_read_back, ulp16(0.5), ulp32(0.5)};
     for (Precision precision : all_precisions) {
-      at(e, precision) = expectation({}, NonFiniteRule::forbid,
-                                     precision == Precision::rgba8
-                                         ? "NaN written to rgba8 becomes 0"
-                                         : "isl's fragment-colour clamp turns NaN into 0 on llvmpipe; the reference "
-                                           "keeps NaN visible");
+      at(e, precision) = expectation(
+          {bound(Metric::stored_max_abs, stored_bound[static_cast<size_t>(precision)])}, NonFiniteRule::forbid,
+          precision == Precision::rgba8 ? "NaN written to rgba8 becomes 0"
+                                        : "isl's fragment-colour clamp turns NaN into 0 on llvmpipe; the reference "
+                                          "keeps NaN visible");
     }
     return e;
   }
@@ -67,8 +70,10 @@ Expectations constant_expectations(double v, bool isl_clamped = false) {
     for (Precision precision : {Precision::fp16, Precision::fp32}) {
       at(e, precision) = expectation({bound(Metric::max_abs, 1e-30)}, NonFiniteRule::match);
     }
+    // rgba8 stores NaN as 0, +inf as 1 and -inf as 0 (measured, the format emulation's rule): against that
+    // store of the reference only the read-back remains.
     at(e, Precision::rgba8) =
-        expectation({}, NonFiniteRule::forbid,
+        expectation({bound(Metric::stored_max_abs, rgba8_read_back)}, NonFiniteRule::forbid,
                     std::isnan(v) ? "NaN written to rgba8 becomes 0" : "rgba8 stores +inf as 1 and -inf as 0");
     return e;
   }
@@ -96,14 +101,28 @@ Expectations constant_expectations(double v, bool isl_clamped = false) {
 }
 
 Case case_with(std::string slug, std::string purpose, const std::string& source, bool isl_plus, Expectations e,
-               std::string size = "8x8") {
+               std::string size = "8x8", std::optional<std::string> constant = std::nullopt) {
   Case test;
+  test.file.constant = std::move(constant);
   test.slug = std::move(slug);
   test.file.purpose = std::move(purpose);
   test.file.dialect = isl_plus ? "isl+" : "isl";
   test.file.size = std::move(size);
   test.file.surfaces.push_back(testfile::ShaderSection{source, 0, std::nullopt});
   test.file.expectations = std::move(e);
+  return test;
+}
+
+// The constant tests write their value to R, G and B and then 0.5 to A: an image that an executor drawing nothing
+// leaves, (0,0,0,0), or an opaque black one, fails A even where the format's correct answer for the value is 0
+// (a binary16 store of 1e-20, NaN through isl's clamp, NaN at rgba8). 0.5 is exact in binary16 and binary32
+// and one rgba8 store (128/255, half a level away) inside every rgba8 bound below.
+void constant_alpha(TrackedShader& shader) { shader.assign(leaf(Expression(0.5), 0.5, 0.5), "a"); }
+const char* const constant_reason =
+    "one folded constant at every pixel: how each format stores that value is what the test checks";
+
+Case with_constant(Case test, std::optional<std::string> reason) {
+  test.file.constant = std::move(reason);
   return test;
 }
 
@@ -124,15 +143,17 @@ void constants(Category& category) {
       if (!isl_plus && v > 1) continue;  // isl clamps them all to 1: one such test below is enough
       TrackedShader shader("constant", isl_plus);
       shader.assign(leaf(Expression(v)));
+      constant_alpha(shader);
       category.add(case_with("constant_" + number_slug(v) + (isl_plus ? "_islp" : "_isl"),
                              "FB = " + spelled(v) + ": kept, rounded or saturated by each format's store",
-                             shader.source(), isl_plus, constant_expectations(v)));
+                             shader.source(), isl_plus, constant_expectations(v), "8x8", constant_reason));
     }
   }
   TrackedShader clamped("clamped", false);
   clamped.assign(leaf(Expression(1e30)));
+  constant_alpha(clamped);
   category.add(case_with("constant_1e30_isl_clamps", "isl FB = 1e30: the conversion clamps it to 1 at every precision",
-                         clamped.source(), false, constant_expectations(1)));
+                         clamped.source(), false, constant_expectations(1), "8x8", constant_reason));
 }
 
 // Folded math with huge, tiny and invalid arguments: the value is the fp64 function of the spec.
@@ -162,6 +183,7 @@ void folded_math(Category& category) {
       Expression u =
           shader.builder().declare(DataClass::uniform, BaseType::float_, "u", embedded::call(call.name, arguments));
       shader.assign(leaf(u));
+      constant_alpha(shader);
       // isl converts with a clamp to [0,1]; NaN passes every clamp (refrender/README.md).
       double shown = isl_plus || std::isnan(v) ? v : std::fmin(std::fmax(v, 0.0), 1.0);
       std::string argument_text;
@@ -171,7 +193,8 @@ void folded_math(Category& category) {
       category.add(case_with("math_" + slug + (isl_plus ? "_islp" : "_isl"),
                              joined({name, "(", argument_text, ") = ", spelled(v), " folded, stored at each precision",
                                      isl_plus ? "" : " after isl's clamp"}),
-                             shader.source(), isl_plus, constant_expectations(shown, !isl_plus)));
+                             shader.source(), isl_plus, constant_expectations(shown, !isl_plus), "8x8",
+                             constant_reason));
     }
   }
 }
@@ -205,10 +228,14 @@ void division_by_tiny(Category& category) {
         }
         at(e, Precision::rgba8) = expectation({}, NonFiniteRule::forbid, "rgba8 clamps quotients above 1 to 1");
       }
-      category.add(case_with("divide_" + std::string(from_ramp ? "ramp" : "half") + "_by_" + number_slug(d),
-                             std::string(from_ramp ? "FB = ramp" : "FB = 0.5") + "; FB /= " + spelled(d) +
-                                 ": division by a tiny uniform value (× its reciprocal)",
-                             shader.source(), true, e, "16x16"));
+      category.add(with_constant(
+          case_with("divide_" + std::string(from_ramp ? "ramp" : "half") + "_by_" + number_slug(d),
+                    std::string(from_ramp ? "FB = ramp" : "FB = 0.5") + "; FB /= " + spelled(d) +
+                        ": division by a tiny uniform value (× its reciprocal)",
+                    shader.source(), true, e, "16x16"),
+          from_ramp ? std::optional<std::string>()
+                    : std::optional<std::string>(
+                          "0.5 divided by one folded divisor at every pixel: the store of the quotient is the test")));
     }
   }
 }
@@ -305,11 +332,14 @@ void accumulation(Category& category) {
                                 " sums to the nearest k/255: an addend below half a level is lost")
               : expectation({bound(Metric::max_abs, rgba8)}, NonFiniteRule::forbid);
     }
-    category.add(case_with("accumulate_" + std::to_string(chain.count) + "x_" + number_slug(chain.addend) + "_from_" +
-                               number_slug(chain.start),
-                           "repeat (" + std::to_string(chain.count) + ") FB += " + spelled(chain.addend) + " from " +
-                               spelled(chain.start) + ": rounding accumulated over a long chain of stores",
-                           shader.source(), isl_plus, e, "4x4"));
+    category.add(with_constant(
+        case_with("accumulate_" + std::to_string(chain.count) + "x_" + number_slug(chain.addend) + "_from_" +
+                      number_slug(chain.start),
+                  "repeat (" + std::to_string(chain.count) + ") FB += " + spelled(chain.addend) + " from " +
+                      spelled(chain.start) + ": rounding accumulated over a long chain of stores",
+                  shader.source(), isl_plus, e, "4x4"),
+        std::optional<std::string>(
+            "one constant added n times at every pixel: what each format loses over the chain is the test")));
   }
 }
 
@@ -333,10 +363,13 @@ void lookup_edges(Category& category) {
           expectation({bound(Metric::max_abs, (slope + 1) * fp16_relative + fp32_isl_bound)}, NonFiniteRule::forbid);
       at(e, Precision::rgba8) = expectation(
           {bound(Metric::max_abs, (slope + 1) * rgba8_unit + rgba8_read_back + fp32_isl_bound)}, NonFiniteRule::forbid);
-      category.add(case_with("lookup_" + std::to_string(size) + "_at_" + number_slug(c),
-                             "lookup(FB, " + std::to_string(size) + "-entry table) at FB = " + spelled(c) +
-                                 ": the index is clamped to [0,1], the table's ends hold beyond them",
-                             shader.source(), true, e, "4x4"));
+      category.add(
+          with_constant(case_with("lookup_" + std::to_string(size) + "_at_" + number_slug(c),
+                                  "lookup(FB, " + std::to_string(size) + "-entry table) at FB = " + spelled(c) +
+                                      ": the index is clamped to [0,1], the table's ends hold beyond them",
+                                  shader.source(), true, e, "4x4"),
+                        std::optional<std::string>(
+                            "one table entry read at one constant index at every pixel: the table edge is the test")));
     }
   }
 }
@@ -397,10 +430,12 @@ void subnormal_chains(Category& category) {
       at(e, Precision::rgba8) =
           expectation({bound(Metric::max_abs, v + rgba8_unit + rgba8_read_back)}, NonFiniteRule::forbid);
     }
-    category.add(case_with(slug,
-                           "powers of two multiplied down to 2^" + std::to_string(lowest) + " and to 2^" +
-                               std::to_string(exponent) + ": subnormals in binary16 and binary32",
-                           shader.source(), chain.isl_plus, e, "4x4"));
+    category.add(with_constant(case_with(slug,
+                                         "powers of two multiplied down to 2^" + std::to_string(lowest) + " and to 2^" +
+                                             std::to_string(exponent) + ": subnormals in binary16 and binary32",
+                                         shader.source(), chain.isl_plus, e, "4x4"),
+                               std::optional<std::string>("a product of folded powers of two at every pixel: how each "
+                                                          "format keeps the intermediate values is the test")));
   }
 }
 

@@ -39,7 +39,8 @@ void constants(Category& category) {
         double shown = converted(value, isl_plus);
         bool replicated = std::string(form) == "float";
         Expression written = replicated ? Expression(value) : constant_colour(value, value / 2, 0, 1);
-        shader.assign(leaf(written, 0, shown));
+        // The colour form's alpha is 1 whatever the value.
+        shader.assign(leaf(written, 0, replicated ? shown : std::fmax(shown, 1.0)));
         std::string purpose =
             std::string("FB = ") + (replicated ? "a float" : "a colour") + " constant " +
             std::to_string(value).substr(0, 4) +
@@ -56,7 +57,8 @@ void constants(Category& category) {
     for (double value : value_regimes) {
       bool isl_plus = value > 1;
       TrackedShader shader("constant_on", isl_plus);
-      shader.assign(leaf(constant_colour(value, 0.5, 1 - std::fmin(value, 1.0), 1), 0, value));
+      shader.assign(
+          leaf(constant_colour(value, 0.5, 1 - std::fmin(value, 1.0), 1), 0, std::fmax(value, 1.0)));  // G 0.5, A 1
       category.add(
           make_case("constant_" + number_slug(value) + "_on_" + geometry + "_" + dialect_slug(isl_plus),
                     "FB = a constant colour on the " + geometry + ": written where the object covers the pixel", shader,

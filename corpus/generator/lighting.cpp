@@ -18,6 +18,13 @@ namespace {
 const std::vector<std::string> geometries = {"sphere", "torus", "cube", "cylinder", "plane", "quad"};
 const char* const lighting_size = "48x48";
 
+// ambient(): the ambient lights' sum, the same at every pixel (it has no direction).
+Operand ambient_term() {
+  Operand ambient = drawn(embedded::call("ambient"));
+  ambient.varies = false;
+  return ambient;
+}
+
 // A deterministic light of a kind, its colour summing with the others to at most `share` per channel.
 std::string light_setting(const std::string& kind, Random& random, double share) {
   char text[128];
@@ -55,7 +62,7 @@ void light_kinds_and_counts(Category& category) {
         }
         TrackedShader shader("lit", false);
         shader.assign(drawn(embedded::diffuse()));
-        shader.combine(AssignOp::add, drawn(embedded::call("ambient")));
+        shader.combine(AssignOp::add, ambient_term());
         shader.combine(AssignOp::multiply, leaf(constant_colour(0.9, 0.8, 0.7, 1)));
         Case test = make_case("lights_" + std::to_string(count) + "_" + mix.slug + "_on_" + geometry,
                               "diffuse() + ambient() with " + std::to_string(count) + " " + mix.slug +
@@ -94,7 +101,7 @@ void lighting_terms(Category& category) {
     // ambient() alone with one to three ambient lights (constant over the object).
     for (int count = 1; count <= 3; ++count) {
       TrackedShader shader("ambient", false);
-      shader.assign(drawn(embedded::call("ambient")));
+      shader.assign(ambient_term());
       Case test = make_case("ambient_" + std::to_string(count) + "_on_" + geometry,
                             "ambient() with " + std::to_string(count) + " ambient lights on the " + geometry +
                                 ": their colours summed, no direction",
@@ -110,9 +117,11 @@ void lighting_terms(Category& category) {
       Case test = make_case("diffuse_coloured_" + std::to_string(variant) + "_on_" + geometry,
                             "diffuse() from a coloured light times a surface colour on the " + geometry, shader, false,
                             geometry, lighting_size);
-      test.file.lights = {variant == 2 ? std::string("distant:0,0,-1:1,1,1") : light_setting("distant", random, 1)};
+      // Variant 2: from behind and to the side, so the image has both the lit rim and the unlit rest.
+      test.file.lights = {variant == 2 ? std::string("distant:2,0,-1:1,1,1") : light_setting("distant", random, 1)};
       if (variant == 2)
-        test.file.purpose = "diffuse() from a light behind the " + geometry + ": max(0, N·L) is 0 where it faces away";
+        test.file.purpose =
+            "diffuse() from a light behind and beside the " + geometry + ": max(0, N·L) is 0 where it faces away";
       category.add(std::move(test));
     }
   }
@@ -179,7 +188,7 @@ void texture_mapping(Category& category) {
     for (int variant = 0; variant < 2; ++variant) {
       TrackedShader shader("material", false);
       shader.assign(drawn(embedded::diffuse()));
-      shader.combine(AssignOp::add, drawn(embedded::call("ambient")));
+      shader.combine(AssignOp::add, ambient_term());
       shader.combine(AssignOp::multiply, drawn(embedded::texture(variant == 0 ? "bricks" : "noise")));
       shader.combine(AssignOp::add, drawn(embedded::specular(variant == 0 ? 16 : 40)));
       Case test = make_case(

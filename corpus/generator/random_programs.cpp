@@ -2,17 +2,23 @@
 // isl: FB statements, channel masks, varying variables, texture reads, lighting, compositing, colour
 // matrices, lookup tables, uniform repeat and if, and (on the quad) varying ifs nested up to 3 deep.
 //
-// Program i is drawn from Random(seed_base + i) alone, so one program changes only when its own code
+// Program i is drawn from Random(seed_base + i) alone (or, when that draw has a dead statement, from the
+// next seed of its own sequence), so one program changes only when its own code
 // path does. The error model tracks every statement (corpus_case.h); to keep its bounds meaningful the
-// generator keeps gains ≤ 1.5 (lookup slopes, matrices) and assigns a fresh leaf often, which resets
-// the accumulated error. Varying conditions always test a freshly drawn ramp (s or t) against k/16
+// generator keeps gains ≤ 1.5 (lookup slopes, matrices). Every statement must be live (corpus/README.md,
+// "Programs that matter"), so FB is overwritten whole only by its first statement; later new values are mixed
+// into it. Varying conditions always test a freshly drawn ramp (s or t) against k/16
 // after saving FB, and each branch restores it first: the tested value is one store from exact and at
 // least 1/64 from the threshold, so no pixel changes branch at any precision.
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "core/support/internal_error.h"
 #include "corpus/generator/corpus_case.h"
 
 namespace mpshade::corpus {
@@ -21,6 +27,7 @@ namespace {
 
 constexpr std::uint64_t seed_base = 0x5EED'0000;
 constexpr int program_count = 560;
+constexpr double lighting_high = 0.8 + 0.5 + 0.15;  // the largest channel sum of the lights below
 
 const std::vector<std::string> textures = {"ramp", "checker", "grid", "noise", "bricks", "white"};
 const std::vector<std::string> masks = {"r", "g", "b", "a", "rgb", "rg", "gb", "ba"};
@@ -66,11 +73,32 @@ Operand random_leaf(Context& context) {
     if (!visible.empty()) return random.pick(visible);
     return leaf(Expression(random.dyadic(0, 1)));
   }
-  if (kind == 8) return drawn(embedded::diffuse());
-  return drawn(embedded::specular(random.pick(std::vector<double>{2, 8, 20})));
+  // The lights (generate_random_programs) sum to at most 0.8 + 0.5 + 0.15 per channel: diffuse() and
+  // specular() reach that in isl+, where nothing clamps them.
+  if (kind == 8) return drawn(embedded::diffuse(), 0, lighting_high);
+  return drawn(embedded::specular(random.pick(std::vector<double>{2, 8, 20})), 0, lighting_high);
 }
 
 void random_statements(Context& context, int budget);
+
+// FB = operand, unless that would throw away every statement before it: a whole-FB overwrite makes them dead
+// (nothing they did can reach the image), so past the first statement the new value is mixed into FB instead —
+// blend(FB, v) for a constant or variable in isl (a convex mix, gains ≤ 1), FB += v in isl+ (blend's gains
+// hold on [0,1] only), FB *= a drawn built-in (isl composites those by arithmetic only). A masked assign
+// replaces some channels only and stays.
+template <typename MaskFor>
+void overwrite(Context& context, const Operand& operand, const MaskFor& mask_for) {
+  std::string mask = mask_for(operand);
+  if (context.operations == 0 || !mask.empty()) {
+    context.shader.assign(operand, mask);
+  } else if (operand.drawn) {
+    context.shader.combine(AssignOp::multiply, operand);
+  } else if (context.isl_plus) {
+    context.shader.combine(AssignOp::add, operand);
+  } else {
+    context.shader.fb_function("blend", operand);
+  }
+}
 
 // One statement (or compound) chosen by weight; counts its operations.
 void random_statement(Context& context) {
@@ -88,8 +116,7 @@ void random_statement(Context& context) {
   }
   int kind = random.below(100);
   if (kind < 18) {
-    Operand operand = random_leaf(context);
-    shader.assign(operand, mask_for(operand));
+    overwrite(context, random_leaf(context), mask_for);
   } else if (kind < 50) {
     static const std::vector<AssignOp> ops = {AssignOp::add, AssignOp::subtract, AssignOp::multiply};
     AssignOp op = random.pick(ops);
@@ -202,8 +229,7 @@ void random_statement(Context& context) {
     context.operations += 2;
     return;
   } else {
-    Operand operand = random_leaf(context);
-    shader.assign(operand, mask_for(operand));
+    overwrite(context, random_leaf(context), mask_for);
   }
   ++context.operations;
 }
@@ -213,18 +239,22 @@ void random_statements(Context& context, int budget) {
   while (context.operations < target) random_statement(context);
 }
 
-}  // namespace
-
-void generate_random_programs(Category& category) {
-  for (int i = 0; i < program_count; ++i) {
-    Random random(seed_base + static_cast<std::uint64_t>(i));
+// One program, drawn from `seed` alone.
+struct Program {
+  std::unique_ptr<TrackedShader> shader;
+  Case test;
+};
+Program random_program(int i, std::uint64_t seed) {
+  {
+    Random random(seed);
     bool isl_plus = random.chance(0.15);
     bool on_quad = random.chance(0.6);
     std::string geometry = on_quad ? "quad" : random.pick(off_quad_geometries);
     bool lit = !on_quad || random.chance(0.3);
     // 5 to 200 operations, log-uniform: many short programs, some long ones.
     int operations = static_cast<int>(std::round(5 * std::pow(40.0, random.uniform(0, 1))));
-    TrackedShader shader("generated" + std::to_string(i), isl_plus);
+    auto owned = std::make_unique<TrackedShader>("generated" + std::to_string(i), isl_plus);
+    TrackedShader& shader = *owned;
     Context context{random, shader, isl_plus, lit, on_quad, 0, 0, 0, {}, false};
     context.scopes.emplace_back();
     shader.assign(random_leaf(context));  // FB starts from a leaf, not the background
@@ -237,14 +267,54 @@ void generate_random_programs(Category& category) {
       if (random.chance(0.5)) lights.emplace_back("point:1,2,3:0.4,0.3,0.5");
       if (random.chance(0.5)) lights.emplace_back("ambient:0.1,0.1,0.15");
     }
+    // The last statement multiplies by the ramp, so that a program whose colours happen to be nearly uniform
+    // still draws an image with structure (an isl+ value outside [0,1] is left alone: see ErrorBudget).
+    if (shader.fb_low() >= 0 && shader.fb_high() <= 1)
+      shader.combine(AssignOp::multiply, drawn(embedded::texture("ramp")));
     Case test = make_case("program_" + std::to_string(context.operations) + "ops_" + geometry,
-                          "seeded random program " + std::to_string(i) + " (seed " + std::to_string(seed_base + i) +
+                          "seeded random program " + std::to_string(i) + " (seed " + std::to_string(seed) +
                               "): " + std::to_string(context.operations) + " operations on the " + geometry +
                               (isl_plus ? ", isl+" : ", isl"),
                           shader, isl_plus, geometry, operations > 100 ? "16x16" : "32x32");
     test.file.lights = lights;
-    category.add(std::move(test));
+    return Program{std::move(owned), std::move(test)};
   }
+}
+
+}  // namespace
+
+void generate_random_programs(Category& category) {
+  // Per construct: its uses in the first draw of every program, and how many of them are live there.
+  std::map<std::string, std::pair<int, int>> first_draws;
+  int redrawn = 0, draws = 0;
+  for (int i = 0; i < program_count; ++i) {
+    // Only programs whose every statement is live are kept (corpus/README.md, "Programs that matter"): a
+    // program with a dead statement is drawn again from the next seed of its own sequence
+    // seed_base + i + k·2³², so each program still depends on its own seeds alone.
+    for (std::uint64_t attempt = 0;; ++attempt) {
+      MPSHADE_ASSERT(attempt < 1000, "no live random program in 1000 draws");
+      ++draws;
+      Program program = random_program(i, seed_base + static_cast<std::uint64_t>(i) + (attempt << 32));
+      if (attempt == 0) {
+        for (const TrackedShader::StatementUse& use : program.shader->statement_uses()) {
+          first_draws[use.construct].first += 1;
+          first_draws[use.construct].second += use.live ? 1 : 0;
+        }
+      }
+      if (program.shader->dead_statements() > 0) {
+        redrawn += attempt == 0 ? 1 : 0;
+        continue;
+      }
+      category.add(std::move(program.test));
+      break;
+    }
+  }
+  std::printf("generated: %d programs kept from %d draws (%d first draws had a dead statement)\n", program_count, draws,
+              redrawn);
+  std::printf("  live share per construct in the first draws (uses that can change the image):\n");
+  for (const auto& [construct, counts] : first_draws)
+    std::printf("    %-16s %5d of %5d (%.0f%%)\n", construct.c_str(), counts.second, counts.first,
+                100.0 * counts.second / counts.first);
 }
 
 }  // namespace mpshade::corpus

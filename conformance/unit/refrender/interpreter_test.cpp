@@ -39,7 +39,7 @@ scene::Scene scene_of(scene::GeometryKind kind, int width, int height) {
   scene::Scene scene;
   scene.width = width;
   scene.height = height;
-  scene.camera = scene::default_camera_for(kind == scene::GeometryKind::quad);
+  scene.camera = scene::default_camera_for(kind);
   scene::SceneObject object;
   object.geometry = kind;
   scene.objects.push_back(object);

@@ -22,7 +22,7 @@ scene::Scene quad_scene() {
   scene::Scene scene;
   scene.width = width;
   scene.height = height;
-  scene.camera = scene::default_camera_for(true);
+  scene.camera = scene::default_camera_for(scene::GeometryKind::quad);
   scene.objects.push_back({scene::GeometryKind::quad, scene::Matrix4::identity(), {}, {}});
   return scene;
 }
@@ -31,7 +31,7 @@ scene::Scene lit_sphere_scene() {
   scene::Scene scene;
   scene.width = 32;
   scene.height = 32;
-  scene.camera = scene::default_camera_for(false);
+  scene.camera = scene::default_camera_for(scene::GeometryKind::sphere);
   scene.objects.push_back({scene::GeometryKind::sphere, scene::Matrix4::identity(), {}, {}});
   scene.lights.push_back(scene::distant_light_toward({1, 1, 2}, {0.9, 0.8, 0.7}));
   scene.lights.push_back(scene::point_light_at({-2, 0, 3}, {0.3, 0.3, 0.6}));

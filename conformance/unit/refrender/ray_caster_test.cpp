@@ -90,7 +90,7 @@ TEST_P(RayCastAgreesWithRasteriser, InCoverageNormalsAndDepth) {
   scene::Scene scene;
   scene.width = 64;
   scene.height = 64;
-  scene.camera = scene::default_camera_for(false);
+  scene.camera = scene::default_camera_for(scene::GeometryKind::sphere);
   scene.camera.eye = {2.5, 2.0, 3.0};  // an oblique view, so every shape shows several faces
   scene.objects.push_back(object(GetParam(), scene::Matrix4::rotate(1, 0, 0, 20)));
   gl::AttributeSet all;

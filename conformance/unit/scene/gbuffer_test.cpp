@@ -14,7 +14,7 @@ scene::Scene single_object_scene(scene::GeometryKind geometry, int width, int he
   scene::Scene scene;
   scene.width = width;
   scene.height = height;
-  scene.camera = scene::default_camera_for(geometry == scene::GeometryKind::quad);
+  scene.camera = scene::default_camera_for(geometry);
   scene.objects.push_back({geometry, scene::Matrix4::identity(), {}, {}});
   return scene;
 }

@@ -54,7 +54,7 @@ TEST(VectorMath, NormalsStayPerpendicularUnderNonUniformScale) {
 }
 
 TEST(Camera, DefaultQuadCameraMapsTheQuadOntoTheWholeImage) {
-  Camera camera = default_camera_for(true);
+  Camera camera = default_camera_for(GeometryKind::quad);
   Matrix4 to_clip = view_matrix(camera) * projection_matrix(camera, 2.0);  // aspect must not matter
   Vec4 corner = Vec4{-1, -1, 0, 1} * to_clip;
   EXPECT_NEAR(corner.x / corner.w, -1, 1e-12);

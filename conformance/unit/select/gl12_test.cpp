@@ -209,7 +209,7 @@ scene::Scene sphere_scene() {
   scene::Scene scene;
   scene.width = 32;
   scene.height = 32;
-  scene.camera = scene::default_camera_for(false);
+  scene.camera = scene::default_camera_for(scene::GeometryKind::sphere);
   scene.objects.push_back({scene::GeometryKind::sphere, scene::Matrix4::identity(), {}, {}});
   scene.lights.push_back(scene::distant_light_toward({1, 1, 2}, {0.9, 0.9, 0.9}));
   return scene;

@@ -122,7 +122,11 @@ TEST(TestFileReader, MalformedFilesNameLineAndColumn) {
   std::string base = "[test]\npurpose: p\n[surface]\nsurface s() { FB = 1; }\n[expect all]\nmax-abs: 0\n";
   EXPECT_EQ(first_error(base), "(accepted)");
   EXPECT_EQ(first_error("[test]\npurpose: p\nsize: 3x3\n"),
-            "t.shader_test:3:1: error: unknown key 'size' in [test]; keys are purpose, dialect, quick");
+            "t.shader_test:3:1: error: unknown key 'size' in [test]; keys are purpose, dialect, quick, constant");
+  EXPECT_THAT(first_error("[test]\npurpose: p\nconstant:\n"),
+              HasSubstr("t.shader_test:3:10: error: 'constant' has no value"));
+  EXPECT_THAT(first_error("[test]\npurpose: p\nconstant: a\n  constant: b\n"),
+              HasSubstr("t.shader_test:4:3: error: 'constant' given twice"));
   EXPECT_EQ(first_error("[test]\npurpose: p\ndialect: glsl\n"),
             "t.shader_test:3:10: error: dialect 'glsl': expected isl or isl+");
   EXPECT_THAT(first_error("[test]\npurpose: p\n[scene]\nsize: 64\n"),
@@ -158,6 +162,21 @@ TEST(TestFileReader, MalformedFilesNameLineAndColumn) {
   EXPECT_THAT(first_error("[test]\npurpose: p\n[surface]\n\n[expect all]\nmax-abs: 0\n"),
               HasSubstr("t.shader_test:3:2: error: [surface] section without ISL source"));
   EXPECT_THAT(first_error("[test\n"), HasSubstr("t.shader_test:1:6: error: section header without its closing ']'"));
+}
+
+// `constant: REASON` says why a test's reference is spatially trivial on purpose; it is kept verbatim and
+// written back after the other [test] keys.
+TEST(TestFileReader, ConstantKeyKeepsItsReasonAndRoundTrips) {
+  std::string text =
+      "[test]\npurpose: p\nconstant: a folded constant is the point of the test\n[surface]\n"
+      "surface s() { FB = 1; }\n[expect all]\nmax-abs: 0\n";
+  TestFile test = parse_ok(text);
+  ASSERT_TRUE(test.constant.has_value());
+  EXPECT_EQ(*test.constant, "a folded constant is the point of the test");
+  EXPECT_THAT(format_test_file(test), HasSubstr("constant: a folded constant is the point of the test\n"));
+  EXPECT_EQ(parse_ok(format_test_file(test)).constant, test.constant);
+  EXPECT_FALSE(parse_ok("[test]\npurpose: p\n[surface]\nsurface s() { FB = 1; }\n[expect all]\nmax-abs: 0\n")
+                   .constant.has_value());
 }
 
 TEST(TestFileReader, UnreadableFileIsAnErrorNamingIt) {

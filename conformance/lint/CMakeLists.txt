@@ -1,0 +1,15 @@
+# conformance/lint: the corpus lint (issue 16): can every test of the corpus fail? Rules in corpus_lint.h and
+# corpus/README.md ("The corpus lint"); its own tests are in conformance/unit/lint.
+mpshade_add_library(mpshade_corpus_lint_rules
+  SOURCES corpus_lint.cpp
+  DEPENDS mpshade_conformance_runner mpshade_metrics mpshade_testfile mpshade_image)
+
+add_executable(mpshade_corpus_lint corpus_lint_main.cpp)
+mpshade_target_defaults(mpshade_corpus_lint)
+target_link_libraries(mpshade_corpus_lint PRIVATE mpshade_corpus_lint_rules mpshade_conformance_runner CLI11::CLI11)
+
+# The whole corpus: every reference rendered once (fp64, on the GL G-buffer) and judged. About 40 s of CPU on
+# this machine (2157 references). Nightly until the corpus passes it: it still reports errors today
+# (corpus/README.md, "The corpus lint"; docs/ARCHITECTURE.md, "Known problems").
+add_test(NAME corpus.lint COMMAND mpshade_corpus_lint ${PROJECT_SOURCE_DIR}/corpus)
+set_tests_properties(corpus.lint PROPERTIES LABELS "corpus;lint;nightly")
