@@ -11,7 +11,7 @@
 #include "conformance/runner/case_report.h"
 #include "conformance/runner/case_runner.h"
 #include "conformance/runner/corpus_run.h"
-#include "core/support/text_file.h"
+#include "core/support/output_file.h"
 
 namespace mpshade::cli {
 
@@ -34,6 +34,8 @@ int error(const std::string& message) {
 }
 
 int run_conform(const ConformOptions& options) {
+  if (std::optional<std::string> problem = check_outputs({{"--junit", options.junit}, {"--json", options.json}}, {}))
+    return error(*problem);
   conformance::CorpusRunOptions run;
   run.corpus = options.corpus;
   for (const std::string& name : options.precisions) run.precisions.push_back(*parse_precision(name));
@@ -46,15 +48,16 @@ int run_conform(const ConformOptions& options) {
   const std::vector<conformance::CaseResult>& results = std::get<std::vector<conformance::CaseResult>>(outcome);
 
   std::fputs(conformance::summary_table(results).c_str(), stdout);
-  if (!options.junit.empty() && !write_text_file_atomically(options.junit, conformance::junit_xml(results)))
-    return error("--junit '" + options.junit + "': cannot write");
-  if (!options.json.empty()) {
-    nlohmann::json cases = nlohmann::json::array();
-    for (const conformance::CaseResult& result : results) cases.push_back(conformance::case_json(result));
-    nlohmann::json document = {{"corpus", options.corpus}, {"cases", cases}};
-    if (!write_text_file_atomically(options.json, document.dump(1) + "\n"))
-      return error("--json '" + options.json + "': cannot write");
-  }
+  std::optional<std::string> unwritten = write_outputs(
+      {{{"--junit", options.junit},
+        [&](const std::filesystem::path& path) { write_file_atomically(path, conformance::junit_xml(results)); }},
+       {{"--json", options.json}, [&](const std::filesystem::path& path) {
+          nlohmann::json cases = nlohmann::json::array();
+          for (const conformance::CaseResult& result : results) cases.push_back(conformance::case_json(result));
+          nlohmann::json document = {{"corpus", options.corpus}, {"cases", cases}};
+          write_file_atomically(path, document.dump(1) + "\n");
+        }}});
+  if (unwritten) return error(*unwritten);
   for (const conformance::CaseResult& result : results)
     if (result.status == conformance::CaseStatus::fail || result.status == conformance::CaseStatus::error)
       return exit_failure;

@@ -17,6 +17,7 @@
 #include "conformance/metrics/numeric.h"
 #include "conformance/metrics/statistics.h"
 #include "core/image/image_io.h"
+#include "core/support/output_file.h"
 
 namespace mpshade::cli {
 
@@ -99,7 +100,7 @@ nlohmann::json results_json(const DiffOptions& options, const DiffResults& resul
     // JSON has no infinity: identical images (mse = 0) give "value": null with "identical": true.
     if (wants(options, "psnr")) {
       json["psnr"] = {{"value", std::isinf(numeric.psnr) ? nlohmann::json(nullptr) : nlohmann::json(numeric.psnr)},
-                      {"identical", std::isinf(numeric.psnr)},
+                      {"identical", std::isinf(numeric.psnr) && results.census.class_mismatches == 0},
                       {"peak", 1.0}};
     }
     if (options.metric == "all") json["mean_relative_error"] = {{"value", numeric.mean_relative_error}};
@@ -120,6 +121,7 @@ nlohmann::json results_json(const DiffOptions& options, const DiffResults& resul
                  {"test_inf", census.test_inf},
                  {"failures", census.failures},
                  {"reference_only", census.reference_only},
+                 {"class_mismatches", census.class_mismatches},
                  {"failed", census.failed()}};
   return json;
 }
@@ -145,8 +147,11 @@ void print_text(const DiffOptions& options, const DiffResults& results) {
     }
     if (wants(options, "rmse")) std::printf("rmse     %.9g\n", numeric.rmse);
     if (wants(options, "psnr")) {
-      if (std::isinf(numeric.psnr))
+      if (std::isinf(numeric.psnr) && results.census.class_mismatches == 0)
         std::printf("psnr     inf (identical)\n");
+      else if (std::isinf(numeric.psnr))
+        std::printf("psnr     inf (finite values identical; %zu pixels differ in NaN/Inf class)\n",
+                    results.census.class_mismatches);
       else
         std::printf("psnr     %.4f dB (peak 1)\n", numeric.psnr);
     }
@@ -158,8 +163,11 @@ void print_text(const DiffOptions& options, const DiffResults& results) {
                 std::string(metrics::float_format_name(results.ulp->format)).c_str());
   }
   const metrics::NonFiniteCensus& census = results.census;
-  std::printf("nan      REF %zu NaN, %zu Inf pixels; TEST %zu NaN, %zu Inf pixels; %zu failing\n", census.reference_nan,
-              census.reference_inf, census.test_nan, census.test_inf, census.failures);
+  std::printf(
+      "nan      REF %zu NaN, %zu Inf pixels; TEST %zu NaN, %zu Inf pixels; %zu failing; %zu differing in class (NaN, "
+      "+Inf, -Inf, finite per channel)\n",
+      census.reference_nan, census.reference_inf, census.test_nan, census.test_inf, census.failures,
+      census.class_mismatches);
 }
 
 // The number --fail-above compares: the chosen metric's mean (FLIP's for "all").
@@ -173,6 +181,9 @@ double gated_value(const DiffOptions& options, const DiffResults& results) {
 }
 
 int run_diff(const DiffOptions& options) {
+  if (std::optional<std::string> problem =
+          check_outputs({{"--heatmap", options.heatmap_path}}, {options.reference_path, options.test_path}))
+    return report_error(*problem);
   image::ImageFile reference, test;
   try {
     reference = image::read_image(options.reference_path);
@@ -220,7 +231,7 @@ int run_diff(const DiffOptions& options) {
       else
         image::write_png(metrics::heatmap_image(*results.flip_map), options.heatmap_path);
     }
-  } catch (const image::ImageFileError& error) {
+  } catch (const UserError& error) {
     return report_error(error.what());
   }
 

@@ -5,9 +5,9 @@
 // (fp64 throughout).
 //
 // Every user error (a bad scene option, a shader with errors, an unknown parameter or texture, an
-// unreadable texture file) is one "mpshade ref: error:" message naming the option or file, exit 1, and
-// no output file is left behind (core/image writes atomically; a PNG after a failed EXR is never begun,
-// and the EXR is removed when the PNG cannot be written).
+// unreadable texture file) is one "mpshade ref: error:" message naming the option or file, exit 1. Outputs are
+// checked before any work (core/support/output_file.h: no device, folder or input overwritten) and written
+// atomically; when one of them cannot be written the message says which were.
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -20,6 +20,7 @@
 #include "cli/scene_options.h"
 #include "core/gl/offscreen_context.h"
 #include "core/image/image_io.h"
+#include "core/support/output_file.h"
 #include "core/textures/texture_files.h"
 #include "refrender/reference_render.h"
 
@@ -69,6 +70,9 @@ int run_ref(const RefOptions& options, bool scene_flags) {
     return exit_usage;
   }
 
+  if (std::optional<std::string> problem =
+          check_outputs({{"-o", options.output_path}, {"--png", options.png_path}}, scene_input_files(options.scene)))
+    return report_error(*problem);
   auto built = build_scene(options.scene);
   if (const std::string* error = std::get_if<std::string>(&built)) return report_error(*error);
   scene::SceneRequest& request = std::get<scene::SceneRequest>(built);
@@ -90,20 +94,10 @@ int run_ref(const RefOptions& options, bool scene_flags) {
   const reference::Rendering& rendering = std::get<reference::ReferenceRendering>(rendered).rendering;
 
   image::Image picture = rendering.to_image();
-  try {
-    image::write_exr(picture, options.output_path);
-  } catch (const image::ImageFileError& error) {
-    return report_error(std::string("-o: ") + error.what());
-  }
-  if (!options.png_path.empty()) {
-    try {
-      image::write_png(picture, options.png_path);
-    } catch (const image::ImageFileError& error) {
-      std::error_code ignored;
-      std::filesystem::remove(options.output_path, ignored);
-      return report_error(std::string("--png: ") + error.what());
-    }
-  }
+  if (std::optional<std::string> unwritten = write_outputs(
+          {{{"-o", options.output_path}, [&](const std::filesystem::path& path) { image::write_exr(picture, path); }},
+           {{"--png", options.png_path}, [&](const std::filesystem::path& path) { image::write_png(picture, path); }}}))
+    return report_error(*unwritten);
   std::printf("mpshade ref: wrote %s (%dx%d, %s G-buffer): %lld NaN pixels, %lld infinite pixels",
               options.output_path.c_str(), rendering.width, rendering.height, options.ray_cast ? "ray-cast" : "GL",
               rendering.nan_pixels, rendering.infinite_pixels);

@@ -20,7 +20,9 @@
 #include "core/image/image.h"
 #include "core/image/image_io.h"
 #include "core/render/multipass_render.h"
-#include "core/support/text_file.h"
+#include "core/support/output_file.h"
+#include "core/support/resource_limits.h"
+#include "core/support/user_error.h"
 #include "core/textures/texture_files.h"
 
 namespace mpshade::cli {
@@ -77,17 +79,21 @@ nlohmann::json statistics_json(const gl::FrameStatistics& frame, const scene::Sc
 int run_render(const RenderOptions& options, bool scene_flags) {
   Precision precision = *parse_precision(options.precision);
   if (!options.scene.test_file.empty() && scene_flags)
-    return error("a test file gives the scene itself: give TESTFILE or --shader and the scene options, not both");
+    return report_usage_error(
+        "render", "a test file gives the scene itself: give TESTFILE or --shader and the scene options, not both");
+  if (options.scene.test_file.empty() && options.scene.shader_paths.empty())
+    return report_usage_error("render", "no --shader (or TESTFILE) given: nothing to render");
   auto built = build_scene(options.scene);
   if (const auto* problem = std::get_if<std::string>(&built)) return error(*problem);
   scene::SceneRequest& request = std::get<scene::SceneRequest>(built);
   scene::Scene& scene = request.scene;
-  if (options.scene.test_file.empty() && options.scene.shader_paths.empty())
-    return error("no --shader given: nothing to render");
-  if (options.max_texture_mb < 0) return error("--max-texture-mb must not be negative");
 
-  std::error_code ignored;
+  std::vector<std::filesystem::path> inputs = scene_input_files(options.scene);
+  if (std::optional<std::string> problem =
+          check_outputs({{"-o", options.output}, {"--png", options.png}, {"--stats", options.stats_path}}, inputs))
+    return error(*problem);
   if (!options.dump_directory.empty()) {
+    std::error_code ignored;
     std::filesystem::create_directories(options.dump_directory, ignored);
     if (!std::filesystem::is_directory(options.dump_directory, ignored))
       return error("--dump-passes '" + options.dump_directory + "': cannot create the folder");
@@ -100,6 +106,7 @@ int run_render(const RenderOptions& options, bool scene_flags) {
   settings.include_directories = options.include_directories;
   settings.check_gl_after_every_pass = options.check_gl;
   settings.max_texture_bytes = static_cast<long long>(options.max_texture_mb * 1024 * 1024);
+  settings.max_memory_bytes = static_cast<long long>(max_memory_bytes());
   int dumped = 0;
   if (!options.dump_directory.empty()) {
     settings.after_pass = [&](int pass_index, const pass::SourceOrigin& origin, const gl::RenderTarget& target) {
@@ -120,17 +127,14 @@ int run_render(const RenderOptions& options, bool scene_flags) {
     }
     const render::MultipassRendering& rendering = std::get<render::MultipassRendering>(rendered);
     std::fputs(rendering.messages.c_str(), stderr);
-    image::write_exr(rendering.image, options.output);
-    if (!options.png.empty()) image::write_png(rendering.image, options.png);
-    if (!options.stats_path.empty()) {
-      if (!write_text_file_atomically(options.stats_path,
-                                      statistics_json(rendering.statistics, scene, precision).dump(2) + "\n"))
-        return error("--stats '" + options.stats_path + "': cannot write");
-    }
-  } catch (const gl::GlError& failure) {
-    throw;  // a driver failure is not the user's: main reports it
-  } catch (const std::exception& failure) {
-    std::filesystem::remove(options.output, ignored);
+    std::optional<std::string> unwritten = write_outputs(
+        {{{"-o", options.output}, [&](const std::filesystem::path& path) { image::write_exr(rendering.image, path); }},
+         {{"--png", options.png}, [&](const std::filesystem::path& path) { image::write_png(rendering.image, path); }},
+         {{"--stats", options.stats_path}, [&](const std::filesystem::path& path) {
+            write_file_atomically(path, statistics_json(rendering.statistics, scene, precision).dump(2) + "\n");
+          }}});
+    if (unwritten) return error(*unwritten);
+  } catch (const UserError& failure) {
     return error(failure.what());
   }
   return exit_success;
@@ -143,7 +147,8 @@ Command add_render_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand("render", "Render a scene with the multipass compiler on OpenGL (OSMesa)");
   app->footer(
       "Compiles each --shader (or the surface shaders of TESTFILE) for gl12 and runs its passes on llvmpipe.\n"
-      "Exit status: 0 rendered, 1 a shader or scene error (nothing written), 2 usage errors.");
+      "Exit status: 0 rendered, 1 a shader, scene or output error (nothing written, or the error says which outputs\n"
+      "were), 2 usage errors, 3 an internal error of mpshade.");
   add_scene_options(*app, options->scene);
   app->add_option("--precision", options->precision, "Framebuffer precision: rgba8, fp16 or fp32")
       ->required()
@@ -152,7 +157,8 @@ Command add_render_command(CLI::App& parent) {
   add_compiler_options(*app, options->compiler);
   app->add_flag("--check-gl", options->check_gl, "Check for GL errors after every pass");
   app->add_option("--max-texture-mb", options->max_texture_mb,
-                  "Texture memory limit for texture variables and tables, in MiB (0: no limit)");
+                  "Texture memory limit for texture variables and tables, in MiB (0: no limit)")
+      ->check(CLI::NonNegativeNumber);
   app->add_option("--stats", options->stats_path, "Write per-pass and frame statistics as JSON")->type_name("OUT.json");
   app->add_option("--dump-passes", options->dump_directory, "Write the framebuffer after every pass as EXR into DIR")
       ->type_name("DIR");

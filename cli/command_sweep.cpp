@@ -12,7 +12,8 @@
 #include "cli/exit_codes.h"
 #include "conformance/runner/case_report.h"
 #include "conformance/runner/corpus_run.h"
-#include "core/support/text_file.h"
+#include "core/support/input_file.h"
+#include "core/support/output_file.h"
 #include "reports/precision_sweep.h"
 
 namespace mpshade::cli {
@@ -38,13 +39,13 @@ int error(const std::string& message) {
 // The cases of an `mpshade conform --json` file; an empty optional and `problem` set when it is not one.
 std::optional<std::vector<conformance::CaseResult>> read_results(const std::string& path, std::string& corpus,
                                                                  std::string& problem) {
-  std::ifstream in(path);
-  if (!in) {
-    problem = "--from '" + path + "': cannot read the file";
+  std::string text;
+  if (std::optional<std::string> unreadable = read_input_file(path, text)) {
+    problem = "--from '" + path + "': cannot read the file: " + *unreadable;
     return std::nullopt;
   }
   try {
-    nlohmann::json document = nlohmann::json::parse(in);
+    nlohmann::json document = nlohmann::json::parse(text);
     std::vector<conformance::CaseResult> results;
     for (const nlohmann::json& entry : document.at("cases")) results.push_back(conformance::case_from_json(entry));
     if (document.contains("corpus")) corpus = document["corpus"].get<std::string>();
@@ -58,6 +59,10 @@ std::optional<std::vector<conformance::CaseResult>> read_results(const std::stri
 int run_sweep(const SweepOptions& options) {
   std::vector<conformance::CaseResult> results;
   std::string corpus = options.corpus;
+  // The folder is checked before the corpus runs (minutes), not after.
+  std::error_code failure;
+  if (std::filesystem::exists(options.output, failure) && !std::filesystem::is_directory(options.output, failure))
+    return error("-o '" + options.output + "': exists and is not a folder: give a folder for the report");
   if (!options.from.empty()) {
     std::string problem;
     auto read = read_results(options.from, corpus, problem);
@@ -78,16 +83,18 @@ int run_sweep(const SweepOptions& options) {
   }
 
   const reports::PrecisionSweep sweep = reports::summarise_sweep(results, options.worst);
-  std::error_code failure;
   std::filesystem::create_directories(options.output, failure);
   if (!std::filesystem::is_directory(options.output, failure))
     return error("-o '" + options.output + "': cannot create the folder");
   const std::filesystem::path folder(options.output);
   const std::string markdown = reports::sweep_markdown(sweep, corpus);
-  if (!write_text_file_atomically(folder / "precision_sweep.md", markdown))
-    return error("-o '" + options.output + "': cannot write precision_sweep.md");
-  if (!write_text_file_atomically(folder / "precision_sweep.json", reports::sweep_json(sweep, corpus).dump(1) + "\n"))
-    return error("-o '" + options.output + "': cannot write precision_sweep.json");
+  if (std::optional<std::string> unwritten =
+          write_outputs({{{"-o", folder / "precision_sweep.md"},
+                          [&](const std::filesystem::path& path) { write_file_atomically(path, markdown); }},
+                         {{"-o", folder / "precision_sweep.json"}, [&](const std::filesystem::path& path) {
+                            write_file_atomically(path, reports::sweep_json(sweep, corpus).dump(1) + "\n");
+                          }}}))
+    return error(*unwritten);
   // The headline table on stdout: everything up to the per-category section.
   std::fputs(markdown.substr(0, markdown.find("\n## Per category")).c_str(), stdout);
   std::printf("\nwrote %s and %s\n", (folder / "precision_sweep.md").c_str(),

@@ -1,14 +1,21 @@
 // mpshade: the command-line entry point. Parses the command line, runs one subcommand, maps failures
-// to exit codes: 2 for usage errors (with a one-line hint), 3 for internal errors, 1 for everything else.
+// to exit codes (docs/ARCHITECTURE.md, "Errors"): 2 for usage errors (with a one-line hint), 1 for user
+// errors (mpshade::UserError) and driver failures (gl::GlError), 3 for internal errors and for any other
+// exception, since an exception no handler expected is a bug of mpshade, not a mistake of the user.
+#include <cstdint>
 #include <cstdio>
 #include <exception>
+#include <new>
 #include <string>
 #include <vector>
 
 #include "cli/command.h"
 #include "cli/exit_codes.h"
+#include "core/gl/gl_error.h"
 #include "core/support/build_info.h"
 #include "core/support/internal_error.h"
+#include "core/support/resource_limits.h"
+#include "core/support/user_error.h"
 
 namespace {
 
@@ -47,6 +54,38 @@ int main(int argc, char** argv) {
       add_sweep_command(app), add_perf_command(app),    add_info_command(app),
   };
 
+  // The input and memory bounds (core/support/resource_limits.h) apply to every subcommand alike.
+  const CLI::Validator positive_megabytes(
+      [](const std::string& text) -> std::string {
+        double value = 0;
+        std::size_t used = 0;
+        try {
+          value = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != text.size() || !(value > 0) || value > 1e9)
+          return "expected a number of MiB above 0 (and at most 1e9), got '" + text + "'";
+        return "";
+      },
+      "MIB");
+  for (const Command& command : commands) {
+    command.app
+        ->add_option_function<double>(
+            "--max-input-mb",
+            [](double megabytes) { mpshade::set_max_input_bytes(static_cast<std::uint64_t>(megabytes * (1 << 20))); },
+            "Refuse input files larger than this, in MiB (default " +
+                std::to_string(mpshade::default_max_input_bytes >> 20) + ")")
+        ->check(positive_megabytes);
+    command.app
+        ->add_option_function<double>(
+            "--max-memory-mb",
+            [](double megabytes) { mpshade::set_max_memory_bytes(static_cast<std::uint64_t>(megabytes * (1 << 20))); },
+            "Refuse images and tables estimated to need more memory than this, in MiB (default " +
+                std::to_string(mpshade::default_max_memory_bytes >> 20) + ")")
+        ->check(positive_megabytes);
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& help) {
@@ -68,9 +107,23 @@ int main(int argc, char** argv) {
   } catch (const mpshade::InternalError& error) {
     std::fprintf(stderr, "mpshade: %s\n", error.what());
     return exit_internal_error;
-  } catch (const std::exception& error) {
-    // Every expected failure is reported by the subcommand itself; reaching here is still not a crash.
+  } catch (const mpshade::UserError& error) {
+    // Subcommands report their expected failures themselves; one that escapes is still the user's.
     std::fprintf(stderr, "mpshade: error: %s\n", error.what());
     return exit_failure;
+  } catch (const mpshade::gl::GlError& error) {
+    std::fprintf(stderr, "mpshade: error: OpenGL failed: %s\n", error.what());
+    return exit_failure;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr,
+                 "mpshade: error: out of memory\nhint: give a smaller --size or table, or free memory; the "
+                 "estimates behind --max-memory-mb did not foresee this (please report it)\n");
+    return exit_failure;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr,
+                 "mpshade: internal error: unexpected exception: %s (this is a bug in mpshade; please report it "
+                 "with the input that caused it)\n",
+                 error.what());
+    return exit_internal_error;
   }
 }

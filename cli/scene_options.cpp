@@ -33,6 +33,14 @@ const std::string* error_of(const scene::Parsed<T>& parsed) {
 }
 }  // namespace
 
+std::vector<std::filesystem::path> scene_input_files(const SceneOptions& options) {
+  std::vector<std::filesystem::path> files;
+  if (!options.test_file.empty()) files.emplace_back(options.test_file);
+  for (const std::string& path : options.shader_paths) files.emplace_back(path);
+  for (const std::string& text : options.light_specs) files.emplace_back(text.substr(0, text.rfind('@')));
+  return files;
+}
+
 bool scene_flags_given(const CLI::App& command) {
   for (const char* flag : {"--shader", "--light", "--geometry", "--size", "--param", "--frame"})
     if (command.count(flag) > 0) return true;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <variant>
@@ -33,6 +34,10 @@ void add_scene_options(CLI::App& command, SceneOptions& options);
 // ("--size '64': expected WIDTHxHEIGHT such as 64x64, got '64'") or, for a test file, the reader's
 // file:line:col errors. A light given as a file is an ISL light shader placed by an optional "@X,Y,Z".
 std::variant<scene::SceneRequest, std::string> build_scene(const SceneOptions& options);
+
+// The files the options name as inputs (the test file, every --shader, every light-shader --light), which no
+// output may overwrite (core/support/output_file.h check_outputs).
+std::vector<std::filesystem::path> scene_input_files(const SceneOptions& options);
 
 // Whether any scene flag besides --texture-dir and --dialect was given (they conflict with a test file).
 bool scene_flags_given(const CLI::App& command);

@@ -4,6 +4,7 @@ add_subdirectory(support)
 add_subdirectory(metrics)
 add_subdirectory(unit)
 add_subdirectory(runner)
+add_subdirectory(hostile)  # adversarial command lines (issue 17), label hostile
 add_subdirectory(povray)  # the reference against POV-Ray (issue 8), label refrender.povray
 if(MPSHADE_FUZZ)
   add_subdirectory(fuzz)

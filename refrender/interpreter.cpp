@@ -50,17 +50,6 @@ double clamp01(double x) {
   return x < 0 ? 0 : (x > 1 ? 1 : x);
 }
 
-Value zero_of(const lang::Type& type) {
-  Value element;
-  element.base = type.base;
-  if (!type.is_array()) return element;
-  Value array;
-  array.base = type.base;
-  array.is_array = true;
-  array.elements.assign(static_cast<size_t>(std::max(type.array_size, 0)), element);
-  return array;
-}
-
 Value nan_of(BaseType base) {
   Value value;
   value.base = base;
@@ -518,7 +507,7 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
 
   Value visit(const ast::VarDecl& d) {
     count_step();
-    slot(*d.symbol) = d.initializer ? dispatch(*d.initializer) : zero_of(d.symbol->type);
+    slot(*d.symbol) = d.initializer ? dispatch(*d.initializer) : lang::zero_value(d.symbol->type);
     return {};
   }
 
@@ -538,7 +527,7 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
     auto found = slot_index_.find(&symbol);
     if (found == slot_index_.end()) {
       found = slot_index_.emplace(&symbol, slots_.size()).first;
-      slots_.emplace_back(zero_of(symbol.type));
+      slots_.emplace_back(lang::zero_value(symbol.type));
     }
     return slots_[found->second];
   }

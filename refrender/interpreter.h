@@ -21,6 +21,7 @@
 #include "core/lang/checker.h"
 #include "core/scene/scene.h"
 #include "core/scene/texture.h"
+#include "core/support/user_error.h"
 #include "refrender/surface_samples.h"
 
 namespace mpshade::reference {
@@ -28,9 +29,9 @@ namespace mpshade::reference {
 // A problem with the inputs of a rendering (an unknown or malformed --param, an unknown texture, a
 // light shader used as a surface, an evaluation that does not terminate): a user error, reported with
 // the message (which names the parameter, texture or shader) and exit status 1.
-class InterpreterError : public std::runtime_error {
+class InterpreterError : public UserError {
  public:
-  using std::runtime_error::runtime_error;
+  using UserError::UserError;
 };
 
 // The surface shaders of each scene object (index = scene object), applied in turn.

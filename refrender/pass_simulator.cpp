@@ -12,6 +12,7 @@
 #include "core/pass/pass_text.h"
 #include "core/scene/screen_bounds.h"
 #include "core/support/internal_error.h"
+#include "core/support/user_error.h"
 #include "refrender/format_emulation.h"
 #include "refrender/lighting.h"
 #include "refrender/sphere_map.h"
@@ -149,8 +150,8 @@ SimulatedImage simulate_passes(const scene::Scene& scene, const std::vector<gl::
     if (found != textures.end()) return found->second;
     std::optional<scene::TextureImage> image = resolve_texture(name);
     if (!image)
-      throw std::runtime_error("pass " + std::to_string(pass_index) + ": unknown texture \"" + name +
-                               "\" (neither a built-in texture nor a file in the texture directory)");
+      throw UserError("pass " + std::to_string(pass_index) + ": unknown texture \"" + name +
+                      "\" (neither a built-in texture nor a file in the texture directory)");
     return textures.emplace(name, std::move(*image)).first->second;
   };
 
@@ -316,9 +317,9 @@ SimulatedImage simulate_passes(const scene::Scene& scene, const std::vector<gl::
         }
         if (counted > 0) {
           if (--iterations_left < 0)
-            throw std::runtime_error("pass " + std::to_string(index) + " (" + pass::format_pass(current) +
-                                     "): varying loop still running after " + std::to_string(query->max_iterations) +
-                                     " iterations");
+            throw UserError("pass " + std::to_string(index) + " (" + pass::format_pass(current) +
+                            "): varying loop still running after " + std::to_string(query->max_iterations) +
+                            " iterations");
           next = query->jump_to;
         } else {
           loop_start = -1;

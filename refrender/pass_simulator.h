@@ -40,7 +40,7 @@ struct SimulatedImage {
 };
 
 // object_gbuffers[i] is the G-buffer of objects[i]'s object rasterised alone, with position, normal,
-// texcoord and depth. Throws std::runtime_error for unknown textures and runaway loops, as the executor.
+// texcoord and depth. Throws UserError for unknown textures and runaway loops, as the executor.
 SimulatedImage simulate_passes(const scene::Scene& scene, const std::vector<gl::GBuffer>& object_gbuffers,
                                const std::vector<pass::ObjectProgram>& objects,
                                const scene::TextureResolver& resolve_texture, const SimulationOptions& options);

@@ -5,6 +5,7 @@
 
 #include "core/gl/gbuffer.h"
 #include "core/render/shader_reading.h"
+#include "core/support/resource_limits.h"
 #include "refrender/surface_samples.h"
 
 namespace mpshade::reference {
@@ -59,11 +60,7 @@ std::variant<ReferenceRendering, ReferenceFailure> render_reference(const scene:
     std::optional<lang::FrontEndResult> shader = read(source, settings, messages);
     if (!shader) return ReferenceFailure{messages};
     if (is_light_shader_program(*shader->program))
-      return ReferenceFailure{
-          messages + source.name + ": error: '" + shader->program->shader->name + "' is a " +
-          lang::ast::shader_kind_name(*shader->program->shader->shader) +
-          " shader where a surface shader belongs (give light shaders as lights: --light FILE, or a "
-          "[light-shader] section of a test file)\n"};
+      return ReferenceFailure{messages + render::light_shader_as_surface_error(source.name, *shader->program->shader)};
     surfaces.push_back(std::move(*shader));
   }
 
@@ -79,6 +76,12 @@ std::variant<ReferenceRendering, ReferenceFailure> render_reference(const scene:
   }
   for (const lang::FrontEndResult& light : light_programs) want(*light.program);
 
+  // Per pixel: the binary32 G-buffer (52 bytes), the fp64 surface samples (68), the fp64 result (32) and the
+  // image made of it (16), rounded up.
+  const std::uint64_t pixels = static_cast<std::uint64_t>(scene.width) * static_cast<std::uint64_t>(scene.height);
+  if (std::optional<std::string> problem = memory_estimate_problem(
+          "the " + std::to_string(scene.width) + "x" + std::to_string(scene.height) + " reference image", pixels * 192))
+    return ReferenceFailure{messages + "error: " + *problem + "\n"};
   try {
     SurfaceSamples samples =
         settings.ray_cast ? ray_cast_samples(scene) : widen_gbuffer(gl::rasterize_gbuffer(scene, wanted));

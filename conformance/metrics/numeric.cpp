@@ -142,12 +142,16 @@ NonFiniteCensus non_finite_census(const image::Image& reference, const image::Im
     const image::Rgba& t = test_pixels[index];
     const bool reference_bad = classify(r, census.reference_nan, census.reference_inf);
     const bool test_bad = classify(t, census.test_nan, census.test_inf);
-    bool fails = false, reference_only = false;
+    bool fails = false, reference_only = false, class_differs = false;
+    // NaN, +∞, −∞, finite.
+    auto class_of = [](float value) { return std::isnan(value) ? 0 : std::isinf(value) ? (value > 0 ? 1 : 2) : 3; };
     for (int c = 0; c < 4; ++c) {
       const bool r_finite = std::isfinite(channel(r, c)), t_finite = std::isfinite(channel(t, c));
       fails |= r_finite && !t_finite;
       reference_only |= !r_finite && t_finite;
+      class_differs |= class_of(channel(r, c)) != class_of(channel(t, c));
     }
+    if (class_differs) ++census.class_mismatches;
     std::uint8_t& flag = census.flags[index];
     if (reference_bad) flag |= NonFiniteCensus::reference_nonfinite;
     if (test_bad) flag |= NonFiniteCensus::test_nonfinite;

@@ -45,12 +45,15 @@ UlpMetrics ulp_metrics(const image::Image& reference, const image::Image& test, 
 
 // Which pixels hold a NaN or an infinity, in either image. A pixel counts as NaN when one of its four
 // channels is NaN, as Inf when one is ±∞ and none is NaN. A pixel FAILS when some channel is finite in
-// REF and not finite in TEST, whatever any other metric says.
+// REF and not finite in TEST, whatever any other metric says. Independently, each channel is classed as NaN, +∞,
+// −∞ or finite in both images: a pixel where some channel's class differs (NaN against +∞, say) is a class
+// mismatch, so that images differing only in non-finite values are never reported identical.
 struct NonFiniteCensus {
   enum Flag : std::uint8_t { reference_nonfinite = 1, test_nonfinite = 2, failure = 4 };
   std::size_t reference_nan = 0, reference_inf = 0, test_nan = 0, test_inf = 0;
-  std::size_t failures = 0;        // pixels non-finite in TEST where REF is finite
-  std::size_t reference_only = 0;  // pixels non-finite in REF where TEST is finite
+  std::size_t failures = 0;          // pixels non-finite in TEST where REF is finite
+  std::size_t reference_only = 0;    // pixels non-finite in REF where TEST is finite
+  std::size_t class_mismatches = 0;  // pixels where some channel is NaN, +∞, −∞ or finite in one image only
   int width = 0, height = 0;
   std::vector<std::uint8_t> flags;  // per pixel, top row first: a combination of Flag
   bool failed() const { return failures > 0; }

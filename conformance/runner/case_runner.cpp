@@ -7,6 +7,7 @@
 #include "conformance/metrics/heatmap.h"
 #include "core/image/exr_file.h"
 #include "core/render/multipass_render.h"
+#include "core/support/user_error.h"
 #include "refrender/reference_render.h"
 
 namespace mpshade::conformance {
@@ -96,7 +97,9 @@ void CaseRunner::write_artifacts(CaseResult& result, const image::Image& referen
   std::string folder_name = result.test_id + "." + std::string(precision_name(result.precision));
   std::filesystem::path folder = std::filesystem::path(artifact_directory_) / folder_name;
   try {
-    std::filesystem::create_directories(folder);
+    std::error_code unmade;
+    std::filesystem::create_directories(folder, unmade);
+    if (unmade) throw UserError("cannot create the folder: " + unmade.message());
     std::vector<std::pair<std::string, const image::Image*>> images = {{"reference.exr", &reference},
                                                                        {"result.exr", &test}};
     image::Image heatmap = metrics::heatmap_image(evaluation.flip_map);
@@ -105,7 +108,7 @@ void CaseRunner::write_artifacts(CaseResult& result, const image::Image& referen
       image::write_exr(*picture, folder / name);
       result.artifacts.push_back((folder / name).string());
     }
-  } catch (const std::exception& failure) {
+  } catch (const UserError& failure) {
     result.message += "(could not write the failure images into " + folder.string() + ": " + failure.what() + ")\n";
   }
 }

@@ -6,11 +6,13 @@
 
 #include "core/gl/gl_api.h"
 #include "core/gl/gl_error.h"
+#include "core/support/internal_error.h"
 
 namespace mpshade::gl {
 
 namespace {
 std::atomic<bool> context_exists{false};
+const ContextInfo* current_info = nullptr;
 
 std::string gl_string(GLenum name) {
   const GLubyte* text = glGetString(name);
@@ -59,6 +61,7 @@ OffscreenContext::OffscreenContext() : state_(std::make_unique<State>()) {
   info_.glsl_version = gl_string(GL_SHADING_LANGUAGE_VERSION);
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &info_.max_texture_size);
   glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &info_.max_renderbuffer_size);
+  current_info = &info_;
 
   // Values outside [0,1] must reach float framebuffers untouched: clamping is the compiler's decision
   // (isl clamps explicitly), never the driver's.
@@ -73,7 +76,13 @@ OffscreenContext::~OffscreenContext() {
     OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
     OSMesaDestroyContext(state_->context);
   }
+  current_info = nullptr;
   context_exists = false;
+}
+
+const ContextInfo& current_context_info() {
+  MPSHADE_ASSERT(current_info != nullptr, "current_context_info() without an OffscreenContext");
+  return *current_info;
 }
 
 }  // namespace mpshade::gl

@@ -36,4 +36,8 @@ class OffscreenContext {
   ContextInfo info_;
 };
 
+// The limits and names of the process's context; requires one to exist (an internal error otherwise). Lets
+// callers check user-reachable GL limits (GL_MAX_TEXTURE_SIZE) before any GL call that would fail on them.
+const ContextInfo& current_context_info();
+
 }  // namespace mpshade::gl

@@ -16,12 +16,13 @@
 #include "core/pass/pass_text.h"
 #include "core/scene/screen_bounds.h"
 #include "core/support/internal_error.h"
+#include "core/support/user_error.h"
 
 namespace mpshade::gl {
 
 namespace {
 
-constexpr int max_lights = 8;
+constexpr int max_lights = max_lights_per_pass;
 
 // ---- Internal programs: one per fragment source and one per pixel operation ------------------------
 
@@ -287,15 +288,6 @@ unsigned new_texture(Precision precision, int width, int height, GLint filter) {
   return texture;
 }
 
-long long bytes_per_texel(Precision precision) {
-  switch (precision) {
-    case Precision::rgba8: return 4;
-    case Precision::fp16: return 8;
-    case Precision::fp32: return 16;
-  }
-  return 16;
-}
-
 // Refuses a program whose texture variables and tables would exceed the budget, naming the first save
 // into a variable beyond it.
 void check_texture_budget(const pass::PassProgram& program, const ExecutionOptions& options, int width, int height) {
@@ -314,13 +306,12 @@ void check_texture_budget(const pass::PassProgram& program, const ExecutionOptio
       break;
     }
   std::string location = where.file.empty() ? "" : where.file + ":" + std::to_string(where.line) + ": ";
-  throw std::runtime_error(location + "the shader needs " + std::to_string(program.texture_variable_count) +
-                           " texture variables of " + std::to_string(width) + "x" + std::to_string(height) + " at " +
-                           std::string(precision_name(options.precision)) + " (" + megabytes(total) +
-                           " MB with tables and the copy buffer), over the limit of " +
-                           megabytes(options.max_texture_bytes) +
-                           " MB (--max-texture-mb); raise the limit, lower "
-                           "the image size or the precision, or save fewer varying variables at once");
+  throw UserError(location + "the shader needs " + std::to_string(program.texture_variable_count) +
+                  " texture variables of " + std::to_string(width) + "x" + std::to_string(height) + " at " +
+                  std::string(precision_name(options.precision)) + " (" + megabytes(total) +
+                  " MB with tables and the copy buffer), over the limit of " + megabytes(options.max_texture_bytes) +
+                  " MB (--max-texture-mb); raise the limit, lower "
+                  "the image size or the precision, or save fewer varying variables at once");
 }
 
 // Owns GL textures and queries of one frame, so that an error thrown mid-frame (an unknown texture, a
@@ -389,8 +380,8 @@ struct PassExecutor::State {
     if (found != textures.end()) return *found->second;
     std::optional<scene::TextureImage> image = resolve_texture(name);
     if (!image)
-      throw std::runtime_error("pass " + std::to_string(pass_index) + ": unknown texture \"" + name +
-                               "\" (neither a built-in texture nor a file in the texture directory)");
+      throw UserError("pass " + std::to_string(pass_index) + ": unknown texture \"" + name +
+                      "\" (neither a built-in texture nor a file in the texture directory)");
     return *textures.emplace(name, std::make_unique<TextureObject>(*image)).first->second;
   }
 
@@ -722,9 +713,9 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
         }
         if (samples > 0) {
           if (--iterations_left < 0)
-            throw std::runtime_error("pass " + std::to_string(index) + " (" + pass::format_pass(current) +
-                                     "): varying loop still running after " + std::to_string(query->max_iterations) +
-                                     " iterations");
+            throw UserError("pass " + std::to_string(index) + " (" + pass::format_pass(current) +
+                            "): varying loop still running after " + std::to_string(query->max_iterations) +
+                            " iterations");
           MPSHADE_ASSERT(query->jump_to >= 0 && query->jump_to <= index, "query jumps forward");
           next = query->jump_to;
         } else {

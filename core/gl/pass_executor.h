@@ -23,6 +23,10 @@ namespace mpshade::gl {
 // Varying conditionals may use the other seven bits.
 inline constexpr unsigned coverage_stencil_bit = 0x80;
 
+// The most lights one lighting pass sums (the internal lighting program's uniform arrays). Callers refuse
+// larger scenes before running (core/render/multipass_render.cpp); the executor asserts it.
+inline constexpr int max_lights_per_pass = 8;
+
 struct PassStatistics {
   int pass_index = 0;
   std::string kind;  // "geom", "copy", "copytex", "query", "clear", "prepass"
@@ -64,7 +68,7 @@ class PassExecutor {
   PassExecutor(const PassExecutor&) = delete;
   PassExecutor& operator=(const PassExecutor&) = delete;
 
-  // Renders one frame. Throws GlError for driver failures and std::runtime_error naming the pass for
+  // Renders one frame. Throws GlError for driver failures and UserError naming the pass for
   // inputs the scene cannot satisfy (an unknown texture, a loop past its iteration bound).
   FrameResult run(const std::vector<pass::ObjectProgram>& objects, const ExecutionOptions& options);
 

@@ -4,22 +4,43 @@
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfIO.h>
 #include <OpenEXR/ImfOutputFile.h>
-#include <unistd.h>
 
+#include <algorithm>
 #include <exception>
 #include <string>
-#include <system_error>
 
 #include "core/image/image_io.h"
+#include "core/support/output_file.h"
 
 namespace mpshade::image {
 
+namespace {
+
+// OpenEXR's output stream into memory: the file is encoded whole before a byte reaches the disk, and the disk
+// write is the one checked atomic writer's (core/support/output_file.h).
+class MemoryStream : public Imf::OStream {
+ public:
+  explicit MemoryStream(const std::string& name) : Imf::OStream(name.c_str()) {}
+  void write(const char c[], int n) override {
+    if (position_ + static_cast<std::size_t>(n) > bytes_.size()) bytes_.resize(position_ + static_cast<std::size_t>(n));
+    std::copy(c, c + n, bytes_.begin() + static_cast<std::ptrdiff_t>(position_));
+    position_ += static_cast<std::size_t>(n);
+  }
+  uint64_t tellp() override { return position_; }
+  void seekp(uint64_t position) override { position_ = static_cast<std::size_t>(position); }
+  const std::string& bytes() const { return bytes_; }
+
+ private:
+  std::string bytes_;
+  std::size_t position_ = 0;
+};
+
+}  // namespace
+
 void write_exr(const Image& image, const std::filesystem::path& path) {
-  // The temporary sits next to the destination so the rename cannot cross file systems; the process id
-  // keeps two writers of one destination (ctest -j) from sharing a temporary.
-  std::filesystem::path temporary = path;
-  temporary += ".tmp" + std::to_string(::getpid()) + ".exr";
+  MemoryStream stream(path.string());
   try {
     Imf::Header header(image.width(), image.height());
     Imf::FrameBuffer frame;
@@ -32,17 +53,14 @@ void write_exr(const Image& image, const std::filesystem::path& path) {
       header.channels().insert(names[channel], Imf::Channel(Imf::FLOAT));
       frame.insert(names[channel], Imf::Slice(Imf::FLOAT, base + channel * sizeof(float), pixel_stride, row_stride));
     }
-    {
-      Imf::OutputFile file(temporary.c_str(), header);
-      file.setFrameBuffer(frame);
-      file.writePixels(image.height());
-    }
-    std::filesystem::rename(temporary, path);
+    Imf::OutputFile file(stream, header);
+    file.setFrameBuffer(frame);
+    file.writePixels(image.height());
   } catch (const std::exception& failure) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
+    // OpenEXR reports everything as std::exception (Iex::BaseExc); nothing of ours is thrown in this block.
     throw ImageFileError("cannot write '" + path.string() + "': " + failure.what());
   }
+  write_file_atomically(path, stream.bytes());
 }
 
 }  // namespace mpshade::image

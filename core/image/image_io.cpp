@@ -1,17 +1,18 @@
 // Image files through OpenImageIO: decoding to linear RGBA on read, atomic EXR and PNG writes.
 #include "core/image/image_io.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
-#include <unistd.h>
 
-#include <atomic>
 #include <cmath>
 #include <string>
-#include <system_error>
 #include <vector>
 
 #include "core/image/display_transform.h"
 #include "core/image/srgb.h"
+#include "core/support/input_file.h"
+#include "core/support/output_file.h"
+#include "core/support/resource_limits.h"
 
 namespace mpshade::image {
 
@@ -40,35 +41,25 @@ bool declares_linear(const OIIO::ImageSpec& spec) {
   return colour_space == "Linear" || colour_space == "linear" || colour_space == "scene_linear";
 }
 
-// A name in the destination's folder, unique to this process and call, keeping the extension because
-// OpenImageIO picks the format from it.
-std::filesystem::path temporary_name_for(const std::filesystem::path& destination) {
-  static std::atomic<unsigned> counter{0};
-  std::string name = "." + destination.stem().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                     std::to_string(counter++) + destination.extension().string();
-  return destination.parent_path() / name;
-}
-
-// Writes `channels` (width × height × 4 floats) as `stored_type` under a temporary name, then renames.
+// Encodes `channels` (width × height × 4 floats) as `stored_type` in memory, in the format the destination's
+// extension names, then writes the bytes through the one checked atomic writer (core/support/output_file.h):
+// OpenImageIO's own file output does not report every failed write (a full disk left a truncated PNG).
 void write_atomically(const float* channels, int width, int height, const OIIO::TypeDesc& stored_type,
                       const std::string& colour_space, const std::filesystem::path& destination) {
-  std::filesystem::path temporary = temporary_name_for(destination);
-  auto fail = [&](const std::string& why) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw ImageFileError("cannot write " + quoted(destination) + ": " + why);
-  };
-  std::unique_ptr<OIIO::ImageOutput> output = OIIO::ImageOutput::create(temporary.string());
+  auto fail = [&](const std::string& why) { throw ImageFileError("cannot write " + quoted(destination) + ": " + why); };
+  std::unique_ptr<OIIO::ImageOutput> output = OIIO::ImageOutput::create(destination.string());
   if (!output) fail(OIIO::geterror());
+  if (!output->supports("ioproxy")) fail("OpenImageIO cannot encode this format in memory");
+  OIIO::Filesystem::IOVecOutput encoded;
+  if (!output->set_ioproxy(&encoded)) fail(output->geterror());
   OIIO::ImageSpec spec(width, height, 4, stored_type);
   spec.attribute("oiio:ColorSpace", colour_space);
   spec.attribute("oiio:UnassociatedAlpha", 1);  // our RGB is never premultiplied: store it as given
-  if (!output->open(temporary.string(), spec)) fail(output->geterror());
+  if (!output->open(destination.string(), spec)) fail(output->geterror());
   if (!output->write_image(OIIO::TypeDesc::FLOAT, channels)) fail(output->geterror());
   if (!output->close()) fail(output->geterror());
-  std::error_code error;
-  std::filesystem::rename(temporary, destination, error);
-  if (error) fail(error.message());
+  const std::vector<unsigned char>& bytes = encoded.buffer();
+  write_file_atomically(destination, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 }  // namespace
@@ -78,6 +69,8 @@ ImageFile read_image(const std::filesystem::path& path) {
   // unassociated alpha (PNG) to return the stored values instead of multiplying RGB by alpha.
   OIIO::ImageSpec hints;
   hints.attribute("oiio:UnassociatedAlpha", 1);
+  if (std::optional<std::string> problem = input_file_problem(path))
+    throw ImageFileError("cannot read " + quoted(path) + ": " + *problem);
   std::unique_ptr<OIIO::ImageInput> input = OIIO::ImageInput::open(path.string(), &hints);
   if (!input) throw ImageFileError("cannot read " + quoted(path) + ": " + OIIO::geterror());
   const OIIO::ImageSpec& spec = input->spec();
@@ -98,6 +91,13 @@ ImageFile read_image(const std::filesystem::path& path) {
   }
 
   const int channels = spec.nchannels;
+  // The samples as read plus the RGBA image made of them, before either is allocated: a small file can
+  // declare a huge image.
+  const std::uint64_t pixel_count = static_cast<std::uint64_t>(spec.width) * static_cast<std::uint64_t>(spec.height);
+  if (std::optional<std::string> problem = memory_estimate_problem(
+          "reading the " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " image " + quoted(path),
+          pixel_count * (sizeof(float) * static_cast<std::uint64_t>(channels) + sizeof(Rgba))))
+    throw ImageFileError(*problem);
   std::vector<float> samples(static_cast<std::size_t>(spec.width) * spec.height * channels);
   if (!input->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, samples.data())) {
     throw ImageFileError("cannot read the pixels of " + quoted(path) + ": " + input->geterror());

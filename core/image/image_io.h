@@ -16,14 +16,15 @@
 
 #include "core/image/exr_file.h"
 #include "core/image/image.h"
+#include "core/support/user_error.h"
 
 namespace mpshade::image {
 
 // A problem with an image file the user gave or asked for (unreadable, unsupported, unwritable).
 // The message names the file; callers report it as a user error (exit 1), never as an internal error.
-class ImageFileError : public std::runtime_error {
+class ImageFileError : public UserError {
  public:
-  using std::runtime_error::runtime_error;
+  using UserError::UserError;
 };
 
 // How the samples of a file were stored: decides whether it is scene-linear and which ULP applies.

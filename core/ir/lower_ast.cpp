@@ -14,6 +14,7 @@
 #include "core/ir/shader_builder.h"
 #include "core/lang/builtins.h"
 #include "core/support/internal_error.h"
+#include "core/support/user_error.h"
 
 namespace mpshade::ir {
 
@@ -1224,7 +1225,11 @@ class Lowerer {
     if (!current && indexes.empty() && op == AssignOp::assign) {
       updated = lift({value}, [base](const std::vector<Value>& v) { return lang::convert_value(v[0], base); });
     } else {
-      if (!current) {
+      if (!current && !is_predefined && !indexes.empty() && op == AssignOp::assign && ref.symbol) {
+        // Filling an array declared without initializer element by element (`uniform color t[3]; t[0] = ...`):
+        // its other elements start at zero, as the reference starts every such variable (lang::zero_value).
+        current = uniform(lang::zero_value(ref.symbol->type));
+      } else if (!current) {
         if (!is_predefined) fail(target.range, "'" + ref.name + "' is used before it has a value");
         current = predefined(ref);
       }
@@ -1275,7 +1280,7 @@ std::vector<pass::Colour> LoweredShader::hidden_parameter_values(const Parameter
     try {
       colours.push_back(hidden.compute(merged));
     } catch (const LoweringFailure& failure) {
-      throw std::runtime_error(hidden.origin.file + ":" + std::to_string(hidden.origin.line) + ": " + failure.message);
+      throw UserError(hidden.origin.file + ":" + std::to_string(hidden.origin.line) + ": " + failure.message);
     }
   }
   return colours;

@@ -1,6 +1,10 @@
 // Composition of framebuffer statements into trees, and the block structure of varying control flow.
 #include "core/ir/shader_builder.h"
 
+#include <algorithm>
+#include <utility>
+#include <vector>
+
 #include "core/support/internal_error.h"
 
 namespace mpshade::ir {
@@ -221,6 +225,19 @@ int ShaderBuilder::count_framebuffer_leaves(NodeId root) const {
   return count;
 }
 
+int ShaderBuilder::tree_depth(NodeId root) const {
+  // Iterative: a tree is as deep as the user wrote it, and the front end bounds one expression, not this.
+  int deepest = 0;
+  std::vector<std::pair<NodeId, int>> open = {{root, 1}};
+  while (!open.empty()) {
+    auto [id, depth] = open.back();
+    open.pop_back();
+    deepest = std::max(deepest, depth);
+    for (NodeId operand : shader_.expressions[id].operands) open.emplace_back(operand, depth + 1);
+  }
+  return deepest;
+}
+
 void ShaderBuilder::replace_framebuffer_leaf(NodeId root, NodeId replacement) {
   Node& node = shader_.expressions[root];
   for (NodeId& operand : node.operands) {
@@ -266,6 +283,11 @@ void ShaderBuilder::assign_framebuffer(NodeId tree, const pass::SourceOrigin& or
   // Each pass will name the statement that introduced its operator, even after composition.
   stamp_origin(tree, origin);
   int reads = count_framebuffer_leaves(tree);
+  const int depth = tree_depth(tree);
+  // Composing statement after statement (`repeat (5000) FB *= 0.999;`) would grow one tree as deep as the
+  // program is long, and every later stage walks trees recursively. Past max_composed_tree_depth the pending
+  // value is drawn first instead; composition saves passes only between a few neighbouring statements.
+  if (pending_ && reads == 1 && depth + pending_depth_ > max_composed_tree_depth) flush();
   if (pending_ && reads == 1) {
     // Compose: the one read of FB is the pending tree itself.
     if (shader_.expressions[tree].kind == Kind::Framebuffer)
@@ -281,6 +303,7 @@ void ShaderBuilder::assign_framebuffer(NodeId tree, const pass::SourceOrigin& or
   }
   pending_ = tree;
   pending_origin_ = origin;
+  pending_depth_ = tree_depth(tree);
 }
 
 void ShaderBuilder::save_framebuffer(const std::string& name, const pass::SourceOrigin& origin) {

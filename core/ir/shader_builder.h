@@ -22,6 +22,10 @@
 
 namespace mpshade::ir {
 
+// The deepest tree statement composition builds (ShaderBuilder::assign_framebuffer): deeper, the pending value
+// is drawn first. Bounds the recursion of every stage that walks trees, whatever the program's length.
+inline constexpr int max_composed_tree_depth = 200;
+
 class ShaderBuilder {
  public:
   // clamp_to_unit_range: isl semantics (adds and subtracts are followed by a clamp to [0, 1]).
@@ -95,6 +99,7 @@ class ShaderBuilder {
   NodeId copy_tree(NodeId root);
   void stamp_origin(NodeId root, const pass::SourceOrigin& origin);
   int count_framebuffer_leaves(NodeId root) const;
+  int tree_depth(NodeId root) const;
   void replace_framebuffer_leaf(NodeId root, NodeId replacement);
   bool drawable_in_one_pass(NodeId root) const;
   void flush();
@@ -103,6 +108,7 @@ class ShaderBuilder {
   Shader shader_;
   std::optional<NodeId> pending_;  // FB's value not yet drawn, if any
   pass::SourceOrigin pending_origin_;
+  int pending_depth_ = 0;                  // tree_depth(*pending_)
   std::map<std::string, NodeId> redrawn_;  // variables that are one pass: their tree, copied at each use
   std::map<std::string, int> saved_;       // variables saved in texture variables
   std::set<int> saved_one_pass_variables_;

@@ -192,6 +192,11 @@ class Analysis {
     return out;
   }
 
+  ChannelIntervals texture_range(const std::string& name) const {
+    auto found = inputs_.texture_ranges.find(name);
+    return found != inputs_.texture_ranges.end() ? found->second : all(unit);
+  }
+
   ChannelIntervals compute(NodeId id, const State& state) {
     const Node& n = shader_.expressions[id];
     std::vector<ChannelIntervals> operand;
@@ -203,12 +208,14 @@ class Analysis {
         for (std::size_t c = 0; c < 4; ++c) out[c] = exactly(n.colour[c]);
         return out;
       case Kind::Parameter: return all(everything);
-      case Kind::Texture:
-        for (std::size_t c = 0; c < 4; ++c) out[c] = multiply(unit, exactly(n.colour[c]));
+      case Kind::Texture: {
+        const ChannelIntervals texels = texture_range(n.texture);
+        for (std::size_t c = 0; c < 4; ++c) out[c] = multiply(texels[c], exactly(n.colour[c]));
         return out;
+      }
       case Kind::Project:
       case Kind::Environment:
-      case Kind::DependentRead: return all(unit);
+      case Kind::DependentRead: return texture_range(n.texture);
       case Kind::Ambient: return lighting(light_bound(n.lights, inputs_.ambient_light_sum));
       case Kind::Diffuse:
       case Kind::Specular: return lighting(light_bound(n.lights, inputs_.direct_light_sum));

@@ -9,9 +9,9 @@
 // entries of the lookup table core/select builds for it, whose linear interpolation never leaves their
 // hull. Leaves:
 //   Constant             exactly its colour
-//   Texture, Project,    [0, 1] (times the modulation colour): texture values are assumed in [0, 1], as the
-//   Environment,         built-in textures and 8-bit files are; a float file beyond [0, 1] breaks the
-//   DependentRead        assumption (tables then clamp at their ends)
+//   Texture, Project,    the hull of the texture's texels per channel, RangeInputs::texture_ranges (times the
+//   Environment,         modulation colour): bilinear filtering never leaves the hull of its texels. A texture
+//   DependentRead        not listed there is taken as [0, 1] (`mpshade compile` knows no texture folder)
 //   Ambient, Diffuse,    [0, bound] with alpha exactly 1, where bound is RangeInputs::ambient_light_sum /
 //   Specular             direct_light_sum (the sum over the scene's lights of colour × intensity); unbounded
 //                        above when the scene is not known
@@ -48,6 +48,10 @@ using ChannelIntervals = std::array<Interval, 4>;
 // "[0, 1]", "[-inf, 2.5]".
 std::string format_interval(const Interval& interval);
 
+// The hull of each texture's texels per channel, by texture name (core/render measures them); unbounded in a
+// channel that holds NaN or an infinity.
+using TextureRanges = std::map<std::string, ChannelIntervals>;
+
 struct RangeInputs {
   bool stores_clamp_to_unit_range = false;  // rgba8: every framebuffer and texture-variable store clamps
   int function_samples = 1024;              // the lookup-table size Function nodes will be lowered with
@@ -56,6 +60,7 @@ struct RangeInputs {
   Colour ambient_light_sum{infinite, infinite, infinite, infinite};
   Colour direct_light_sum{infinite, infinite, infinite, infinite};
   int loop_widening_after = 16;
+  TextureRanges texture_ranges;
 };
 
 struct ValueRanges {

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "core/lang/lexer.h"
+#include "core/support/input_file.h"
 
 namespace mpshade::lang {
 
@@ -236,7 +237,13 @@ class Preprocessor {
     }
     for (const std::string& candidate : candidates) {
       std::error_code error;
-      if (!std::filesystem::is_regular_file(candidate, error)) continue;
+      if (!std::filesystem::exists(candidate, error)) continue;
+      if (!std::filesystem::is_regular_file(candidate, error)) {
+        // A folder or a device of that name is refused, never read (/dev/zero would never end).
+        diagnostics_.error(whole, "cannot read '" + candidate +
+                                      "': " + input_file_problem(candidate).value_or("is not a regular file"));
+        return;
+      }
       std::string key = canonical(candidate);
       if (once_only_.count(key)) return;
       for (FileId open : include_stack_) {

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/support/input_file.h"
 #include "core/support/internal_error.h"
 
 namespace mpshade::lang {
@@ -40,20 +41,10 @@ FileId SourceManager::add_buffer(std::string path, std::string text, SourceLocat
 
 std::optional<FileId> SourceManager::load_file(const std::string& path, SourceLocation included_from,
                                                std::string& error) {
-  std::ifstream stream(path, std::ios::binary);
-  if (!stream) {
-    error = std::strerror(errno);
-    return std::nullopt;
-  }
-  std::ostringstream contents;
-  contents << stream.rdbuf();
-  if (stream.bad()) {
-    error = "read error";
-    return std::nullopt;
-  }
-  std::string text = std::move(contents).str();
-  if (text.size() >= UINT32_MAX) {
-    error = "file larger than 4 GiB";
+  // Bounded: a regular file of at most max_input_bytes() (far below the 32-bit offsets' 4 GiB).
+  std::string text;
+  if (std::optional<std::string> problem = read_input_file(path, text)) {
+    error = *problem;
     return std::nullopt;
   }
   return add_buffer(path, std::move(text), included_from);

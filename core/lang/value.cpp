@@ -1,6 +1,7 @@
 // Printing, comparison and conversion of fp64 values.
 #include "core/lang/value.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -54,6 +55,17 @@ std::string Value::to_string() const {
     case BaseType::error: break;
   }
   return "<error>";
+}
+
+Value zero_value(const Type& type) {
+  Value element;
+  element.base = type.base;
+  if (!type.is_array()) return element;
+  Value array;
+  array.base = type.base;
+  array.is_array = true;
+  array.elements.assign(static_cast<std::size_t>(std::max(type.array_size, 0)), element);
+  return array;
 }
 
 Value convert_value(const Value& value, BaseType to) {

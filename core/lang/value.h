@@ -66,6 +66,10 @@ struct Value {
   std::string to_string() const;
 };
 
+// The value of a variable declared without an initializer: every number 0 (arrays: every element so). The
+// reference and the compiler's lowering both start such variables here.
+Value zero_value(const Type& type);
+
 // Implicit base conversion (float -> color, float -> matrix), as the checker's Convert nodes state.
 Value convert_value(const Value& value, BaseType to);
 

@@ -4,6 +4,10 @@
 #include <optional>
 
 #include "core/gl/gl_error.h"
+#include "core/gl/offscreen_context.h"
+#include "core/render/shader_reading.h"
+#include "core/support/resource_limits.h"
+#include "core/support/user_error.h"
 
 namespace mpshade::render {
 
@@ -24,7 +28,69 @@ std::optional<std::string> texture_read_by(const pass::Pass& pass, pass::SourceO
 }
 
 std::string located(const pass::SourceOrigin& origin, const std::string& message) {
+  if (origin.file.empty()) return "error: " + message + "\n";
   return origin.file + ":" + std::to_string(origin.line) + ": error: " + message + "\n";
+}
+
+// The first pass reading lookup table `table`: where a table over a limit is reported.
+pass::SourceOrigin origin_of_table(const pass::PassProgram& program, int table) {
+  for (const pass::Pass& p : program.passes)
+    if (const auto* copy = std::get_if<pass::CopyPass>(&p))
+      if (const auto* lookup = std::get_if<pass::ChannelLookup>(&copy->operation); lookup && lookup->table == table)
+        return copy->origin;
+  return {};
+}
+
+// Every limit of the executor and of this GL that user input can reach, checked before any GL call: a scene
+// over one is an error naming the limit and what to do, never a GL error or an executor assertion.
+std::optional<std::string> check_execution_limits(const CompiledRequest& compiled, const MultipassSettings& settings) {
+  const scene::Scene& scene = compiled.scene;
+  const int max_texture_size = gl::current_context_info().max_texture_size;
+  const int max_renderbuffer_size = gl::current_context_info().max_renderbuffer_size;
+  const int max_image_side = std::min(max_texture_size, max_renderbuffer_size);
+  if (scene.width > max_image_side || scene.height > max_image_side)
+    return located({}, "image size " + std::to_string(scene.width) + "x" + std::to_string(scene.height) +
+                           " is over this OpenGL's limit of " + std::to_string(max_image_side) +
+                           " pixels a side (GL_MAX_TEXTURE_SIZE, GL_MAX_RENDERBUFFER_SIZE): give a smaller --size");
+  long long texture_variables = 0, table_bytes = 0;
+  const long long texel = bytes_per_texel(settings.precision);
+  for (const CompiledShader& shader : compiled.shaders) {
+    const pass::PassProgram& program = shader.selection.program;
+    texture_variables = std::max<long long>(texture_variables, program.texture_variable_count);
+    for (std::size_t t = 0; t < program.lookup_tables.size(); ++t) {
+      const pass::LookupTable& table = program.lookup_tables[t];
+      table_bytes += texel * table.size;
+      if (table.size > max_texture_size)
+        return located(origin_of_table(program, static_cast<int>(t)),
+                       "the table \"" + table.function + "\" has " + std::to_string(table.size) +
+                           " entries, over this OpenGL's limit of " + std::to_string(max_texture_size) +
+                           " texels (GL_MAX_TEXTURE_SIZE): give a smaller --lut-size or table");
+    }
+    for (const pass::Pass& p : program.passes) {
+      const auto* geom = std::get_if<pass::GeomPass>(&p);
+      if (!geom) continue;
+      const auto* lighting = std::get_if<pass::Lighting>(&geom->source);
+      if (!lighting) continue;
+      std::size_t count = pass::selected_lights(lighting->term, lighting->selection, scene.lights).size();
+      if (count > static_cast<std::size_t>(gl::max_lights_per_pass))
+        return located(geom->origin,
+                       "this lighting sums " + std::to_string(count) + " lights, over the executor's limit of " +
+                           std::to_string(gl::max_lights_per_pass) + " lights in one pass: give at most " +
+                           std::to_string(gl::max_lights_per_pass) + " distant, point and light-shader lights");
+    }
+  }
+  // The framebuffer and its copy scratch, the depth-stencil buffer, the texture variables, the float read-back
+  // and the image made from it: what one frame holds at once, per pixel.
+  const long long pixels = static_cast<long long>(scene.width) * scene.height;
+  const long long estimate = pixels * (texel * (2 + texture_variables) + 4 + 2 * 16) + table_bytes;
+  if (settings.max_memory_bytes > 0 && estimate > settings.max_memory_bytes)
+    return located({}, "rendering " + std::to_string(scene.width) + "x" + std::to_string(scene.height) + " at " +
+                           std::string(precision_name(settings.precision)) + " with " +
+                           std::to_string(texture_variables) + " texture variables needs " +
+                           format_mebibytes(static_cast<std::uint64_t>(estimate)) + ", over the limit of " +
+                           std::to_string(settings.max_memory_bytes >> 20) + " MiB" +
+                           " (--max-memory-mb): raise the limit or give a smaller --size");
+  return std::nullopt;
 }
 
 }  // namespace
@@ -52,6 +118,7 @@ std::variant<CompiledRequest, RenderFailure> compile_request(const scene::SceneR
     compile.include_directories = settings.include_directories;
     compile.lut_size = settings.lut_size;
     compile.cost_model = settings.cost_model;
+    compile.texture_ranges = settings.texture_ranges;
     return compile;
   };
 
@@ -85,6 +152,11 @@ std::variant<CompiledRequest, RenderFailure> compile_request(const scene::SceneR
   for (const scene::ShaderSource& source : scene.objects.front().surface_shaders) {
     std::optional<CompiledShader> shader = compile_shader(source, compile, compiled.messages);
     if (!shader) return RenderFailure{compiled.messages};
+    // `mpshade compile` compiles a light shader on its own (its golden pass lists); as a scene's surface it is
+    // the wrong role, refused as the reference refuses it.
+    const lang::ast::FunctionDef* definition = shader->front_end.program->shader;
+    if (definition->shader && lang::ast::is_light_shader(*definition->shader))
+      return RenderFailure{compiled.messages + light_shader_as_surface_error(source.name, *definition)};
     compiled.shaders.push_back(std::move(*shader));
   }
   return compiled;
@@ -95,33 +167,57 @@ std::variant<MultipassRendering, RenderFailure> render_multipass(const scene::Sc
                                                                  const scene::TextureResolver& resolve_texture) {
   std::variant<CompiledRequest, RenderFailure> compiled_request = compile_request(request, settings);
   if (auto* failure = std::get_if<RenderFailure>(&compiled_request)) return *failure;
-  CompiledRequest& compiled = std::get<CompiledRequest>(compiled_request);
-  const scene::Scene& scene = compiled.scene;
-  std::vector<CompiledShader>& shaders = compiled.shaders;
   MultipassRendering rendering;
-  rendering.messages = compiled.messages;
+  rendering.messages = std::get<CompiledRequest>(compiled_request).messages;
 
-  // Every texture a pass reads must exist before anything runs: the error names the pass's source line.
-  for (const CompiledShader& shader : shaders) {
+  // Every texture a pass reads must exist before anything runs: the error names the pass's source line. Each
+  // is measured as it loads; one outside [0, 1] changes what the value-range analysis may assume (a table over
+  // sqrt of an HDR texture must cover its values), so the request is compiled again knowing them.
+  MultipassSettings measured = settings;
+  bool outside_unit_range = false;
+  for (const CompiledShader& shader : std::get<CompiledRequest>(compiled_request).shaders) {
     for (const pass::Pass& p : shader.selection.program.passes) {
       pass::SourceOrigin origin;
       std::optional<std::string> name = texture_read_by(p, origin);
-      if (!name) continue;
+      if (!name || measured.texture_ranges.count(*name) != 0) continue;
       try {
-        if (!resolve_texture(*name)) {
-          return RenderFailure{
-              rendering.messages +
-              located(origin, "unknown texture \"" + *name +
-                                  "\": neither a built-in texture nor NAME.png, NAME.exr or NAME.tif "
-                                  "in the texture folder" +
-                                  (scene.texture_directory.empty() ? std::string(" (no texture folder given)")
-                                                                   : " '" + scene.texture_directory + "'"))};
+        std::optional<scene::TextureImage> texture = resolve_texture(*name);
+        const int max_texture_size = gl::current_context_info().max_texture_size;
+        if (texture && (texture->width > max_texture_size || texture->height > max_texture_size))
+          return RenderFailure{rendering.messages +
+                               located(origin, "texture \"" + *name + "\" is " + std::to_string(texture->width) + "x" +
+                                                   std::to_string(texture->height) + ", over this OpenGL's limit of " +
+                                                   std::to_string(max_texture_size) +
+                                                   " texels a side (GL_MAX_TEXTURE_SIZE): give a smaller image")};
+        if (texture) {
+          ir::ChannelIntervals range = texture_value_range(*texture);
+          for (const ir::Interval& channel : range) outside_unit_range |= !(channel == ir::Interval{0, 1});
+          measured.texture_ranges[*name] = range;
         }
-      } catch (const std::exception& failure) {
+        if (!texture) {
+          return RenderFailure{rendering.messages +
+                               located(origin, "unknown texture \"" + *name +
+                                                   "\": neither a built-in texture nor NAME.png, NAME.exr or NAME.tif "
+                                                   "in the texture folder" +
+                                                   (request.scene.texture_directory.empty()
+                                                        ? std::string(" (no texture folder given)")
+                                                        : " '" + request.scene.texture_directory + "'"))};
+        }
+      } catch (const UserError& failure) {
         return RenderFailure{rendering.messages + located(origin, failure.what())};
       }
     }
   }
+  if (outside_unit_range) {
+    compiled_request = compile_request(request, measured);
+    if (auto* failure = std::get_if<RenderFailure>(&compiled_request)) return *failure;
+  }
+  CompiledRequest& compiled = std::get<CompiledRequest>(compiled_request);
+  const scene::Scene& scene = compiled.scene;
+  std::vector<CompiledShader>& shaders = compiled.shaders;
+
+  if (std::optional<std::string> over = check_execution_limits(compiled, settings))
+    return RenderFailure{rendering.messages + *over};
 
   std::vector<pass::ObjectProgram> objects;
   objects.reserve(shaders.size());
@@ -139,9 +235,7 @@ std::variant<MultipassRendering, RenderFailure> render_multipass(const scene::Sc
   gl::FrameResult frame;
   try {
     frame = executor.run(objects, execution);
-  } catch (const gl::GlError&) {
-    throw;
-  } catch (const std::exception& failure) {
+  } catch (const UserError& failure) {
     return RenderFailure{rendering.messages + "error: " + failure.what() + "\n"};
   }
   rendering.image = image_from_framebuffer(frame.pixels, scene.width, scene.height);

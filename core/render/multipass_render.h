@@ -24,6 +24,12 @@ struct MultipassSettings {
   std::vector<std::string> include_directories;
   bool check_gl_after_every_pass = false;
   long long max_texture_bytes = 0;  // 0: no limit
+  // The estimated memory of one frame (framebuffers, texture variables, tables, read-back) may be at most this
+  // (0: no limit); a larger scene is refused before any GL call (--max-memory-mb).
+  long long max_memory_bytes = 0;
+  // The value ranges of file textures, measured at load (render_multipass fills it from the textures it
+  // resolves and compiles again when one lies outside [0, 1]); built-in textures are known to the compiler.
+  ir::TextureRanges texture_ranges;
   // Called after every pass with the framebuffer (for --dump-passes).
   std::function<void(int pass_index, const pass::SourceOrigin&, const gl::RenderTarget&)> after_pass;
 };

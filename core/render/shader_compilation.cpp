@@ -1,6 +1,9 @@
 // The one compile pipeline (see shader_compilation.h).
 #include "core/render/shader_compilation.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/render/shader_reading.h"
 #include "core/scene/scene_settings.h"
 #include "core/support/internal_error.h"
@@ -144,6 +147,33 @@ bool lower_light_shader(LoweredLightShader& result, const CompileSettings& setti
   return true;
 }
 
+ir::ChannelIntervals texture_value_range(const scene::TextureImage& texture) {
+  ir::ChannelIntervals range;
+  for (std::size_t c = 0; c < 4; ++c) {
+    double low = 0, high = 1;
+    bool finite = true;
+    for (const scene::Texel& texel : texture.texels) {
+      const double value = texel[c];
+      finite = finite && std::isfinite(value);
+      low = std::min(low, value);
+      high = std::max(high, value);
+    }
+    range[c] = finite ? ir::Interval{low, high} : ir::Interval{-ir::infinite, ir::infinite};
+  }
+  return range;
+}
+
+ir::TextureRanges builtin_texture_ranges() {
+  // Measured once: the built-in textures never change.
+  static const ir::TextureRanges ranges = [] {
+    ir::TextureRanges measured;
+    for (std::string_view name : scene::builtin_texture_names())
+      measured[std::string(name)] = texture_value_range(*scene::builtin_texture(name));
+    return measured;
+  }();
+  return ranges;
+}
+
 CompileSettings compile_settings_for(const scene::Scene& scene, Precision precision) {
   CompileSettings settings;
   settings.precision = precision;
@@ -221,6 +251,8 @@ std::optional<CompiledShader> compile_shader(const scene::ShaderSource& source, 
     selection.lut_size = settings.lut_size;
     selection.ambient_light_sum = settings.ambient_light_sum;
     selection.direct_light_sum = settings.direct_light_sum;
+    selection.texture_ranges = builtin_texture_ranges();
+    for (const auto& [name, range] : settings.texture_ranges) selection.texture_ranges[name] = range;
     selection.cost_model = settings.cost_model;
     // A one-pass variable is redrawn at each use; where the cost model finds a save plus restores cheaper,
     // lower again saving it. The second lowering reads the same AST with the same inputs, so it reports
@@ -234,6 +266,15 @@ std::optional<CompiledShader> compile_shader(const scene::ShaderSource& source, 
       compiled.lowered = std::move(*relowered);
     }
     compiled.selection = select::select_gl12(compiled.lowered.shader, selection);
+    const std::vector<pass::Pass>& passes = compiled.selection.program.passes;
+    if (passes.size() > max_passes) {
+      pass::SourceOrigin last;
+      std::visit([&](const auto& p) { last = p.origin; }, passes[max_passes]);
+      throw select::SelectionError(last, "the shader needs " + std::to_string(passes.size()) +
+                                             " passes, over the limit of " + std::to_string(max_passes) + " (pass " +
+                                             std::to_string(max_passes) +
+                                             " comes from here): shorten the loop or the program");
+    }
   } catch (const select::SelectionError& error) {
     // GCC style with the statement's source line and caret when the lowering knows the statement.
     const pass::SourceOrigin& origin = error.origin();

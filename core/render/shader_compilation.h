@@ -11,9 +11,14 @@
 #include "core/ir/lower_ast.h"
 #include "core/lang/frontend.h"
 #include "core/scene/scene.h"
+#include "core/scene/texture.h"
 #include "core/select/gl12.h"
 
 namespace mpshade::render {
+
+// The most passes one shader may compile to: the 200 000 statements `repeat` may unroll (core/ir/README.md) at
+// about one pass each, with room for the passes a statement can need beyond one.
+inline constexpr std::size_t max_passes = 400000;
 
 struct CompileSettings {
   std::string dialect;  // "", "isl" or "isl+": overrides the source's own when not empty
@@ -33,7 +38,16 @@ struct CompileSettings {
   // A surface shader's lightVector before any setupLight (compile_settings_for: direct light 0's); unset, the
   // lowering's default (0, 0, 1, 0), as `mpshade compile` has no scene.
   std::optional<std::array<double, 4>> surface_light_vector;
+  // The hull of each texture's texels (texture_value_ranges); a texture not listed is taken as [0, 1].
+  ir::TextureRanges texture_ranges;
 };
+
+// The interval per channel the value-range analysis takes for a texture: [0, 1] widened to hold every texel
+// (so textures inside [0, 1] compile as before), unbounded in a channel that holds NaN or an infinity.
+ir::ChannelIntervals texture_value_range(const scene::TextureImage& texture);
+
+// texture_value_range of every built-in texture: what the compiler knows without a scene's texture folder.
+ir::TextureRanges builtin_texture_ranges();
 
 struct CompiledShader {
   lang::FrontEndResult front_end;  // owns the AST the hidden parameters' closures read

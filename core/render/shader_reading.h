@@ -14,4 +14,8 @@ lang::FrontEndResult read_shader(const scene::ShaderSource& source, lang::FrontE
 // The kind of light a light shader of `kind` becomes (ambientlight, pointlight; distantlight otherwise).
 scene::LightKind light_kind_of(lang::ast::ShaderKind kind);
 
+// The error line for a light shader given where a surface shader belongs ("NAME: error: 'warm' is a distantlight
+// shader where a surface shader belongs ..."), the same in every subcommand.
+std::string light_shader_as_surface_error(const std::string& source_name, const lang::ast::FunctionDef& shader);
+
 }  // namespace mpshade::render

@@ -13,6 +13,7 @@
 #include "core/pass/pass.h"
 #include "core/select/tree_matcher.h"
 #include "core/support/precision.h"
+#include "core/support/user_error.h"
 
 namespace mpshade::select {
 
@@ -35,6 +36,8 @@ struct SelectionOptions {
   // intensity per channel over the ambient and over the direct lights. Unbounded when the scene is unknown.
   pass::Colour ambient_light_sum{ir::infinite, ir::infinite, ir::infinite, ir::infinite};
   pass::Colour direct_light_sum{ir::infinite, ir::infinite, ir::infinite, ir::infinite};
+  // The value ranges of the textures the shader reads (ir::RangeInputs::texture_ranges).
+  ir::TextureRanges texture_ranges;
 };
 
 // The table size isl+ math gets without --lut-size: 256 at rgba8 (a finer table cannot be indexed more
@@ -42,10 +45,10 @@ struct SelectionOptions {
 int default_lut_size(Precision precision);
 
 // A shader the target cannot run, with the source line responsible (a user error, not a bug).
-class SelectionError : public std::runtime_error {
+class SelectionError : public UserError {
  public:
   SelectionError(pass::SourceOrigin origin, const std::string& message)
-      : std::runtime_error(message), origin_(std::move(origin)) {}
+      : UserError(message), origin_(std::move(origin)) {}
   const pass::SourceOrigin& origin() const { return origin_; }
 
  private:

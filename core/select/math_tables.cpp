@@ -52,6 +52,7 @@ class MathLowering {
     inputs.function_samples = lut_size_;
     inputs.ambient_light_sum = options.ambient_light_sum;
     inputs.direct_light_sum = options.direct_light_sum;
+    inputs.texture_ranges = options.texture_ranges;
     if (shader.clamp_to_unit_range) inputs.incoming_framebuffer = {Interval{0, 1}, {0, 1}, {0, 1}, {0, 1}};
     ranges_ = ir::analyse_value_ranges(shader, inputs);
   }

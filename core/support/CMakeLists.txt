@@ -3,5 +3,5 @@ add_dependencies(mpshade_build_info mpshade_build_info_generate)
 mpshade_target_defaults(mpshade_build_info)
 
 mpshade_add_library(mpshade_support
-  SOURCES internal_error.cpp precision.cpp text_file.cpp
+  SOURCES internal_error.cpp input_file.cpp output_file.cpp precision.cpp resource_limits.cpp
   DEPENDS mpshade_build_info)

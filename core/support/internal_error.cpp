@@ -15,7 +15,7 @@ std::string format_internal_error(const char* file, int line, const std::string&
 }  // namespace
 
 InternalError::InternalError(const char* file, int line, const std::string& condition, const std::string& detail)
-    : std::logic_error(format_internal_error(file, line, condition, detail)), file_(file), line_(line) {}
+    : message_(format_internal_error(file, line, condition, detail)), file_(file), line_(line) {}
 
 void raise_internal_error(const char* file, int line, const char* condition, const std::string& detail) {
   throw InternalError(file, line, condition, detail);

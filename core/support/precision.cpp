@@ -37,6 +37,15 @@ unsigned precision_gl_internal_format(Precision precision) {
   MPSHADE_UNREACHABLE("unknown Precision value");
 }
 
+long long bytes_per_texel(Precision precision) {
+  switch (precision) {
+    case Precision::rgba8: return 4;
+    case Precision::fp16: return 8;
+    case Precision::fp32: return 16;
+  }
+  return 16;
+}
+
 std::ostream& operator<<(std::ostream& out, Precision precision) { return out << precision_name(precision); }
 
 bool precision_is_float(Precision precision) { return precision != Precision::rgba8; }

@@ -24,6 +24,8 @@ std::optional<Precision> parse_precision(std::string_view name);
 unsigned precision_gl_internal_format(Precision precision);
 // Whether the format can hold values outside [0,1] (fp16 and fp32 can; rgba8 cannot).
 bool precision_is_float(Precision precision);
+// Bytes of one RGBA texel in the format (4, 8, 16): for memory budgets and estimates.
+long long bytes_per_texel(Precision precision);
 // Prints the name (for test output and messages).
 std::ostream& operator<<(std::ostream& out, Precision precision);
 

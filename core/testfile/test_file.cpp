@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/scene/scene_settings.h"
+#include "core/support/input_file.h"
 #include "core/support/internal_error.h"
 
 namespace mpshade::testfile {
@@ -394,11 +395,10 @@ std::variant<TestFile, ReadFailure> parse_test_file(const std::string& path, std
 }
 
 std::variant<TestFile, ReadFailure> read_test_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return ReadFailure{{path + ": error: cannot read the test file (does it exist?)"}};
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_test_file(path, text.str());
+  std::string text;
+  if (std::optional<std::string> problem = read_input_file(path, text))
+    return ReadFailure{{path + ": error: cannot read the test file: " + *problem}};
+  return parse_test_file(path, text);
 }
 
 std::string format_test_file(const TestFile& test) {

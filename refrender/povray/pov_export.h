@@ -10,15 +10,16 @@
 #include <vector>
 
 #include "core/scene/scene.h"
+#include "core/support/user_error.h"
 
 namespace mpshade::reference::povray {
 
 // The scene holds something POV-Ray cannot be told the same way (a light shader, a projective object
 // transform, a patterned pigment on a shape whose texture coordinates POV-Ray maps differently, …). The
 // message names the part and what to change.
-class PovExportError : public std::runtime_error {
+class PovExportError : public UserError {
  public:
-  using std::runtime_error::runtime_error;
+  using UserError::UserError;
 };
 
 // The colour of a surface before lighting. Checker and image map are laid out in the object's texture

@@ -74,7 +74,7 @@ case "$case_name" in
     run render "$work/corpus/basic/half.shader_test" --precision fp16 -o "$work/fp16.exr"
     [[ $status -eq 0 && -s $work/fp16.exr ]] || fail "render TESTFILE exited $status"
     run render "$work/corpus/basic/half.shader_test" --shader x.isl --precision fp16 -o "$work/x.exr"
-    [[ $status -eq 1 ]] && grep -q "give TESTFILE or --shader" "$err" || fail "TESTFILE with --shader not refused"
+    [[ $status -eq 2 ]] && grep -q "give TESTFILE or --shader" "$err" || fail "TESTFILE with --shader not refused"
     test_file basic/typo 'FB = colr(1, 1, 1, 1);' "$exact"
     run render "$work/corpus/basic/typo.shader_test" --precision fp16 -o "$work/y.exr"
     [[ $status -eq 1 ]] && grep -q "typo.shader_test:8:20: error: unknown function 'colr'" "$err" ||
