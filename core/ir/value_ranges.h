@@ -60,7 +60,7 @@ struct RangeInputs {
   Colour ambient_light_sum{infinite, infinite, infinite, infinite};
   Colour direct_light_sum{infinite, infinite, infinite, infinite};
   int loop_widening_after = 16;
-  TextureRanges texture_ranges;
+  TextureRanges texture_ranges{};
 };
 
 struct ValueRanges {

@@ -29,7 +29,7 @@ struct MultipassSettings {
   long long max_memory_bytes = 0;
   // The value ranges of file textures, measured at load (render_multipass fills it from the textures it
   // resolves and compiles again when one lies outside [0, 1]); built-in textures are known to the compiler.
-  ir::TextureRanges texture_ranges;
+  ir::TextureRanges texture_ranges{};
   // Called after every pass with the framebuffer (for --dump-passes).
   std::function<void(int pass_index, const pass::SourceOrigin&, const gl::RenderTarget&)> after_pass;
 };

@@ -39,7 +39,7 @@ struct CompileSettings {
   // lowering's default (0, 0, 1, 0), as `mpshade compile` has no scene.
   std::optional<std::array<double, 4>> surface_light_vector;
   // The hull of each texture's texels (texture_value_ranges); a texture not listed is taken as [0, 1].
-  ir::TextureRanges texture_ranges;
+  ir::TextureRanges texture_ranges{};
 };
 
 // The interval per channel the value-range analysis takes for a texture: [0, 1] widened to hold every texel

@@ -37,7 +37,7 @@ struct SelectionOptions {
   pass::Colour ambient_light_sum{ir::infinite, ir::infinite, ir::infinite, ir::infinite};
   pass::Colour direct_light_sum{ir::infinite, ir::infinite, ir::infinite, ir::infinite};
   // The value ranges of the textures the shader reads (ir::RangeInputs::texture_ranges).
-  ir::TextureRanges texture_ranges;
+  ir::TextureRanges texture_ranges{};
 };
 
 // The table size isl+ math gets without --lut-size: 256 at rgba8 (a finer table cannot be indexed more
