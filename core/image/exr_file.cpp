@@ -60,7 +60,11 @@ void write_exr(const Image& image, const std::filesystem::path& path) {
     // OpenEXR reports everything as std::exception (Iex::BaseExc); nothing of ours is thrown in this block.
     throw ImageFileError("cannot write '" + path.string() + "': " + failure.what());
   }
-  write_file_atomically(path, stream.bytes());
+  try {
+    write_file_atomically(path, stream.bytes());
+  } catch (const UserError& failure) {
+    throw ImageFileError(failure.what());  // callers of core/image catch ImageFileError
+  }
 }
 
 }  // namespace mpshade::image

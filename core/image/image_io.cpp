@@ -59,7 +59,11 @@ void write_atomically(const float* channels, int width, int height, const OIIO::
   if (!output->write_image(OIIO::TypeDesc::FLOAT, channels)) fail(output->geterror());
   if (!output->close()) fail(output->geterror());
   const std::vector<unsigned char>& bytes = encoded.buffer();
-  write_file_atomically(destination, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  try {
+    write_file_atomically(destination, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  } catch (const UserError& failure) {
+    throw ImageFileError(failure.what());  // callers of core/image catch ImageFileError
+  }
 }
 
 }  // namespace
