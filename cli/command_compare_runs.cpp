@@ -8,7 +8,7 @@
 #include "cli/exit_codes.h"
 #include "conformance/runner/case_report.h"
 #include "conformance/runner/run_comparison.h"
-#include "core/support/text_file.h"
+#include "core/support/output_file.h"
 
 namespace mpshade::cli {
 

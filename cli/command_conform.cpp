@@ -14,7 +14,7 @@
 #include "conformance/runner/case_report.h"
 #include "conformance/runner/corpus_run.h"
 #include "conformance/runner/run_comparison.h"
-#include "core/support/text_file.h"
+#include "core/support/output_file.h"
 
 namespace mpshade::cli {
 
@@ -103,6 +103,12 @@ std::variant<conformance::RunDocument, std::string> obtain_run(const ConformOpti
 }
 
 int run_conform(const ConformOptions& options) {
+  std::vector<std::filesystem::path> inputs(options.merge.begin(), options.merge.end());
+  if (!options.compare.empty()) inputs.push_back(options.compare);
+  if (!options.baseline.empty()) inputs.push_back(options.baseline);
+  if (std::optional<std::string> problem = check_outputs(
+          {{"--junit", options.junit}, {"--json", options.json}, {"--compare-json", options.compare_json}}, inputs))
+    return error(*problem);
   std::optional<conformance::RunDocument> earlier;
   if (!options.compare.empty()) {  // read first: a bad file is reported before the run, not after it
     auto read = conformance::read_run_document(options.compare);
@@ -133,15 +139,20 @@ int run_conform(const ConformOptions& options) {
   if (earlier) {
     conformance::RunComparison comparison = conformance::compare_runs(earlier->cases, results, options.drift);
     std::fputs(("\n" + conformance::comparison_table(comparison, options.compare, "this run")).c_str(), stdout);
-    if (!options.compare_json.empty() &&
-        !write_text_file_atomically(
-            options.compare_json, conformance::comparison_json(comparison, options.compare, "this run").dump(1) + "\n"))
-      return error("--compare-json '" + options.compare_json + "': cannot write");
   }
-  if (!options.junit.empty() && !write_text_file_atomically(options.junit, conformance::junit_xml(results)))
-    return error("--junit '" + options.junit + "': cannot write");
-  if (!options.json.empty() && !write_text_file_atomically(options.json, conformance::run_json(run).dump(1) + "\n"))
-    return error("--json '" + options.json + "': cannot write");
+  std::optional<std::string> unwritten = write_outputs(
+      {{{"--compare-json", options.compare_json},
+        [&](const std::filesystem::path& path) {
+          conformance::RunComparison comparison = conformance::compare_runs(earlier->cases, results, options.drift);
+          write_file_atomically(path,
+                                conformance::comparison_json(comparison, options.compare, "this run").dump(1) + "\n");
+        }},
+       {{"--junit", options.junit},
+        [&](const std::filesystem::path& path) { write_file_atomically(path, conformance::junit_xml(results)); }},
+       {{"--json", options.json}, [&](const std::filesystem::path& path) {
+          write_file_atomically(path, conformance::run_json(run).dump(1) + "\n");
+        }}});
+  if (unwritten) return error(*unwritten);
   for (const conformance::CaseResult& result : results)
     if (conformance::case_outcome_is_unexpected(result.outcome)) return exit_failure;
   return exit_success;

@@ -8,7 +8,7 @@
 
 #include "cli/exit_codes.h"
 #include "cli/perf_commands.h"
-#include "core/support/text_file.h"
+#include "core/support/output_file.h"
 #include "perf/pass_count_gate.h"
 
 namespace mpshade::cli {

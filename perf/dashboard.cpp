@@ -12,7 +12,7 @@
 #include <set>
 #include <sstream>
 
-#include "core/support/text_file.h"
+#include "core/support/output_file.h"
 #include "perf/mann_whitney.h"
 #include "perf/regression_check.h"
 

@@ -85,6 +85,10 @@ CaseResult run_guarded(const CaseFunction& run_case, const WorkItem& item, Preci
   CaseFunction run_case;
   try {
     run_case = make_case_function();
+  } catch (const InternalError& failure) {
+    write_all(result_fd, std::string("fatal: internal error of mpshade (a bug): ") + failure.what() + "\n");
+    std::fflush(nullptr);
+    ::_exit(4);
   } catch (const std::exception& failure) {
     write_all(result_fd, std::string("fatal: ") + failure.what() + "\n");
     std::fflush(nullptr);
@@ -314,9 +318,9 @@ class Supervisor {
       }
       record(*worker.item, worker.next, supervision_verdict(item, precision, verdict, cause));
       if (worker.next + 1 < item.precisions.size()) queue_.push_front({*worker.item, worker.next + 1});
-    } else if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0) && done_ < results_.size()) {
-      if (WIFEXITED(status) && WEXITSTATUS(status) == 4 && fatal_.empty())
-        fatal_ = "a worker process could not start (" + describe_exit(status, false) + ")";
+    } else if (!worker.ready && fatal_.empty()) {
+      // Dying before it could take work would repeat in every replacement: the run cannot go on.
+      fatal_ = "a worker process " + describe_exit(status, false) + " before it was ready";
     }
     worker.pid = -1;  // replace_ended_workers removes it
     worker.item.reset();
