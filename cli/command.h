@@ -23,6 +23,7 @@ Command add_conform_command(CLI::App& parent);
 Command add_sweep_command(CLI::App& parent);
 Command add_perf_command(CLI::App& parent);
 Command add_info_command(CLI::App& parent);
+Command add_triage_command(CLI::App& parent);
 
 // For subcommands whose issue has not landed yet: a subcommand that explains what it will do and,
 // when run, says plainly that it is not available yet (exit 1), rather than pretending to work.

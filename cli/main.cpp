@@ -42,9 +42,9 @@ int main(int argc, char** argv) {
   app.footer("Run 'mpshade SUBCOMMAND --help' for the options of one subcommand.");
 
   std::vector<Command> commands = {
-      add_check_command(app), add_compile_command(app), add_render_command(app),
-      add_ref_command(app),   add_diff_command(app),    add_conform_command(app),
-      add_sweep_command(app), add_perf_command(app),    add_info_command(app),
+      add_check_command(app), add_compile_command(app), add_render_command(app), add_ref_command(app),
+      add_diff_command(app),  add_conform_command(app), add_sweep_command(app),  add_perf_command(app),
+      add_info_command(app),  add_triage_command(app),
   };
 
   try {

@@ -1,7 +1,7 @@
 # conformance/runner: runs the corpus (issue 7). The case runner (one test file at one precision against the
 # reference) serves both the GoogleTest runner below and `mpshade conform`.
 mpshade_add_library(mpshade_conformance_runner
-  SOURCES case_evaluation.cpp case_runner.cpp corpus_index.cpp case_report.cpp corpus_run.cpp
+  SOURCES case_evaluation.cpp case_runner.cpp corpus_index.cpp case_report.cpp corpus_run.cpp triage.cpp
   DEPENDS mpshade_metrics mpshade_reference mpshade_render mpshade_testfile mpshade_gl mpshade_image mpshade_support
           nlohmann_json::nlohmann_json)
 

@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 
 namespace mpshade::conformance {
@@ -38,6 +40,74 @@ std::optional<CaseStatus> parse_status(const std::string& name) {
 
 }  // namespace
 
+nlohmann::json oracle_check_json(const OracleCheck& check) {
+  // JSON has no infinity: a NaN/Inf class mismatch is written as null with "class_mismatch".
+  nlohmann::json json = {{"bound", check.bound}, {"holds", check.holds()}};
+  if (std::isfinite(check.error)) {
+    json["error"] = check.error;
+  } else {
+    json["error"] = nullptr;
+    json["class_mismatch"] = true;
+  }
+  if (check.x >= 0)
+    json["worst"] = {{"x", check.x},
+                     {"y", check.y},
+                     {"channel", std::string(1, "RGBA"[check.channel])},
+                     {"expected", std::isfinite(check.expected) ? nlohmann::json(check.expected) : nlohmann::json()},
+                     {"actual", std::isfinite(check.actual) ? nlohmann::json(check.actual) : nlohmann::json()}};
+  return json;
+}
+
+namespace {
+
+OracleCheck check_from_json(const nlohmann::json& json) {
+  OracleCheck check;
+  check.bound = json.at("bound").get<double>();
+  check.error = json.at("error").is_null() ? std::numeric_limits<double>::infinity() : json["error"].get<double>();
+  if (json.contains("worst")) {
+    const nlohmann::json& worst = json["worst"];
+    check.x = worst.at("x").get<int>();
+    check.y = worst.at("y").get<int>();
+    check.channel = static_cast<int>(std::string("RGBA").find(worst.at("channel").get<std::string>()));
+    check.expected = worst["expected"].is_null() ? std::nan("") : worst["expected"].get<double>();
+    check.actual = worst["actual"].is_null() ? std::nan("") : worst["actual"].get<double>();
+  }
+  return check;
+}
+
+// The three numbers of a case as JUnit properties (compiler_error, executor_error in format units, their bounds,
+// precision_max_abs); none when the case was not rendered.
+std::string oracle_properties(const CaseResult& result) {
+  if (!result.evaluation) return "";
+  std::string text = "<properties>";
+  auto property = [&](const char* name, double value) {
+    char number[64];
+    std::snprintf(number, sizeof number, "%.6g", value);
+    text += std::string("<property name=\"") + name + "\" value=\"" + number + "\"/>";
+  };
+  if (const auto& check = result.evaluation->compiler) {
+    property("compiler_error", check->error);
+    property("compiler_bound", check->bound);
+  }
+  if (const auto& check = result.evaluation->executor) {
+    property("executor_error", check->error);
+    property("executor_bound", check->bound);
+  }
+  property("precision_max_abs", result.evaluation->metrics.at(testfile::Metric::max_abs));
+  return text + "</properties>";
+}
+
+// The oracles that disagreed, as the verdicts name them ("compiler, precision"); "" when none did.
+std::string disagreeing_names(const CaseResult& result) {
+  std::string names;
+  if (!result.evaluation) return names;
+  for (Oracle oracle : result.evaluation->disagreeing)
+    names += (names.empty() ? "" : ", ") + std::string(oracle_name(oracle));
+  return names;
+}
+
+}  // namespace
+
 std::string category_of(const std::string& test_id) { return test_id.substr(0, test_id.find('/')); }
 
 nlohmann::json case_json(const CaseResult& result) {
@@ -51,6 +121,7 @@ nlohmann::json case_json(const CaseResult& result) {
                          {"render_ms", result.render_milliseconds},
                          {"gpu_ms", result.gpu_milliseconds},
                          {"metrics_ms", result.metrics_milliseconds},
+                         {"simulator_ms", result.simulator_milliseconds},
                          {"reproduce", result.reproduce}};
   if (result.divergence) json["divergence"] = *result.divergence;
   if (!result.artifacts.empty()) json["artifacts"] = result.artifacts;
@@ -65,6 +136,17 @@ nlohmann::json case_json(const CaseResult& result) {
                           {"result_nan", census.test_nan},
                           {"result_inf", census.test_inf},
                           {"failures", census.failures}};
+    // The three oracles: (a) compiler error, (b) executor error, (c) precision loss (the metrics above).
+    nlohmann::json oracles = {{"precision",
+                               {{"holds", result.evaluation->precision_holds},
+                                {"max_abs", result.evaluation->metrics.at(testfile::Metric::max_abs)},
+                                {"flip_mean", result.evaluation->metrics.at(testfile::Metric::flip_mean)}}}};
+    if (result.evaluation->compiler) oracles["compiler"] = oracle_check_json(*result.evaluation->compiler);
+    if (result.evaluation->executor) oracles["executor"] = oracle_check_json(*result.evaluation->executor);
+    json["oracles"] = oracles;
+    nlohmann::json disagreeing = nlohmann::json::array();
+    for (Oracle oracle : result.evaluation->disagreeing) disagreeing.push_back(std::string(oracle_name(oracle)));
+    json["disagreeing"] = disagreeing;
   }
   return json;
 }
@@ -81,6 +163,7 @@ CaseResult case_from_json(const nlohmann::json& json) {
   result.render_milliseconds = json.at("render_ms").get<double>();
   result.gpu_milliseconds = json.at("gpu_ms").get<double>();
   result.metrics_milliseconds = json.at("metrics_ms").get<double>();
+  result.simulator_milliseconds = json.value("simulator_ms", 0.0);
   result.reproduce = json.at("reproduce").get<std::string>();
   if (json.contains("divergence")) result.divergence = json["divergence"].get<std::string>();
   if (json.contains("artifacts")) result.artifacts = json["artifacts"].get<std::vector<std::string>>();
@@ -99,6 +182,16 @@ CaseResult case_from_json(const nlohmann::json& json) {
       evaluation.census.test_inf = census.at("result_inf").get<decltype(evaluation.census.test_inf)>();
       evaluation.census.failures = census.at("failures").get<decltype(evaluation.census.failures)>();
     }
+    if (json.contains("oracles")) {
+      const nlohmann::json& oracles = json["oracles"];
+      if (oracles.contains("compiler")) evaluation.compiler = check_from_json(oracles["compiler"]);
+      if (oracles.contains("executor")) evaluation.executor = check_from_json(oracles["executor"]);
+      evaluation.precision_holds = oracles.at("precision").at("holds").get<bool>();
+    }
+    if (json.contains("disagreeing"))
+      for (const nlohmann::json& name : json["disagreeing"])
+        for (Oracle oracle : {Oracle::compiler, Oracle::executor, Oracle::precision})
+          if (oracle_name(oracle) == name.get<std::string>()) evaluation.disagreeing.push_back(oracle);
     result.evaluation = std::move(evaluation);
   }
   return result;
@@ -109,6 +202,8 @@ std::string summary_table(const std::vector<CaseResult>& results) {
     std::array<int, 4> counts{};  // by CaseStatus
     double worst_flip = 0, worst_max_abs = 0;
     std::string worst_flip_case;
+    // (a) and (b) over every case, divergences included: the worst error as a fraction of its bound.
+    double worst_compiler = 0, worst_executor = 0;
   };
   std::map<std::pair<std::string, int>, Row> rows;  // (category, precision)
   for (const CaseResult& result : results) {
@@ -116,6 +211,12 @@ std::string summary_table(const std::vector<CaseResult>& results) {
       Row& row = rows[{category, static_cast<int>(result.precision)}];
       ++row.counts[static_cast<std::size_t>(result.status)];
       if (!result.evaluation) continue;
+      auto fraction = [](const std::optional<OracleCheck>& check) {
+        if (!check) return 0.0;
+        return check->bound > 0 ? check->error / check->bound : check->error;
+      };
+      row.worst_compiler = std::max(row.worst_compiler, fraction(result.evaluation->compiler));
+      row.worst_executor = std::max(row.worst_executor, fraction(result.evaluation->executor));
       double flip = result.evaluation->metrics.at(testfile::Metric::flip_mean);
       double max_abs = result.evaluation->metrics.at(testfile::Metric::max_abs);
       // Declared divergences are allowed to be far off; the worst figures are those of passing cases.
@@ -129,13 +230,15 @@ std::string summary_table(const std::vector<CaseResult>& results) {
   for (const auto& [key, row] : rows) width = std::max(width, static_cast<int>(key.first.size()));
   std::string text;
   char line[512];
-  std::snprintf(line, sizeof line, "%-*s %-6s %6s %9s %6s %6s %11s %11s  %s\n", width, "category", "prec", "pass",
-                "exp-div", "fail", "error", "worst FLIP", "worst |Δ|", "worst FLIP case (passing cases)");
+  std::snprintf(line, sizeof line, "%-*s %-6s %6s %9s %6s %6s %9s %9s %11s %11s  %s\n", width, "category", "prec",
+                "pass", "exp-div", "fail", "error", "(a)/bound", "(b)/bound", "worst FLIP", "worst |Δ|",
+                "worst FLIP case (passing cases)");
   text += line;
   auto add = [&](const std::pair<std::string, int>& key, const Row& row) {
-    std::snprintf(line, sizeof line, "%-*s %-6s %6d %9d %6d %6d %11.5f %11.3g  %s\n", width, key.first.c_str(),
-                  std::string(precision_name(static_cast<Precision>(key.second))).c_str(), row.counts[0], row.counts[1],
-                  row.counts[2], row.counts[3], row.worst_flip, row.worst_max_abs, row.worst_flip_case.c_str());
+    std::snprintf(line, sizeof line, "%-*s %-6s %6d %9d %6d %6d %9.3g %9.3g %11.5f %11.3g  %s\n", width,
+                  key.first.c_str(), std::string(precision_name(static_cast<Precision>(key.second))).c_str(),
+                  row.counts[0], row.counts[1], row.counts[2], row.counts[3], row.worst_compiler, row.worst_executor,
+                  row.worst_flip, row.worst_max_abs, row.worst_flip_case.c_str());
     text += line;
   };
   for (const auto& [key, row] : rows)
@@ -160,10 +263,12 @@ std::string junit_xml(const std::vector<CaseResult>& results) {
       char attributes[64];
       std::snprintf(attributes, sizeof attributes, "%.3f", time);
       cases += "    <testcase classname=\"" + xml_escaped(category_of(result.test_id)) + "\" name=\"" +
-               xml_escaped(name) + "\" time=\"" + attributes + "\">";
+               xml_escaped(name) + "\" time=\"" + attributes + "\">" + oracle_properties(result);
       if (result.status == CaseStatus::fail) {
         ++failures;
-        cases += "<failure message=\"bound violated\">" +
+        std::string oracles = disagreeing_names(result);
+        cases += "<failure message=\"" +
+                 xml_escaped(oracles.empty() ? "bound violated" : oracles + " oracle disagreed") + "\">" +
                  xml_escaped(result.message + "reproduce: " + result.reproduce) + "</failure>";
       } else if (result.status == CaseStatus::error) {
         ++errors;

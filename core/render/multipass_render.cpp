@@ -27,6 +27,20 @@ std::string located(const pass::SourceOrigin& origin, const std::string& message
   return origin.file + ":" + std::to_string(origin.line) + ": error: " + message + "\n";
 }
 
+// Reads and places every light shader of `request` into `compiled` (light_shaders, and their lights appended to
+// scene.lights); false after an error (in compiled.messages).
+bool read_light_shaders(const scene::SceneRequest& request, const CompileSettings& settings,
+                        CompiledRequest& compiled) {
+  compiled.light_shaders.reserve(request.light_shaders.size());
+  for (const scene::LightShaderSpec& spec : request.light_shaders) {
+    std::optional<LoweredLightShader> light = read_light_shader(spec, settings, compiled.messages);
+    if (!light) return false;
+    compiled.scene.lights.push_back(light->light);
+    compiled.light_shaders.push_back(std::move(*light));
+  }
+  return true;
+}
+
 }  // namespace
 
 image::Image image_from_framebuffer(const std::vector<gl::Rgba>& pixels, int width, int height) {
@@ -59,13 +73,7 @@ std::variant<CompiledRequest, RenderFailure> compile_request(const scene::SceneR
   // each is lowered once (its light counts include them all), and every surface shader's lighting built-ins
   // draw its colour (core/ir/README.md, "Light shaders").
   CompileSettings compile = settings_for();
-  compiled.light_shaders.reserve(request.light_shaders.size());
-  for (const scene::LightShaderSpec& spec : request.light_shaders) {
-    std::optional<LoweredLightShader> light = read_light_shader(spec, compile, compiled.messages);
-    if (!light) return RenderFailure{compiled.messages};
-    scene.lights.push_back(light->light);
-    compiled.light_shaders.push_back(std::move(*light));
-  }
+  if (!read_light_shaders(request, compile, compiled)) return RenderFailure{compiled.messages};
   compile = settings_for();
   for (LoweredLightShader& light : compiled.light_shaders)
     if (!lower_light_shader(light, compile, compiled.messages)) return RenderFailure{compiled.messages};
@@ -90,27 +98,45 @@ std::variant<CompiledRequest, RenderFailure> compile_request(const scene::SceneR
   return compiled;
 }
 
-std::variant<MultipassRendering, RenderFailure> render_multipass(const scene::SceneRequest& request,
+std::variant<scene::Scene, RenderFailure> scene_with_shaded_lights(const scene::SceneRequest& request,
+                                                                   const MultipassSettings& settings) {
+  CompiledRequest placed{request.scene, {}, {}, {}};
+  CompileSettings compile = compile_settings_for(placed.scene, settings.precision);
+  compile.include_directories = settings.include_directories;
+  if (!read_light_shaders(request, compile, placed)) return RenderFailure{placed.messages};
+  return std::move(placed.scene);
+}
+
+std::vector<pass::ObjectProgram> object_programs(const CompiledRequest& compiled) {
+  std::vector<pass::ObjectProgram> objects;
+  objects.reserve(compiled.shaders.size());
+  for (const CompiledShader& shader : compiled.shaders)
+    objects.push_back(pass::ObjectProgram{0, &shader.selection.program, shader.lowered.hidden_parameter_values()});
+  return objects;
+}
+
+std::vector<pass::ObjectProgram> object_programs(const std::vector<pass::RunnableProgram>& programs) {
+  std::vector<pass::ObjectProgram> objects;
+  objects.reserve(programs.size());
+  for (const pass::RunnableProgram& runnable : programs)
+    objects.push_back(pass::ObjectProgram{0, &runnable.program, runnable.hidden_parameters});
+  return objects;
+}
+
+std::variant<MultipassRendering, RenderFailure> execute_programs(const scene::Scene& scene,
+                                                                 const std::vector<pass::ObjectProgram>& objects,
                                                                  const MultipassSettings& settings,
                                                                  const scene::TextureResolver& resolve_texture) {
-  std::variant<CompiledRequest, RenderFailure> compiled_request = compile_request(request, settings);
-  if (auto* failure = std::get_if<RenderFailure>(&compiled_request)) return *failure;
-  CompiledRequest& compiled = std::get<CompiledRequest>(compiled_request);
-  const scene::Scene& scene = compiled.scene;
-  std::vector<CompiledShader>& shaders = compiled.shaders;
   MultipassRendering rendering;
-  rendering.messages = compiled.messages;
-
   // Every texture a pass reads must exist before anything runs: the error names the pass's source line.
-  for (const CompiledShader& shader : shaders) {
-    for (const pass::Pass& p : shader.selection.program.passes) {
+  for (const pass::ObjectProgram& object : objects) {
+    for (const pass::Pass& p : object.program->passes) {
       pass::SourceOrigin origin;
       std::optional<std::string> name = texture_read_by(p, origin);
       if (!name) continue;
       try {
         if (!resolve_texture(*name)) {
           return RenderFailure{
-              rendering.messages +
               located(origin, "unknown texture \"" + *name +
                                   "\": neither a built-in texture nor NAME.png, NAME.exr or NAME.tif "
                                   "in the texture folder" +
@@ -118,16 +144,10 @@ std::variant<MultipassRendering, RenderFailure> render_multipass(const scene::Sc
                                                                    : " '" + scene.texture_directory + "'"))};
         }
       } catch (const std::exception& failure) {
-        return RenderFailure{rendering.messages + located(origin, failure.what())};
+        return RenderFailure{located(origin, failure.what())};
       }
     }
-  }
-
-  std::vector<pass::ObjectProgram> objects;
-  objects.reserve(shaders.size());
-  for (CompiledShader& shader : shaders) {
-    objects.push_back(pass::ObjectProgram{0, &shader.selection.program, shader.lowered.hidden_parameter_values()});
-    rendering.pass_count += static_cast<int>(shader.selection.program.passes.size());
+    rendering.pass_count += static_cast<int>(object.program->passes.size());
   }
 
   gl::PassExecutor executor(scene, resolve_texture);
@@ -142,11 +162,26 @@ std::variant<MultipassRendering, RenderFailure> render_multipass(const scene::Sc
   } catch (const gl::GlError&) {
     throw;
   } catch (const std::exception& failure) {
-    return RenderFailure{rendering.messages + "error: " + failure.what() + "\n"};
+    return RenderFailure{"error: " + std::string(failure.what()) + "\n"};
   }
   rendering.image = image_from_framebuffer(frame.pixels, scene.width, scene.height);
   rendering.statistics = std::move(frame.statistics);
   return rendering;
+}
+
+std::variant<MultipassRendering, RenderFailure> render_multipass(const scene::SceneRequest& request,
+                                                                 const MultipassSettings& settings,
+                                                                 const scene::TextureResolver& resolve_texture) {
+  std::variant<CompiledRequest, RenderFailure> compiled_request = compile_request(request, settings);
+  if (auto* failure = std::get_if<RenderFailure>(&compiled_request)) return *failure;
+  const CompiledRequest& compiled = std::get<CompiledRequest>(compiled_request);
+  auto rendered = execute_programs(compiled.scene, object_programs(compiled), settings, resolve_texture);
+  if (auto* failure = std::get_if<RenderFailure>(&rendered)) {
+    failure->messages = compiled.messages + failure->messages;
+  } else {
+    std::get<MultipassRendering>(rendered).messages = compiled.messages;
+  }
+  return rendered;
 }
 
 }  // namespace mpshade::render

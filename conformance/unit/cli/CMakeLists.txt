@@ -47,3 +47,12 @@ foreach(case conform-passing-corpus-exit-0-with-json-and-junit conform-failing-b
   add_test(NAME cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/conform_test.sh $<TARGET_FILE:mpshade> ${case})
   set_tests_properties(cli.${case} PROPERTIES LABELS "unit;cli;runner")
 endforeach()
+
+# Pass-list files and mpshade triage (issue 15).
+foreach(case compile-o-writes-a-list-render-passes-runs-it malformed-pass-list-is-an-error-at-its-line-and-column
+             triage-paper-shaders-hold-at-every-precision triage-edited-blend-blames-the-compiler-and-its-line
+             conform-reports-the-three-oracles-of-every-case triage-usage-errors-exit-2)
+  add_test(NAME cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/triage_test.sh $<TARGET_FILE:mpshade> ${case}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.${case} PROPERTIES LABELS "unit;cli;runner")
+endforeach()
