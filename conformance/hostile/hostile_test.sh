@@ -320,7 +320,7 @@ t unclear sweep-from-missing 1 'missing.json' -- sweep --from "$G/missing.json" 
 
 # ---- everything else -----------------------------------------------------------------------------------------
 t wrong-exit info-bad-limit 2 'hint:' -- info --max-memory-mb many
-t wrong-exit perf-not-available 1 'not available' -- perf
+t wrong-exit perf-without-subcommand 2 'hint:' -- perf
 t wrong-exit unknown-subcommand 2 'hint:' -- frobnicate
 t wrong-exit no-subcommand 2 'hint:' --
 

@@ -1,6 +1,8 @@
 // JSON, JUnit XML and the summary table of a conformance run (see case_report.h).
 #include "conformance/runner/case_report.h"
 
+#include "core/support/input_file.h"
+
 #include <algorithm>
 #include <array>
 #include <cstdio>
@@ -43,11 +45,12 @@ nlohmann::json run_json(const RunDocument& run) {
 }
 
 std::variant<RunDocument, std::string> read_run_document(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return "'" + path + "': cannot read the file";
+  std::string text;  // a regular file under the input size limit only: never /dev/zero or a folder
+  if (std::optional<std::string> unreadable = read_input_file(path, text))
+    return "'" + path + "': cannot read the file: " + *unreadable;
   nlohmann::json document;
   try {
-    document = nlohmann::json::parse(in);
+    document = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& failure) {
     return "'" + path + "': not the JSON of mpshade conform --json (" + failure.what() + ")";
   }
