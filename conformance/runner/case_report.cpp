@@ -1,13 +1,13 @@
 // JSON, JUnit XML and the summary table of a conformance run (see case_report.h).
 #include "conformance/runner/case_report.h"
 
-#include "core/support/input_file.h"
-
 #include <algorithm>
 #include <array>
 #include <cstdio>
 #include <fstream>
 #include <map>
+
+#include "core/support/input_file.h"
 
 namespace mpshade::conformance {
 
