@@ -27,6 +27,7 @@ get_target_property(_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DI
 list(FILTER _oiio_includes EXCLUDE REGEX "opencv4$")
 set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_includes}")
 mpshade_require_package(OpenEXR libopenexr-dev CONFIG)
+mpshade_require_package(PNG libpng-dev)
 # Debian 12 ships a broken CMake config for OpenColorIO (it refers to a missing path); pkg-config works.
 mpshade_require_pkgconfig(OPENCOLORIO OpenColorIO libopencolorio-dev)
 mpshade_require_package(GTest libgtest-dev)
@@ -38,7 +39,7 @@ mpshade_require_package(SQLite3 libsqlite3-dev)
 find_package(Threads REQUIRED)
 
 # Third-party headers are SYSTEM includes so that -Werror applies to our code only.
-foreach(target PkgConfig::OSMESA OpenImageIO::OpenImageIO OpenEXR::OpenEXR PkgConfig::OPENCOLORIO GTest::gtest GTest::gmock
+foreach(target PkgConfig::OSMESA OpenImageIO::OpenImageIO OpenEXR::OpenEXR PNG::PNG PkgConfig::OPENCOLORIO GTest::gtest GTest::gmock
                benchmark::benchmark fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11 SQLite::SQLite3)
   if(TARGET ${target})
     get_target_property(_includes ${target} INTERFACE_INCLUDE_DIRECTORIES)

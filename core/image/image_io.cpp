@@ -1,18 +1,26 @@
-// Image files through OpenImageIO: decoding to linear RGBA on read, atomic EXR and PNG writes.
+// Image files: reading any format to linear RGBA (PNG and OpenEXR decoded directly, the rest through the
+// OpenImageIO module), and the atomic PNG write through the display transform.
 #include "core/image/image_io.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
+#include <dlfcn.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <mutex>
 #include <string>
 #include <vector>
 
 #include "core/image/display_transform.h"
+#include "core/image/oiio_reader_module.h"
+#include "core/image/png_file.h"
 #include "core/image/srgb.h"
 #include "core/support/input_file.h"
 #include "core/support/output_file.h"
 #include "core/support/resource_limits.h"
+
+#ifndef MPSHADE_MODULE_DIRECTORY
+#error "core/image/CMakeLists.txt defines MPSHADE_MODULE_DIRECTORY, the build's folder of loadable modules"
+#endif
 
 namespace mpshade::image {
 
@@ -20,106 +28,106 @@ namespace {
 
 std::string quoted(const std::filesystem::path& path) { return "'" + path.string() + "'"; }
 
-SampleStorage storage_of(const OIIO::TypeDesc& type) {
-  switch (type.basetype) {
-    case OIIO::TypeDesc::UINT8: return SampleStorage::unorm8;
-    case OIIO::TypeDesc::UINT16: return SampleStorage::unorm16;
-    case OIIO::TypeDesc::HALF: return SampleStorage::binary16;
-    case OIIO::TypeDesc::FLOAT: return SampleStorage::binary32;
-    default: return SampleStorage::other;
+// The folder of the running executable, from /proc/self/exe (empty if unknown).
+std::filesystem::path executable_folder() {
+  std::error_code error;
+  std::filesystem::path executable = std::filesystem::read_symlink("/proc/self/exe", error);
+  return error ? std::filesystem::path() : executable.parent_path();
+}
+
+// The OpenImageIO module's entry point, loaded once per process. Looked for beside the executable (bin/../lib,
+// so a copied build tree works) and then in the folder it was built into. Throws ImageFileError naming the
+// file being read when the module cannot be loaded: that is a broken installation, which the user can repair.
+OiioDecodeFunction* oiio_decoder(const std::filesystem::path& reading) {
+  static std::once_flag once;
+  static OiioDecodeFunction* decoder = nullptr;
+  static std::string load_problem;
+  std::call_once(once, [] {
+    std::vector<std::filesystem::path> candidates;
+    if (std::filesystem::path folder = executable_folder(); !folder.empty())
+      candidates.push_back(folder.parent_path() / "lib" / oiio_reader_module_file);
+    candidates.push_back(std::filesystem::path(MPSHADE_MODULE_DIRECTORY) / oiio_reader_module_file);
+    for (const std::filesystem::path& candidate : candidates) {
+      void* module = dlopen(candidate.c_str(), RTLD_NOW | RTLD_LOCAL);
+      if (!module) {
+        load_problem += std::string(load_problem.empty() ? "" : "; ") + dlerror();
+        continue;
+      }
+      decoder = reinterpret_cast<OiioDecodeFunction*>(dlsym(module, oiio_reader_entry_point));
+      if (decoder) return;  // the module stays loaded for the life of the process
+      load_problem += "; " + candidate.string() + " has no entry point " + oiio_reader_entry_point;
+    }
+  });
+  if (!decoder) {
+    throw ImageFileError("cannot read " + quoted(reading) +
+                         ": it is neither PNG nor OpenEXR, and the OpenImageIO reader module that reads other formats "
+                         "could not be loaded (" +
+                         load_problem + "); rebuild mpshade, or convert the file to EXR or PNG");
   }
+  return decoder;
 }
 
-bool is_float_storage(const OIIO::TypeDesc& type) {
-  return type.basetype == OIIO::TypeDesc::HALF || type.basetype == OIIO::TypeDesc::FLOAT ||
-         type.basetype == OIIO::TypeDesc::DOUBLE;
+DecodedSamples decode_file(const std::filesystem::path& path, const DecodedSizeCheck& check_size) {
+  // The first bytes decide, not the extension: a PNG named .tex is a PNG.
+  std::string bytes;
+  if (std::optional<std::string> problem = read_input_file(path, bytes))
+    throw ImageFileError("cannot read " + quoted(path) + ": " + *problem);
+  if (is_png(bytes)) return decode_png(bytes, path, check_size);
+  if (is_exr(bytes)) return decode_exr(bytes, path, check_size);
+  bytes.clear();
+  bytes.shrink_to_fit();
+  DecodedSamples decoded;
+  std::string problem;
+  if (!oiio_decoder(path)(path.string(), check_size, decoded, problem))
+    throw ImageFileError("cannot read " + quoted(path) + ": " + problem);
+  return decoded;
 }
 
-// Integer files are display-referred sRGB unless they declare themselves linear.
-bool declares_linear(const OIIO::ImageSpec& spec) {
-  std::string colour_space = spec.get_string_attribute("oiio:ColorSpace");
-  return colour_space == "Linear" || colour_space == "linear" || colour_space == "scene_linear";
-}
-
-// Encodes `channels` (width × height × 4 floats) as `stored_type` in memory, in the format the destination's
-// extension names, then writes the bytes through the one checked atomic writer (core/support/output_file.h):
-// OpenImageIO's own file output does not report every failed write (a full disk left a truncated PNG).
-void write_atomically(const float* channels, int width, int height, const OIIO::TypeDesc& stored_type,
-                      const std::string& colour_space, const std::filesystem::path& destination) {
-  auto fail = [&](const std::string& why) { throw ImageFileError("cannot write " + quoted(destination) + ": " + why); };
-  std::unique_ptr<OIIO::ImageOutput> output = OIIO::ImageOutput::create(destination.string());
-  if (!output) fail(OIIO::geterror());
-  if (!output->supports("ioproxy")) fail("OpenImageIO cannot encode this format in memory");
-  OIIO::Filesystem::IOVecOutput encoded;
-  if (!output->set_ioproxy(&encoded)) fail(output->geterror());
-  OIIO::ImageSpec spec(width, height, 4, stored_type);
-  spec.attribute("oiio:ColorSpace", colour_space);
-  spec.attribute("oiio:UnassociatedAlpha", 1);  // our RGB is never premultiplied: store it as given
-  if (!output->open(destination.string(), spec)) fail(output->geterror());
-  if (!output->write_image(OIIO::TypeDesc::FLOAT, channels)) fail(output->geterror());
-  if (!output->close()) fail(output->geterror());
-  const std::vector<unsigned char>& bytes = encoded.buffer();
-  try {
-    write_file_atomically(destination, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
-  } catch (const UserError& failure) {
-    throw ImageFileError(failure.what());  // callers of core/image catch ImageFileError
-  }
+std::string joined(const std::vector<std::string>& names) {
+  std::string text;
+  for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
+  return text;
 }
 
 }  // namespace
 
 ImageFile read_image(const std::filesystem::path& path) {
-  // Alpha is a channel like the others in mpshade (never premultiplied): ask readers of formats with
-  // unassociated alpha (PNG) to return the stored values instead of multiplying RGB by alpha.
-  OIIO::ImageSpec hints;
-  hints.attribute("oiio:UnassociatedAlpha", 1);
-  if (std::optional<std::string> problem = input_file_problem(path))
-    throw ImageFileError("cannot read " + quoted(path) + ": " + *problem);
-  std::unique_ptr<OIIO::ImageInput> input = OIIO::ImageInput::open(path.string(), &hints);
-  if (!input) throw ImageFileError("cannot read " + quoted(path) + ": " + OIIO::geterror());
-  const OIIO::ImageSpec& spec = input->spec();
-  if (spec.nchannels < 1 || spec.nchannels > 4) {
-    throw ImageFileError(quoted(path) + " has " + std::to_string(spec.nchannels) +
-                         " channels; mpshade reads 1 (grey), 2 (grey, alpha), 3 (RGB) or 4 (RGBA)");
-  }
-  if (spec.width <= 0 || spec.height <= 0) throw ImageFileError(quoted(path) + " has no pixels");
+  const DecodedSizeCheck check_size = [&](int width, int height, int channels) {
+    if (width <= 0 || height <= 0) throw ImageFileError(quoted(path) + " has no pixels");
+    if (channels < 1 || channels > 4) {
+      throw ImageFileError(quoted(path) + " has " + std::to_string(channels) +
+                           " channels; mpshade reads 1 (grey), 2 (grey, alpha), 3 (RGB) or 4 (RGBA)");
+    }
+    // The samples as decoded plus the RGBA image made of them, before either is allocated.
+    const std::uint64_t pixel_count = static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(height);
+    if (std::optional<std::string> problem = memory_estimate_problem(
+            "reading the " + std::to_string(width) + "x" + std::to_string(height) + " image " + quoted(path),
+            pixel_count * (sizeof(float) * static_cast<std::uint64_t>(channels) + sizeof(Rgba))))
+      throw ImageFileError(*problem);
+  };
+  DecodedSamples decoded = decode_file(path, check_size);
+  const int channels = static_cast<int>(decoded.channel_names.size());
+  check_size(decoded.width, decoded.height, channels);  // a decoder that skipped the check is still held to it
   // Two channels are only meaningful as grey + alpha; an EXR with, say, R and G would be misread as that.
-  if (spec.nchannels == 2 && spec.alpha_channel != 1) {
-    throw ImageFileError(quoted(path) + " has 2 channels (" + std::string(spec.channel_name(0)) + ", " +
-                         std::string(spec.channel_name(1)) + ") that are not grey and alpha");
-  }
-  // EXR may store each channel differently; the widest one decides (a half alpha beside float RGB).
-  OIIO::TypeDesc stored = spec.format;
-  for (const OIIO::TypeDesc& channel_format : spec.channelformats) {
-    if (channel_format.size() > stored.size()) stored = channel_format;
-  }
-
-  const int channels = spec.nchannels;
-  // The samples as read plus the RGBA image made of them, before either is allocated: a small file can
-  // declare a huge image.
-  const std::uint64_t pixel_count = static_cast<std::uint64_t>(spec.width) * static_cast<std::uint64_t>(spec.height);
-  if (std::optional<std::string> problem = memory_estimate_problem(
-          "reading the " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " image " + quoted(path),
-          pixel_count * (sizeof(float) * static_cast<std::uint64_t>(channels) + sizeof(Rgba))))
-    throw ImageFileError(*problem);
-  std::vector<float> samples(static_cast<std::size_t>(spec.width) * spec.height * channels);
-  if (!input->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, samples.data())) {
-    throw ImageFileError("cannot read the pixels of " + quoted(path) + ": " + input->geterror());
+  if (channels == 2 && decoded.alpha_channel != 1) {
+    throw ImageFileError(quoted(path) + " has 2 channels (" + joined(decoded.channel_names) +
+                         ") that are not grey and alpha");
   }
 
   ImageFile file;
-  file.storage = storage_of(stored);
+  file.storage = decoded.storage;
   file.channel_count = channels;
-  file.scene_linear = is_float_storage(stored);
-  const bool decode_srgb = !file.scene_linear && !declares_linear(spec);
+  file.scene_linear = decoded.storage == SampleStorage::binary16 || decoded.storage == SampleStorage::binary32;
+  // Integer files are display-referred sRGB unless they declare themselves linear.
+  const bool decode_srgb = !file.scene_linear && !decoded.declares_linear;
   auto colour = [&](float sample) { return decode_srgb ? static_cast<float>(srgb_decode(sample)) : sample; };
 
-  file.image = Image(spec.width, spec.height);
+  file.image = Image(decoded.width, decoded.height);
   std::span<Rgba> pixels = file.image.pixels();
   for (std::size_t index = 0; index < pixels.size(); ++index) {
-    const float* sample = &samples[index * channels];
+    const float* sample = &decoded.samples[index * static_cast<std::size_t>(channels)];
     Rgba& pixel = pixels[index];
-    bool grey = channels <= 2;
+    const bool grey = channels <= 2;
     pixel.r = colour(sample[0]);
     pixel.g = grey ? pixel.r : colour(sample[1]);
     pixel.b = grey ? pixel.r : colour(sample[2]);
@@ -131,15 +139,19 @@ ImageFile read_image(const std::filesystem::path& path) {
 
 void write_png(const Image& image, const std::filesystem::path& path) {
   Image display = DisplayTransform::instance().apply(image);
-  // Quantise ourselves (round to nearest k/255, NaN → 0) so the stored code values do not depend on
-  // OpenImageIO's conversion rules.
+  // Quantise here (round to nearest k/255, NaN → 0) so the stored code values follow one stated rule.
   for (Rgba& pixel : display.pixels()) {
     for (float* channel : {&pixel.r, &pixel.g, &pixel.b, &pixel.a}) {
       float value = std::isnan(*channel) ? 0.0f : std::fmin(std::fmax(*channel, 0.0f), 1.0f);
       *channel = std::round(value * 255.0f) / 255.0f;
     }
   }
-  write_atomically(display.channel_data(), display.width(), display.height(), OIIO::TypeDesc::UINT8, "sRGB", path);
+  const std::string bytes = encode_png_rgba8(display, path);
+  try {
+    write_file_atomically(path, bytes);
+  } catch (const UserError& failure) {
+    throw ImageFileError(failure.what());  // callers of core/image catch ImageFileError
+  }
 }
 
 }  // namespace mpshade::image

@@ -1,10 +1,11 @@
-// Reading and writing image files through OpenImageIO.
+// Reading and writing image files.
 //
-// Reading: PNG, EXR, TIFF and anything else OpenImageIO reads. Files stored as integers (8- or 16-bit)
-// are sRGB-encoded unless they say they are linear (OpenImageIO's "oiio:ColorSpace" = "Linear"), and are
-// decoded to linear; files stored as floats (half or float EXR, float TIFF) are scene-linear already.
-// One channel is grey (copied to R, G, B), two are grey + alpha (other pairs are refused), three are RGB
-// (alpha 1), four RGBA; any other count is refused.
+// Reading: PNG (libpng), OpenEXR (the OpenEXR library), and TIFF, JPEG, HDR and anything else OpenImageIO
+// reads (through a module loaded on first use; image_decoding.h says why). The file's first bytes decide. Files stored
+// as integers (8- or 16-bit) are sRGB-encoded unless they say they are linear (a PNG gAMA of 1.0; OpenImageIO's
+// "oiio:ColorSpace" = "Linear"), and are decoded to linear; files stored as floats (half or float EXR, float TIFF) are
+// scene-linear already. One channel is grey (copied to R, G, B), two are grey + alpha (other pairs are refused), three
+// are RGB (alpha 1), four RGBA; any other count is refused.
 //
 // Writing is atomic: the file is written under a temporary name in the destination folder and renamed
 // over the destination only when complete, so a reader never sees a half-written image.
@@ -16,6 +17,7 @@
 
 #include "core/image/exr_file.h"
 #include "core/image/image.h"
+#include "core/image/image_decoding.h"
 #include "core/support/user_error.h"
 
 namespace mpshade::image {
@@ -27,9 +29,6 @@ class ImageFileError : public UserError {
   using UserError::UserError;
 };
 
-// How the samples of a file were stored: decides whether it is scene-linear and which ULP applies.
-enum class SampleStorage { unorm8, unorm16, binary16, binary32, other };
-
 struct ImageFile {
   Image image;  // linear RGBA, top row first
   SampleStorage storage = SampleStorage::other;
@@ -37,7 +36,7 @@ struct ImageFile {
   bool scene_linear = false;  // float samples: scene-linear; integer samples: display-referred (sRGB-decoded)
 };
 
-// Reads any image OpenImageIO can read. Throws ImageFileError naming the file on any failure.
+// Reads any image mpshade or OpenImageIO can decode. Throws ImageFileError naming the file on any failure.
 ImageFile read_image(const std::filesystem::path& path);
 
 // write_exr (RGBA binary32 OpenEXR) is in exr_file.h, written with the OpenEXR library itself.

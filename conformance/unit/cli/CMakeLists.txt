@@ -12,7 +12,8 @@ endforeach()
 # mpshade diff (issue 6): images are made by the script itself with oiiotool.
 foreach(case diff-identical-images-give-zero diff-constant-greys-hand-derived diff-png-is-srgb-decoded
              diff-fail-above-gates-on-the-mean diff-nan-in-test-always-fails diff-bad-inputs-exit-1
-             diff-bad-options-are-usage-errors diff-heatmap-is-a-magma-png diff-swapping-changes-only-hdr-exposures)
+             diff-bad-options-are-usage-errors diff-heatmap-is-a-magma-png diff-swapping-changes-only-hdr-exposures
+             diff-reads-tiff-through-the-module-and-mpshade-does-not-link-openimageio)
   add_test(NAME cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/diff_test.sh $<TARGET_FILE:mpshade> ${case})
   set_tests_properties(cli.${case} PROPERTIES LABELS "unit;cli;metrics")
 endforeach()

@@ -34,6 +34,23 @@ case "$case_name" in
     near "$(json_field flip weighted_median)" 0.451850 1e-4 || fail "weighted median"
     run diff "$work/ref.exr" "$work/test.exr" --metric rmse --json
     near "$(json_field rmse value)" 0.2165063509 1e-9 || fail "rmse $(json_field rmse value), expected 0.25·√(3/4)" ;;
+  diff-reads-tiff-through-the-module-and-mpshade-does-not-link-openimageio)
+    # Linking OpenImageIO costs every process start about 0.5 s (core/image/image_decoding.h): mpshade must not
+    # need it, and must still read what only OpenImageIO reads (TIFF here) through its module.
+    readelf -d "$mpshade" >"$work/dynamic" || fail "readelf failed"
+    ! grep -q 'libOpenImageIO' "$work/dynamic" || fail "mpshade links OpenImageIO: $(grep OpenImageIO "$work/dynamic")"
+    constant 0.375,0.5,0.625 8x8 float ref.tif
+    constant 0.375,0.5,0.625 8x8 float ref.exr
+    constant 0.5,0.5,0.625 8x8 float test.exr
+    run diff "$work/ref.tif" "$work/ref.exr" --json
+    [[ $status -eq 0 ]] || fail "a float TIFF against the same EXR exited $status"
+    [[ $(json_field maxabs value) == 0.0 ]] || fail "float TIFF and EXR of the same constant differ"
+    run diff "$work/ref.tif" "$work/test.exr" --metric maxabs --json
+    near "$(json_field maxabs value)" 0.125 1e-9 || fail "max abs $(json_field maxabs value), expected 0.5 - 0.375"
+    printf 'II*\0garbage' >"$work/broken.tif"
+    run diff "$work/broken.tif" "$work/ref.exr"
+    [[ $status -eq 1 ]] || fail "a broken TIFF exited $status, expected 1"
+    grep -q "broken.tif" "$err" || fail "the error does not name the broken TIFF" ;;
   diff-png-is-srgb-decoded)
     # oiiotool stores 0.5 in a PNG as code 128, which decodes to linear ((128/255 + 0.055)/1.055)^2.4 = 0.2158605.
     constant 0.5,0.5,0.5 16x16 uint8 ref.png

@@ -3,6 +3,7 @@
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
+#include <png.h>
 #include <unistd.h>
 
 #include <bit>
@@ -11,6 +12,8 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "core/image/display_transform.h"
 #include "core/image/image_io.h"
@@ -39,6 +42,28 @@ class ImageFiles : public ::testing::Test {
     ASSERT_TRUE(output->open(file.string(), OIIO::ImageSpec(width, height, channels, type)));
     ASSERT_TRUE(output->write_image(OIIO::TypeDesc::FLOAT, samples.data()));
     ASSERT_TRUE(output->close());
+  }
+  // Writes a PNG with libpng directly, as another program would: `colour_type` and `depth` as PNG names them,
+  // rows of packed samples, optional palette, transparency and gAMA chunks.
+  void write_png_raw(const fs::path& file, int width, int height, int colour_type, int depth,
+                     const std::vector<std::vector<png_byte>>& rows, const std::vector<png_color>& palette = {},
+                     const std::vector<png_byte>& transparency = {}, double file_gamma = 0) const {
+    FILE* stream = std::fopen(file.c_str(), "wb");
+    ASSERT_TRUE(stream);
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    png_infop info = png_create_info_struct(png);
+    png_init_io(png, stream);
+    png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), depth, colour_type,
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    if (!palette.empty()) png_set_PLTE(png, info, palette.data(), static_cast<int>(palette.size()));
+    if (!transparency.empty())
+      png_set_tRNS(png, info, transparency.data(), static_cast<int>(transparency.size()), nullptr);
+    if (file_gamma > 0) png_set_gAMA(png, info, file_gamma);
+    png_write_info(png, info);
+    for (const std::vector<png_byte>& row : rows) png_write_row(png, row.data());
+    png_write_end(png, nullptr);
+    png_destroy_write_struct(&png, &info);
+    std::fclose(stream);
   }
   std::size_t files_in_folder() const {
     return static_cast<std::size_t>(std::distance(fs::directory_iterator(folder_), fs::directory_iterator()));
@@ -194,6 +219,57 @@ TEST_F(ImageFiles, UnreadableFilesAreNamed) {
       EXPECT_NE(std::string(error.what()).find(name), std::string::npos) << error.what();
     }
   }
+}
+
+TEST_F(ImageFiles, PalettePngWithTransparencyAndTwoBitSamples) {
+  // Two bits per index, four indices in one byte (PNG packs the leftmost pixel in the high bits): 0b00011011 is
+  // pixels 0, 1, 2, 3. Entries 0 and 1 carry tRNS alpha 0 and 51; 2 and 3 are opaque.
+  const std::vector<png_color> palette = {{255, 0, 0}, {0, 255, 0}, {0, 0, 255}, {255, 255, 255}};
+  write_png_raw(path("palette.png"), 4, 1, PNG_COLOR_TYPE_PALETTE, 2, {{0b00011011}}, palette, {0, 51});
+  const ImageFile file = read_image(path("palette.png"));
+  EXPECT_EQ(file.storage, SampleStorage::unorm8);
+  EXPECT_EQ(file.channel_count, 4);
+  EXPECT_EQ(file.image.at(0, 0), (Rgba{1, 0, 0, 0}));
+  EXPECT_EQ(file.image.at(1, 0), (Rgba{0, 1, 0, 51 / 255.0f}));
+  EXPECT_EQ(file.image.at(2, 0), (Rgba{0, 0, 1, 1}));
+  EXPECT_EQ(file.image.at(3, 0), (Rgba{1, 1, 1, 1}));
+}
+
+TEST_F(ImageFiles, PngWithGammaOneIsLinearOtherwiseSrgb) {
+  // Code 51 = 0.2: kept as 0.2 when gAMA says 1.0 (linear), sRGB-decoded ((0.2 + 0.055)/1.055)^2.4 = 0.0331048
+  // when the file says nothing.
+  write_png_raw(path("linear.png"), 1, 1, PNG_COLOR_TYPE_GRAY, 8, {{51}}, {}, {}, 1.0);
+  write_png_raw(path("plain.png"), 1, 1, PNG_COLOR_TYPE_GRAY, 8, {{51}});
+  EXPECT_FLOAT_EQ(read_image(path("linear.png")).image.at(0, 0).g, 0.2f);
+  EXPECT_NEAR(read_image(path("plain.png")).image.at(0, 0).g, 0.0331048, 1e-6);
+}
+
+TEST_F(ImageFiles, TruncatedPngAndExrAreErrorsNamingTheFile) {
+  write_png(Image(16, 16, {0.3f, 0.6f, 0.9f, 1}), path("whole.png"));
+  write_exr(Image(16, 16, {0.3f, 0.6f, 0.9f, 1}), path("whole.exr"));
+  for (const char* name : {"whole.png", "whole.exr"}) {
+    std::string bytes(static_cast<std::size_t>(fs::file_size(path(name))), '\0');
+    std::ifstream(path(name), std::ios::binary).read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    for (std::size_t keep : {std::size_t{9}, bytes.size() / 2, bytes.size() - 1}) {
+      const fs::path cut = path(std::string("cut_") + std::to_string(keep) + "_" + name);
+      std::ofstream(cut, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(keep));
+      try {
+        read_image(cut);
+        FAIL() << cut << " (" << keep << " of " << bytes.size() << " bytes) was read";
+      } catch (const ImageFileError& error) {
+        EXPECT_NE(std::string(error.what()).find(cut.filename().string()), std::string::npos) << error.what();
+      }
+    }
+  }
+}
+
+TEST_F(ImageFiles, TiffIsReadThroughTheOpenImageIoModule) {
+  write_raw(path("rgb.tif"), 2, 1, 3, OIIO::TypeDesc::FLOAT, {0.25f, -1.5f, 8.0f, 0.0f, 1e-30f, 0.5f});
+  const ImageFile file = read_image(path("rgb.tif"));
+  EXPECT_EQ(file.storage, SampleStorage::binary32);
+  EXPECT_TRUE(file.scene_linear);
+  EXPECT_EQ(file.image.at(0, 0), (Rgba{0.25f, -1.5f, 8.0f, 1}));
+  EXPECT_EQ(file.image.at(1, 0), (Rgba{0.0f, 1e-30f, 0.5f, 1}));
 }
 
 }  // namespace
