@@ -27,7 +27,7 @@ void add_corpus_options(CLI::App& app, CorpusOptions& options) {
       ->type_name("S");
   app.add_option("--memory-limit", options.memory_limit_gib,
                  "Address space of one worker in GiB; past it a case is a 'resource-error' (default: the machine's "
-                 "memory shared among the workers, at most 16)")
+                 "memory shared among the workers, at most 16; none in an AddressSanitizer build)")
       ->check(CLI::Range(0.25, 4096.0))
       ->type_name("GIB");
   app.add_option("--shard", options.shard,
@@ -48,6 +48,11 @@ std::optional<std::string> corpus_run_options(const CorpusOptions& options, conf
   run.quick = options.quick;
   run.jobs = options.jobs;
   run.timeout_seconds = options.timeout_seconds;
+  if (built_with_address_sanitizer() && options.memory_limit_gib > 0) {
+    // The runner sets no RLIMIT_AS in such a build (supervised_run.cpp): say so rather than ignore the option.
+    return "--memory-limit: this mpshade is built with AddressSanitizer, whose shadow memory needs terabytes of "
+           "address space, so a worker's address space cannot be limited; leave the option out";
+  }
   run.memory_limit_bytes = options.memory_limit_gib > 0
                                ? static_cast<long long>(options.memory_limit_gib * 1024.0 * 1024.0 * 1024.0)
                                : default_memory_limit_bytes(options.jobs);
@@ -68,6 +73,20 @@ std::optional<std::string> corpus_run_options(const CorpusOptions& options, conf
           (result.reference_milliseconds + result.render_milliseconds + result.metrics_milliseconds) / 1e3;
   }
   return std::nullopt;
+}
+
+bool built_with_address_sanitizer() {
+#if defined(__SANITIZE_ADDRESS__)
+  return true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  return true;
+#else
+  return false;
+#endif
+#else
+  return false;
+#endif
 }
 
 long long default_memory_limit_bytes(int jobs) {

@@ -38,6 +38,9 @@ std::optional<std::string> corpus_run_options(const CorpusOptions& options, conf
 // 16 GiB (llvmpipe reserves ~1 GiB of address space per context, measured in conformance/runner/README.md).
 long long default_memory_limit_bytes(int jobs);
 
+// Whether this mpshade is built with AddressSanitizer (the asan preset).
+bool built_with_address_sanitizer();
+
 // One updating line on stderr, "[done/total] N unexpected · ETA m:ss", when stderr is a terminal; silent
 // otherwise. Lines printed through it (failures as they happen) appear above the progress line.
 class ProgressLine {

@@ -51,6 +51,9 @@ foreach(folder IN LISTS corpus_folders)
     endforeach()
   endforeach()
 endforeach()
+# The quick batches repeat cases that the category batches above run, so ./ci/test leaves them out (they carry
+# the nightly label, which the default test preset excludes); `ctest --test-dir build -L conformance.quick`
+# runs them alone for a fast check while working.
 foreach(precision rgba8 fp16 fp32)
   add_test(NAME conformance.quick.${precision}
            COMMAND mpshade conform --corpus ${corpus_root} --precision ${precision} --quick -j1 --timeout 120
@@ -58,6 +61,6 @@ foreach(precision rgba8 fp16 fp32)
                    --json ${results_dir}/conformance.quick.${precision}.json
                    --artifacts ${CMAKE_BINARY_DIR}/conformance-failures
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(conformance.quick.${precision} PROPERTIES LABELS "conformance.quick;conformance.${precision}"
+  set_tests_properties(conformance.quick.${precision} PROPERTIES LABELS "conformance.quick;nightly"
                                                                 FIXTURES_REQUIRED conformance_results)
 endforeach()
