@@ -22,8 +22,14 @@ const char* header =
     "#version 450 compatibility\nin vec3 v_position;\nin vec3 v_normal;\nin vec2 v_texcoord;\nout vec4 colour;\n";
 
 // Minimal fragment shaders, each doing the kind's arithmetic and no more.
-std::string fragment_for(PassKind kind) {
+std::string fragment_for(PassKind kind, BareConstant constant = BareConstant::literal) {
   std::string h = header;
+  if (constant == BareConstant::uniform && draws_constant_colour(kind))
+    return h + "uniform vec4 value;\nvoid main() { colour = value; }\n";
+  if (constant == BareConstant::uniform && kind == PassKind::scale_bias)
+    return h +
+           "uniform sampler2D image;\nuniform vec4 scale;\nuniform vec4 bias;\n"
+           "void main() { colour = texelFetch(image, ivec2(gl_FragCoord.xy), 0) * scale + bias; }\n";
   switch (kind) {
     case PassKind::constant:
     case PassKind::constant_blended:
@@ -132,7 +138,8 @@ struct BareFrame::State {
   gl::TextureObject sky{*scene::builtin_texture("sky")};
   GLuint scratch = 0, table = 0, query = 0, empty_vertex_array = 0;
 
-  State(const scene::Scene& scene, PassKind kind_in, Precision precision, const scene::Mesh& world_mesh)
+  State(const scene::Scene& scene, PassKind kind_in, Precision precision, const scene::Mesh& world_mesh,
+        BareConstant constant)
       : kind(kind_in),
         world_to_clip(scene::view_matrix(scene.camera) *
                       scene::projection_matrix(scene.camera, static_cast<double>(scene.width) / scene.height)),
@@ -145,7 +152,7 @@ struct BareFrame::State {
         mesh(world_mesh),
         program("bare " + std::string(kind_name(kind_in)),
                 draws_mesh(kind_in) ? gl::mesh_pass_vertex_source() : gl::rectangle_pass_vertex_source(),
-                fragment_for(kind_in)) {
+                fragment_for(kind_in, constant)) {
     scratch = texture_at(precision, width, height, GL_NEAREST);
     table = texture_at(precision, 256, 1, GL_LINEAR);
     std::vector<float> identity(256 * 4);
@@ -179,11 +186,17 @@ struct BareFrame::State {
   }
 };
 
-BareFrame::BareFrame(const scene::Scene& scene, PassKind kind, Precision precision) {
+bool draws_constant_colour(PassKind kind) {
+  return kind == PassKind::constant || kind == PassKind::constant_blended || kind == PassKind::constant_bounding_box;
+}
+
+bool has_uniform_reference(PassKind kind) { return draws_constant_colour(kind) || kind == PassKind::scale_bias; }
+
+BareFrame::BareFrame(const scene::Scene& scene, PassKind kind, Precision precision, BareConstant constant) {
   const scene::SceneObject& object = scene.objects.front();
   scene::Mesh mesh =
       scene::transform_mesh(scene::tessellate(object.geometry, object.tessellation), object.object_to_world);
-  state_ = std::make_unique<State>(scene, kind, precision, mesh);
+  state_ = std::make_unique<State>(scene, kind, precision, mesh, constant);
 }
 
 BareFrame::~BareFrame() = default;
@@ -247,6 +260,10 @@ long long BareFrame::run(int passes) {
                 static_cast<float>(2 * s.box.y1 / h - 1));
   }
   glUniform3f(s.program.uniform("eye"), s.eye[0], s.eye[1], s.eye[2]);
+  // The uniform references' values: the literals of the other reference.
+  glUniform4f(s.program.uniform("value"), 0.5f, 0.5f, 0.5f, 1.0f);
+  glUniform4f(s.program.uniform("scale"), 0.5f, 0.5f, 0.5f, 1.0f);
+  glUniform4f(s.program.uniform("bias"), 0.25f, 0.25f, 0.25f, 0.0f);
   const float identity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
   glUniformMatrix4fv(s.program.uniform("matrix"), 1, GL_FALSE, identity);
   glActiveTexture(GL_TEXTURE1);

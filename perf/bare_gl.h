@@ -3,6 +3,11 @@
 // program would: GL state and uniforms set once, a minimal GLSL program per kind (for lighting a bare
 // Blinn-Phong quad, one distant light written into the shader), no queries except the query pass's own.
 // What the executor costs beyond this is its overhead (issue 18).
+//
+// Constant-colour and scale-and-bias passes have two references. `literal` writes the values into the shader as
+// constants, the fastest a hand-written program can be: llvmpipe specialises such a shader (at rgba8 a constant
+// colour fills about 1.5× faster than the same colour read from a uniform, perf/README.md). `uniform` reads them
+// from uniforms, as the executor does (a pass list's values are data, not one program per value): the same work.
 #pragma once
 
 #include <memory>
@@ -12,10 +17,18 @@
 
 namespace mpshade::perf {
 
+// How a bare constant-colour or scale-and-bias pass gets its values (other kinds ignore it).
+enum class BareConstant { literal, uniform };
+
+bool draws_constant_colour(PassKind kind);
+// Whether `kind` has the two references above (constant colours, scale and bias).
+bool has_uniform_reference(PassKind kind);
+
 class BareFrame {
  public:
   // Requires benchmark_context(); `scene` is quad_scene(size) (its first object is drawn).
-  BareFrame(const scene::Scene& scene, PassKind kind, Precision precision);
+  BareFrame(const scene::Scene& scene, PassKind kind, Precision precision,
+            BareConstant constant = BareConstant::literal);
   ~BareFrame();
   BareFrame(const BareFrame&) = delete;
   BareFrame& operator=(const BareFrame&) = delete;

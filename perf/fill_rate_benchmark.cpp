@@ -12,6 +12,7 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <memory>
 #include <string>
 
 #include "core/gl/pass_executor.h"
@@ -53,30 +54,46 @@ void fill_rate(benchmark::State& state, PassKind kind, Precision precision, int 
   }
   const long long pixels_per_pass = executor_pixels > 0 ? executor_pixels : bare.box_pixels();
 
-  double executor_seconds = 0, bare_seconds = 0;
-  bool executor_first = true;
+  // Constant-colour and scale-and-bias kinds are also timed against the bare pass that reads its values from
+  // uniforms, as the executor does (perf/bare_gl.h): vs_bare_uniform separates the driver's literal-constant
+  // specialisation from the executor's own overhead.
+  std::unique_ptr<perf::BareFrame> bare_uniform;
+  if (perf::has_uniform_reference(kind)) {
+    bare_uniform = std::make_unique<perf::BareFrame>(scene, kind, precision, perf::BareConstant::uniform);
+    bare_uniform->run(passes_per_frame);  // warm-up
+  }
+  const int sides = bare_uniform ? 3 : 2;
+
+  double executor_seconds = 0, bare_seconds = 0, bare_uniform_seconds = 0;
+  int first_side = 0;
   for (auto _ : state) {
     double executor_time = 0;
-    for (int side = 0; side < 2; ++side) {
+    // The sides take turns going first, so that none always runs on a cache the other warmed or cooled.
+    for (int turn = 0; turn < sides; ++turn) {
+      const int side = (first_side + turn) % sides;
       const Clock::time_point start = Clock::now();
-      if ((side == 0) == executor_first) {
+      if (side == 0) {
         gl::FrameResult frame = executor.run(objects, options);
         benchmark::DoNotOptimize(frame.pixels.data());
         executor_time = seconds_since(start);
-      } else {
+      } else if (side == 1) {
         benchmark::DoNotOptimize(bare.run(passes_per_frame));
         bare_seconds += seconds_since(start);
+      } else {
+        benchmark::DoNotOptimize(bare_uniform->run(passes_per_frame));
+        bare_uniform_seconds += seconds_since(start);
       }
     }
     executor_seconds += executor_time;
     state.SetIterationTime(executor_time);
-    executor_first = !executor_first;
+    first_side = (first_side + 1) % sides;
   }
   const double pixels =
       static_cast<double>(state.iterations()) * passes_per_frame * static_cast<double>(pixels_per_pass);
   state.counters["MPix_per_s"] = pixels / 1e6 / executor_seconds;
   state.counters["bare_MPix_per_s"] = pixels / 1e6 / bare_seconds;
   state.counters["vs_bare"] = bare_seconds / executor_seconds;
+  if (bare_uniform) state.counters["vs_bare_uniform"] = bare_uniform_seconds / executor_seconds;
   state.counters["pixels_per_pass"] = static_cast<double>(pixels_per_pass);
 }
 
