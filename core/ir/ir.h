@@ -19,17 +19,19 @@
 namespace mpshade::ir {
 
 enum class Kind : unsigned char {
-#define MPSHADE_IR_NODE(Name, operands, meaning) Name,
+#define MPSHADE_IR_NODE(Name, operands, commutes, meaning) Name,
 #include "core/ir/ir_nodes.def"
 };
 inline constexpr Kind all_kinds[] = {
-#define MPSHADE_IR_NODE(Name, operands, meaning) Kind::Name,
+#define MPSHADE_IR_NODE(Name, operands, commutes, meaning) Kind::Name,
 #include "core/ir/ir_nodes.def"
 };
 inline constexpr int kind_count = static_cast<int>(sizeof(all_kinds) / sizeof(all_kinds[0]));
 
 const char* kind_name(Kind kind);
 int operand_count(Kind kind);
+// Whether the kind's two operands may be swapped without changing its value (ir_nodes.def).
+bool commutes(Kind kind);
 const char* kind_meaning(Kind kind);
 
 using Colour = pass::Colour;
@@ -129,6 +131,10 @@ struct OnePassVariable {
   bool saved = false;
   pass::SourceOrigin origin;
 };
+
+// A target's answer to "can one pass draw the tree rooted at this node?" (select::gl12_draws_in_one_pass): the
+// lowering asks it to decide whether `v = FB` redraws the value at each use or saves it in a texture.
+using OnePassQuestion = std::function<bool(const Expressions& expressions, NodeId root)>;
 
 struct Shader {
   Expressions expressions;

@@ -9,7 +9,7 @@ namespace mpshade::ir {
 // clang-format off
 const char* kind_name(Kind kind) {
   switch (kind) {
-#define MPSHADE_IR_NODE(Name, operands, meaning) case Kind::Name: return #Name;
+#define MPSHADE_IR_NODE(Name, operands, commutes, meaning) case Kind::Name: return #Name;
 #include "core/ir/ir_nodes.def"
   }
   MPSHADE_UNREACHABLE("ir::Kind");
@@ -17,7 +17,15 @@ const char* kind_name(Kind kind) {
 
 int operand_count(Kind kind) {
   switch (kind) {
-#define MPSHADE_IR_NODE(Name, operands, meaning) case Kind::Name: return operands;
+#define MPSHADE_IR_NODE(Name, operands, commutes, meaning) case Kind::Name: return operands;
+#include "core/ir/ir_nodes.def"
+  }
+  MPSHADE_UNREACHABLE("ir::Kind");
+}
+
+bool commutes(Kind kind) {
+  switch (kind) {
+#define MPSHADE_IR_NODE(Name, operands, commutes, meaning) case Kind::Name: return commutes;
 #include "core/ir/ir_nodes.def"
   }
   MPSHADE_UNREACHABLE("ir::Kind");
@@ -25,7 +33,7 @@ int operand_count(Kind kind) {
 
 const char* kind_meaning(Kind kind) {
   switch (kind) {
-#define MPSHADE_IR_NODE(Name, operands, meaning) case Kind::Name: return meaning;
+#define MPSHADE_IR_NODE(Name, operands, commutes, meaning) case Kind::Name: return meaning;
 #include "core/ir/ir_nodes.def"
   }
   MPSHADE_UNREACHABLE("ir::Kind");

@@ -105,7 +105,7 @@ class Lowerer {
       : program_(program),
         sources_(sources),
         inputs_(inputs),
-        builder_(program.dialect == lang::Dialect::isl, inputs.saved_one_pass_variables),
+        builder_(program.dialect == lang::Dialect::isl, inputs.saved_one_pass_variables, inputs.drawable_in_one_pass),
         builder_clamps_(program.dialect == lang::Dialect::isl) {}
 
   LoweredShader run() {

@@ -61,6 +61,8 @@ struct LoweringInputs {
   // One-pass `v = FB` sites (indices into Shader::one_pass_variables of a lowering without this set) to save
   // in a texture rather than draw again at each use: what select::variables_worth_saving chose.
   std::set<int> saved_one_pass_variables;
+  // The target's one-pass question; empty: only a leaf (a constant, a texture, a lighting term, a variable) is.
+  OnePassQuestion drawable_in_one_pass;
   // The scene's lights that light shaders colour (the other lights keep their colour · intensity). The
   // lowering reads them only when these are set: the light counts in `uniforms` must be set too.
   std::vector<ShadedLight> shaded_lights;

@@ -9,8 +9,8 @@
 
 namespace mpshade::ir {
 
-ShaderBuilder::ShaderBuilder(bool clamp_to_unit_range, std::set<int> saved_one_pass_variables)
-    : saved_one_pass_variables_(std::move(saved_one_pass_variables)) {
+ShaderBuilder::ShaderBuilder(bool clamp_to_unit_range, std::set<int> saved_one_pass_variables, OnePassQuestion one_pass)
+    : one_pass_(std::move(one_pass)), saved_one_pass_variables_(std::move(saved_one_pass_variables)) {
   shader_.clamp_to_unit_range = clamp_to_unit_range;
   blocks_.emplace_back();
 }
@@ -249,6 +249,7 @@ void ShaderBuilder::replace_framebuffer_leaf(NodeId root, NodeId replacement) {
 }
 
 bool ShaderBuilder::drawable_in_one_pass(NodeId root) const {
+  if (one_pass_) return one_pass_(shader_.expressions, root);
   const Node& node = shader_.expressions[root];
   switch (node.kind) {
     case Kind::Constant:

@@ -31,7 +31,9 @@ class ShaderBuilder {
   // clamp_to_unit_range: isl semantics (adds and subtracts are followed by a clamp to [0, 1]).
   // saved_one_pass_variables: indices of one-pass `v = FB` sites (in the order of save_framebuffer calls
   // that find a one-pass value) to save in a texture variable rather than redraw.
-  explicit ShaderBuilder(bool clamp_to_unit_range, std::set<int> saved_one_pass_variables = {});
+  // one_pass: the target's answer to whether one pass draws a tree (lower_ast.h); empty: leaves only.
+  explicit ShaderBuilder(bool clamp_to_unit_range, std::set<int> saved_one_pass_variables = {},
+                         OnePassQuestion one_pass = {});
 
   // ---- leaves ----
   NodeId constant(Colour value);
@@ -106,6 +108,7 @@ class ShaderBuilder {
   std::vector<Statement>& current_block();
 
   Shader shader_;
+  OnePassQuestion one_pass_;
   std::optional<NodeId> pending_;  // FB's value not yet drawn, if any
   pass::SourceOrigin pending_origin_;
   int pending_depth_ = 0;                  // tree_depth(*pending_)

@@ -121,6 +121,7 @@ bool lower_light_shader(LoweredLightShader& result, const CompileSettings& setti
   const std::string& path = result.light.shader->name;
   ir::LoweringInputs inputs;
   inputs.uniforms = settings.uniforms;
+  inputs.drawable_in_one_pass = select::gl12_draws_in_one_pass;
   if (!bind_parameters(front_end, path, settings, false, inputs, messages)) return false;
   // Spec XI: a light shader's shadermatrix is its light's; lightVector starts as its row 2 or 3.
   const scene::Light& light = result.light;
@@ -232,6 +233,7 @@ std::optional<CompiledShader> compile_shader(const scene::ShaderSource& source, 
 
   ir::LoweringInputs inputs;
   inputs.uniforms = settings.uniforms;
+  inputs.drawable_in_one_pass = select::gl12_draws_in_one_pass;
   inputs.shaded_lights = settings.shaded_lights;
   if (settings.surface_light_vector) {
     const std::array<double, 4>& vector = *settings.surface_light_vector;

@@ -50,6 +50,25 @@ int flatten_subject(const ir::Expressions& expressions, ir::NodeId root, Subject
   return index;
 }
 
+// gl12's geom rules that draw a tree by themselves: every rule deriving geom whose pattern has no nonterminal
+// leaf (so not the chain through a saved temporary). Precision and cost model change costs, not which apply.
+const RuleTable& one_pass_geom_rules() {
+  static const RuleTable table = [] {
+    RuleTable all = gl12_rule_table(Precision::fp32, CostModel::passes);
+    const std::function<bool(const Pattern&)> closed = [&](const Pattern& pattern) {
+      if (pattern.is_nonterminal) return false;
+      for (const Pattern& child : pattern.children)
+        if (!closed(child)) return false;
+      return true;
+    };
+    RuleTable direct{all.operator_names, all.nonterminal_names, {}};
+    for (const Rule& rule : all.rules)
+      if (rule.result == gl12::geom && closed(rule.pattern)) direct.rules.push_back(rule);
+    return direct;
+  }();
+  return table;
+}
+
 // What the cheapest cover of `root` as a framebuffer value costs, by itself.
 double framebuffer_cost(const RuleTable& table, const ir::Expressions& expressions, ir::NodeId root) {
   SubjectTree tree;
@@ -423,14 +442,29 @@ class Emitter {
         return;
       }
       case Action::draw_modulated_blend: {
-        // Multiply(Multiply(fb, Texture), Constant): the fb operand, then one blend of texture · constant.
-        const ir::Node& inner = child(cover, 0);
-        const ir::Node& texture = shader_.expressions[inner.operands.at(1)];
+        // Multiply(Multiply(fb, Texture), Constant) in any operand order: the fb operand, then one blend of
+        // texture · constant.
+        // The pattern's leaves are the Constant, the Texture and the fb operand; which operand of each Multiply
+        // is which follows from the fb operand's node (a Texture or Constant can also be an fb value).
+        const ir::NodeId framebuffer_operand = region_.node_of->at(cover.operands.at(0).node);
+        const ir::NodeId outer_first = node(cover).operands.at(0), outer_second = node(cover).operands.at(1);
+        const auto holds = [&](ir::NodeId tree, ir::NodeId wanted) {
+          const ir::Node& n = shader_.expressions[tree];
+          return n.kind == ir::Kind::Multiply && (n.operands.at(0) == wanted || n.operands.at(1) == wanted);
+        };
+        const bool inner_first = holds(outer_first, framebuffer_operand);
+        const ir::Node& inner = shader_.expressions[inner_first ? outer_first : outer_second];
+        const ir::Node& constant = shader_.expressions[inner_first ? outer_second : outer_first];
+        const ir::Node& texture =
+            shader_
+                .expressions[inner.operands.at(0) == framebuffer_operand ? inner.operands.at(1) : inner.operands.at(0)];
+        MPSHADE_ASSERT(texture.kind == ir::Kind::Texture && constant.kind == ir::Kind::Constant,
+                       "modulated blend without its texture and constant");
         emit_fb(cover.operands.at(0));
         pass::PassState state = geometry_state();
         state.blend = action.blend;
         passes().emplace_back(
-            pass::GeomPass{modulated_lookup(texture, child(cover, 1)), pass::Coverage::object_geometry, state, origin});
+            pass::GeomPass{modulated_lookup(texture, constant), pass::Coverage::object_geometry, state, origin});
         wrote_framebuffer();
         return;
       }
@@ -505,6 +539,12 @@ SelectionResult select_gl12(const ir::Shader& shader, const SelectionOptions& op
   // isl+ math and division have no pass of their own: tables and arithmetic first, then the cover.
   const ir::Shader expressible = lower_math_through_tables(shader, options);
   return Emitter(expressible, options).run();
+}
+
+bool gl12_draws_in_one_pass(const ir::Expressions& expressions, ir::NodeId root) {
+  SubjectTree tree;
+  tree.root = flatten_subject(expressions, root, tree);
+  return label_tree(one_pass_geom_rules(), tree).cost.at(static_cast<size_t>(tree.root)).at(gl12::geom) < no_cover;
 }
 
 }  // namespace mpshade::select

@@ -63,6 +63,11 @@ struct SelectionResult {
 // The gl12 rule table for a precision and cost model (a precision changes what a clamp costs).
 RuleTable gl12_rule_table(Precision precision, CostModel cost_model);
 
+// Whether gl12 draws the tree rooted at `root` in one geometry pass: some `geom` rule of its table covers it
+// directly, not through the save-and-restore chain. The lowering's one-pass question (ir::OnePassQuestion),
+// asked of the table instead of a list kept beside it.
+bool gl12_draws_in_one_pass(const ir::Expressions& expressions, ir::NodeId root);
+
 // Selects and emits the passes of a shader, after lowering its isl+ math through lookup tables
 // (math_tables.h). Throws SelectionError for shaders gl12 cannot express (varying conditionals nested deeper
 // than the stencil bits allow, operators with no rule, a math argument or divisor whose range has no bound, a

@@ -1,5 +1,7 @@
 // The gl12 rule table: one rule per way of computing a value with one OpenGL pass, written as a
-// machine description (pattern ← cost, action). Patterns are over IR kinds (core/ir/ir_nodes.def).
+// machine description (pattern ← cost, action). Patterns are over IR kinds (core/ir/ir_nodes.def). Each rule
+// is written in one operand order; the table gets every commuted variant of it (ir::commutes), named
+// "… (commuted)", right after it.
 #include "core/select/gl12_rules.h"
 
 #include "core/ir/ir.h"
@@ -93,7 +95,6 @@ Gl12Machine gl12_machine(Precision precision, CostModel cost_model) {
     {"geom: Parameter",                      geom, op(Kind::Parameter),   0, {Action::source_parameter, {}}},
     {"geom: Texture",                        geom, op(Kind::Texture),     cost.texture, {Action::source_texture, {}}},
     {"geom: Multiply(Texture, Constant) — GL_MODULATE", geom, op(Kind::Multiply, {op(Kind::Texture), op(Kind::Constant)}), cost.texture, {Action::source_modulated_texture, {}}},
-    {"geom: Multiply(Constant, Texture) — GL_MODULATE", geom, op(Kind::Multiply, {op(Kind::Constant), op(Kind::Texture)}), cost.texture, {Action::source_modulated_texture, {}}},
     {"geom: Project",                        geom, op(Kind::Project),     cost.texture, {Action::source_project, {}}},
     {"geom: Environment",                    geom, op(Kind::Environment), cost.texture, {Action::source_environment, {}}},
     {"geom: Ambient",                        geom, op(Kind::Ambient),     0, {Action::source_ambient, {}}},
@@ -107,15 +108,11 @@ Gl12Machine gl12_machine(Precision precision, CostModel cost_model) {
     {"fb: Framebuffer",                      fb, op(Kind::Framebuffer),   0, {Action::incoming, {}}},
     {"fb: geom — draw",                      fb, nt(geom),                cost.draw, {Action::draw_replace, {}}},
     {"fb: Multiply(fb, geom) — blend dst·src", fb, op(Kind::Multiply, {nt(fb), nt(geom)}), cost.draw, draw(modulate)},
-    {"fb: Multiply(geom, fb) — blend dst·src", fb, op(Kind::Multiply, {nt(geom), nt(fb)}), cost.draw, draw(modulate)},
     {"fb: Add(fb, geom) — blend src + dst",  fb, op(Kind::Add, {nt(fb), nt(geom)}),      cost.draw, draw(add)},
-    {"fb: Add(geom, fb) — blend src + dst",  fb, op(Kind::Add, {nt(geom), nt(fb)}),      cost.draw, draw(add)},
     {"fb: Subtract(fb, geom) — blend dst − src", fb, op(Kind::Subtract, {nt(fb), nt(geom)}), cost.draw, draw(subtract_drawn)},
     {"fb: Subtract(geom, fb) — blend src − dst", fb, op(Kind::Subtract, {nt(geom), nt(fb)}), cost.draw, draw(subtract_from_drawn)},
     {"fb: Minimum(fb, geom) — blend min",    fb, op(Kind::Minimum, {nt(fb), nt(geom)}),  cost.draw, draw(minimum)},
-    {"fb: Minimum(geom, fb) — blend min",    fb, op(Kind::Minimum, {nt(geom), nt(fb)}),  cost.draw, draw(minimum)},
     {"fb: Maximum(fb, geom) — blend max",    fb, op(Kind::Maximum, {nt(fb), nt(geom)}),  cost.draw, draw(maximum)},
-    {"fb: Maximum(geom, fb) — blend max",    fb, op(Kind::Maximum, {nt(geom), nt(fb)}),  cost.draw, draw(maximum)},
     {"fb: Blend(fb, geom) — src + dst·(1 − src)", fb, op(Kind::Blend, {nt(fb), nt(geom)}), cost.draw,
      draw(blending(BlendEquation::add, BlendFactor::one, BlendFactor::one_minus_source_colour))},
     {"fb: Over(fb, geom) — src·(1 − dst.a) + dst·dst.a", fb, op(Kind::Over, {nt(fb), nt(geom)}), cost.draw,
@@ -141,9 +138,14 @@ Gl12Machine gl12_machine(Precision precision, CostModel cost_model) {
   for (int k = 0; k < ir::kind_count; ++k)
     machine.table.operator_names.emplace_back(ir::kind_name(static_cast<Kind>(k)));
   machine.table.nonterminal_names = {"fb", "geom", "tex"};
+  const auto commutes = [](int kind) { return ir::commutes(static_cast<Kind>(kind)); };
   for (const Entry& entry : entries) {
-    machine.table.rules.push_back({entry.name, entry.result, entry.pattern, entry.cost, {}});
-    machine.actions.push_back(entry.action);
+    const std::vector<Pattern> variants = commuted_variants(entry.pattern, commutes);
+    for (std::size_t v = 0; v < variants.size(); ++v) {
+      const std::string name = v == 0 ? std::string(entry.name) : std::string(entry.name) + " (commuted)";
+      machine.table.rules.push_back({name, entry.result, variants[v], entry.cost, {}});
+      machine.actions.push_back(entry.action);  // every action finds its operands by kind, not by position
+    }
   }
   return machine;
 }

@@ -142,4 +142,36 @@ std::string format_cover(const RuleTable& table, const Cover& cover) {
   return out;
 }
 
+bool operator==(const Pattern& a, const Pattern& b) {
+  return a.is_nonterminal == b.is_nonterminal && a.symbol == b.symbol && a.children == b.children;
+}
+
+std::vector<Pattern> commuted_variants(const Pattern& pattern, const std::function<bool(int op)>& commutes) {
+  if (pattern.is_nonterminal || pattern.children.empty()) return {pattern};
+  // Every combination of the children's variants, then, for a commutative binary operator, each swapped.
+  std::vector<std::vector<Pattern>> combinations{{}};
+  for (const Pattern& child : pattern.children) {
+    std::vector<std::vector<Pattern>> extended;
+    for (const std::vector<Pattern>& prefix : combinations) {
+      for (const Pattern& variant : commuted_variants(child, commutes)) {
+        extended.push_back(prefix);
+        extended.back().push_back(variant);
+      }
+    }
+    combinations = std::move(extended);
+  }
+  std::vector<Pattern> variants;
+  auto add = [&](std::vector<Pattern> children) {
+    Pattern candidate = Pattern::op(pattern.symbol, std::move(children));
+    for (const Pattern& existing : variants)
+      if (existing == candidate) return;
+    variants.push_back(std::move(candidate));
+  };
+  for (const std::vector<Pattern>& children : combinations) add(children);
+  if (pattern.children.size() == 2 && commutes(pattern.symbol)) {
+    for (const std::vector<Pattern>& children : combinations) add({children[1], children[0]});
+  }
+  return variants;
+}
+
 }  // namespace mpshade::select

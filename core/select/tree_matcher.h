@@ -48,6 +48,13 @@ struct Rule {
   std::function<std::optional<double>(const SubjectTree&, int node)> dynamic_cost;
 };
 
+// Every distinct pattern obtained from `pattern` by swapping the two operands of any of its binary operators
+// for which `commutes(operator)` holds, `pattern` itself first (as TableGen expands SDNPCommutative). A rule
+// table writes each rule once and adds these variants right after it, so ties still go to the written order.
+std::vector<Pattern> commuted_variants(const Pattern& pattern, const std::function<bool(int op)>& commutes);
+
+bool operator==(const Pattern& a, const Pattern& b);
+
 struct RuleTable {
   std::vector<std::string> operator_names;
   std::vector<std::string> nonterminal_names;

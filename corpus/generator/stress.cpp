@@ -86,7 +86,11 @@ void many_variables(Category& category) {
     std::vector<Operand> saved;
     const std::vector<std::string> textures = {"ramp", "checker", "noise", "bricks", "grid"};
     for (int i = 0; i < count; ++i) {
+      // A product of two textures: no single pass draws it, so every variable lives in a texture. (A texture
+      // times a constant is one GL_MODULATE pass, which the lowering redraws at each use instead of saving.)
       shader.assign(drawn(embedded::texture(textures[static_cast<size_t>(i) % textures.size()])));
+      shader.combine(AssignOp::multiply,
+                     drawn(embedded::texture(textures[static_cast<size_t>(i + 1) % textures.size()])));
       shader.combine(AssignOp::multiply, leaf(Expression(0.5 + 0.5 * i / count), 0.5, 1));
       saved.push_back(shader.save("v" + std::to_string(i)));
     }

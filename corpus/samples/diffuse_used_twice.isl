@@ -1,5 +1,5 @@
-// A lighting value read twice: the passes cost model draws diffuse() at each read (5 passes), the time model
-// draws it once, saves it and restores it twice (7 passes, one lighting pass fewer). `mpshade compile
+// A lighting value read twice: the passes cost model draws diffuse() at each read (4 passes), the time model
+// draws it once, saves it and restores it twice (6 passes, one lighting pass fewer). `mpshade compile
 // corpus/samples/diffuse_used_twice.isl --cost-model time --explain` shows the choice.
 surface diffuse_used_twice() {
   FB = diffuse();

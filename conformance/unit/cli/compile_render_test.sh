@@ -105,14 +105,15 @@ PY
     [[ $status -eq 2 ]] || fail "--cost-model seconds exited $status"
     grep -q -- '--cost-model' "$err" || fail "error does not name --cost-model" ;;
   compile-cost-model-time-saves-a-lighting-value-used-twice)
-    # diffuse() read twice: the passes model draws it twice (5 passes, no texture variable); the time model
-    # draws it once, saves it and restores it twice (7 passes, 1 texture variable, 1 lighting pass).
+    # diffuse() read twice: the passes model draws it twice (4 passes: diffuse, noise·0.5 blended onto it as one
+    # modulated texture, diffuse added, isl's clamp; no texture variable); the time model draws it once, saves
+    # it and restores it twice (6 passes, 1 texture variable, 1 lighting pass).
     run compile corpus/samples/diffuse_used_twice.isl
-    [[ $status -eq 0 && $(passes) -eq 5 ]] || fail "passes model: expected 5 passes"
+    [[ $status -eq 0 && $(passes) -eq 4 ]] || fail "passes model: expected 4 passes"
     [[ $(grep -c 'source=diffuse' "$out") -eq 2 ]] || fail "passes model: expected diffuse drawn twice"
     run compile corpus/samples/diffuse_used_twice.isl --cost-model time --explain
     [[ $status -eq 0 ]] || fail "--cost-model time exited $status"
-    grep -q '^# mpshade passes: 7 passes, 1 texture variables' "$out" || fail "time model: expected 7 passes, 1 variable"
+    grep -q '^# mpshade passes: 6 passes, 1 texture variables' "$out" || fail "time model: expected 6 passes, 1 variable"
     [[ $(grep -c 'source=diffuse' "$out") -eq 1 ]] || fail "time model: expected diffuse drawn once"
     grep -q '^# one-pass variable light#[0-9]* (line 6), 2 uses: saved' "$out" || fail "--explain does not say it was saved"
     # Both programs compute the same image (fp32 texture variables store the value exactly).

@@ -82,6 +82,56 @@ TEST(Gl12, FramebufferTimesTextureTimesConstantIsOneModulatedBlend) {
   EXPECT_EQ(blend.state.blend.destination, pass::BlendFactor::zero);
 }
 
+TEST(Gl12, TheModulatedBlendIsFoundInEveryOperandOrder) {
+  // FB = diffuse(); FB = texture("silk") * FB; FB = 0.15 * FB;  — the same product as the test above written
+  // the other way round: written once in the table, the rule is expanded to every commuted pattern (ir::commutes),
+  // so this is two passes too, not three (diffuse, texture blend, constant blend).
+  ir::ShaderBuilder b(false);
+  b.assign_framebuffer(b.diffuse(), line(1));
+  b.assign_framebuffer(b.multiply(b.texture("silk"), b.framebuffer()), line(2));
+  b.assign_framebuffer(b.multiply(b.constant({0.15, 0.15, 0.15, 0.15}), b.framebuffer()), line(3));
+  SelectionResult r = compile(b.finish());
+  ASSERT_EQ(r.program.passes.size(), 2u) << pass::format_pass_program(r.program);
+  const auto& blend = std::get<pass::GeomPass>(r.program.passes[1]);
+  const auto& lookup = std::get<pass::TextureLookup>(blend.source);
+  EXPECT_EQ(lookup.texture, "silk");
+  EXPECT_EQ(lookup.modulate, (pass::Colour{0.15, 0.15, 0.15, 0.15}));
+  EXPECT_EQ(blend.state.blend.source, pass::BlendFactor::destination_colour);
+}
+
+TEST(Gl12, TheTableDecidesWhatOnePassDraws) {
+  // Texture · constant is one GL_MODULATE pass in the table, so the lowering's one-pass question (asked of the
+  // table) says yes; texture + constant and texture · texture need the framebuffer, so no.
+  ir::ShaderBuilder b(false);
+  const ir::NodeId modulated = b.multiply(b.constant({0.5, 0.5, 0.5, 1}), b.texture("noise"));
+  const ir::NodeId sum = b.add(b.texture("noise"), b.constant({0.5, 0.5, 0.5, 1}));
+  const ir::NodeId product = b.multiply(b.texture("noise"), b.texture("bricks"));
+  const ir::NodeId lit = b.diffuse();
+  b.assign_framebuffer(lit, line(1));
+  const ir::Shader shader = b.finish();
+  EXPECT_TRUE(gl12_draws_in_one_pass(shader.expressions, modulated));
+  EXPECT_FALSE(gl12_draws_in_one_pass(shader.expressions, sum));
+  EXPECT_FALSE(gl12_draws_in_one_pass(shader.expressions, product));
+  EXPECT_TRUE(gl12_draws_in_one_pass(shader.expressions, lit));
+}
+
+TEST(Gl12, AVariableHoldingTextureTimesConstantIsRedrawn) {
+  // FB = texture("checker"); FB *= 0.5; v = FB; FB = diffuse(); FB *= v; FB += v;  — v is one GL_MODULATE pass,
+  // so each use redraws it: diffuse, v blended dst·src, v blended src + dst (the isl+ add needs no clamp) = 3
+  // passes and no texture variable. Asking only "is it a leaf" saved v: 5 passes (the modulated texture, save,
+  // diffuse, two restores blended) and one variable.
+  ir::ShaderBuilder b(false, {}, gl12_draws_in_one_pass);
+  b.assign_framebuffer(b.texture("checker"), line(1));
+  b.assign_framebuffer(b.multiply(b.framebuffer(), b.constant({0.5, 0.5, 0.5, 0.5})), line(2));
+  b.save_framebuffer("v", line(3));
+  b.assign_framebuffer(b.diffuse(), line(4));
+  b.assign_framebuffer(b.multiply(b.framebuffer(), b.variable("v")), line(5));
+  b.assign_framebuffer(b.add(b.framebuffer(), b.variable("v")), line(6));
+  SelectionResult r = compile(b.finish());
+  EXPECT_EQ(r.program.passes.size(), 3u) << pass::format_pass_program(r.program);
+  EXPECT_EQ(r.program.texture_variable_count, 0);
+}
+
 TEST(Gl12, AddingZeroAndMultiplyingByOneAreNoPasses) {
   // x + 0, 0 + x, x − 0, x · 1 and 1 · x are x for every float: no pass, and no isl clamp (an isl value is in
   // [0, 1] already). A hidden parameter that is 0 now is kept: it may change without a recompile.

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 namespace mpshade::select {
 namespace {
 
@@ -120,6 +122,23 @@ TEST(TreeMatcher, ExplainListsRulesWithCosts) {
             "reg: Add(reg, con) (add immediate)  [node 0, cost 1]\n"
             "  reg: Fetch  [node 1, cost 0]\n"
             "  con: Const  [node 2, cost 0]\n");
+}
+
+TEST(TreeMatcher, CommutedVariantsSwapEveryCommutativeOperatorOnce) {
+  auto nt = Pattern::nonterminal;
+  auto op = Pattern::op;
+  const auto add_commutes = [](int symbol) { return symbol == Add; };
+  // Add(Add(reg, con), Fetch): the inner and the outer Add each in two orders, 2 × 2 = 4 patterns, the written
+  // one first.
+  const Pattern written = op(Add, {op(Add, {nt(reg), nt(con)}), op(Fetch, {})});
+  const std::vector<Pattern> variants = commuted_variants(written, add_commutes);
+  ASSERT_EQ(variants.size(), 4u);
+  EXPECT_EQ(variants[0], written);
+  const Pattern swapped_both = op(Add, {op(Fetch, {}), op(Add, {nt(con), nt(reg)})});
+  EXPECT_NE(std::find(variants.begin(), variants.end(), swapped_both), variants.end());
+  // Identical operands give one pattern, not two equal ones; an operator that does not commute is kept as it is.
+  EXPECT_EQ(commuted_variants(op(Add, {nt(reg), nt(reg)}), add_commutes).size(), 1u);
+  EXPECT_EQ(commuted_variants(op(Store, {nt(addr), nt(reg)}), add_commutes).size(), 1u);
 }
 
 }  // namespace
