@@ -17,6 +17,7 @@ add_executable(mpshade
   command_perf_check.cpp
   command_perf_dashboard.cpp
   command_info.cpp
+  command_triage.cpp
   scene_options.cpp)
 mpshade_target_defaults(mpshade)
 target_link_libraries(mpshade PRIVATE mpshade_support mpshade_scene mpshade_gl mpshade_lang mpshade_ir mpshade_select

@@ -24,5 +24,6 @@ Command add_compare_runs_command(CLI::App& parent);
 Command add_sweep_command(CLI::App& parent);
 Command add_perf_command(CLI::App& parent);
 Command add_info_command(CLI::App& parent);
+Command add_triage_command(CLI::App& parent);
 
 }  // namespace mpshade::cli

@@ -1,6 +1,6 @@
 // mpshade compile: compile an ISL shader into its list of OpenGL passes (target gl12) and print them in
 // the stable text format of core/pass/pass_text.h (the golden-file format); --explain adds the IR and
-// the cover chosen for each framebuffer statement with its costs.
+// the cover chosen for each framebuffer statement with its costs; -o writes the runnable pass-list file.
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -12,6 +12,8 @@
 #include "core/pass/pass_text.h"
 #include "core/render/shader_compilation.h"
 #include "core/scene/scene_settings.h"
+#include "core/support/output_file.h"
+#include "core/support/user_error.h"
 
 namespace mpshade::cli {
 
@@ -27,6 +29,7 @@ struct CompileOptions {
   CompilerOptions compiler;
   int frame = 0;
   std::vector<std::string> parameters;
+  std::string output;  // -o FILE.passes: the runnable pass-list file instead of the listing on stdout
 };
 
 int run_compile(const CompileOptions& options) {
@@ -40,6 +43,11 @@ int run_compile(const CompileOptions& options) {
     std::fprintf(stderr, "mpshade compile: error: --frame %d: frames count from 0\n", options.frame);
     return exit_failure;
   }
+  if (!options.output.empty())
+    if (std::optional<std::string> problem = check_outputs({{"-o", options.output}}, {options.file})) {
+      std::fprintf(stderr, "mpshade compile: error: %s\n", problem->c_str());
+      return exit_failure;
+    }
   scene::Scene defaults;
   settings.uniforms.frame = options.frame;
   settings.uniforms.time = options.frame / defaults.frames_per_second;
@@ -73,6 +81,18 @@ int run_compile(const CompileOptions& options) {
       std::printf("# fixed at the current parameter values (lower again when they change): %s\n", use.c_str());
     std::printf("# covers\n%s# passes\n", compiled->selection.explanation.c_str());
   }
+  if (!options.output.empty()) {
+    // The file form carries the table entries and hidden-parameter values too, so render --passes can run it.
+    std::string text = pass::format_pass_list(
+        {pass::RunnableProgram{compiled->selection.program, compiled->lowered.hidden_parameter_values()}});
+    try {
+      write_file_atomically(options.output, text);
+    } catch (const UserError& failure) {
+      std::fprintf(stderr, "mpshade compile: error: -o: %s\n", failure.what());
+      return exit_failure;
+    }
+    return exit_success;
+  }
   std::fputs(pass::format_pass_program(compiled->selection.program).c_str(), stdout);
   return exit_success;
 }
@@ -85,6 +105,8 @@ Command add_compile_command(CLI::App& parent) {
   app->footer(
       "Prints one line per pass (core/pass/pass_text.h), stable and diffable. Uniform inputs: --frame (time =\n"
       "frame / 24) and --param NAME=VALUE for the shader's arguments; the scene has no lights here.\n"
+      "-o FILE.passes writes the runnable pass-list file instead (the listing plus table entries and parameter\n"
+      "values), which render --passes and triage --passes run, e.g. after editing a pass by hand.\n"
       "Exit status: 0 compiled, 1 the shader has an error or gl12 cannot express it, 2 usage errors.");
   app->add_option("FILE", options->file, "ISL shader file")->required()->type_name("FILE");
   app->add_option("--target", options->target, "Target machine")->check(CLI::IsMember({"gl12"}))->capture_default_str();
@@ -100,6 +122,8 @@ Command add_compile_command(CLI::App& parent) {
   add_compiler_options(*app, options->compiler);
   app->add_option("--frame", options->frame, "Frame number (time = frame / 24)")->capture_default_str();
   app->add_option("--param", options->parameters, "Shader argument NAME=VALUE (repeatable)");
+  app->add_option("-o", options->output, "Write the pass-list file (for render/triage --passes), not stdout")
+      ->type_name("FILE.passes");
   return Command{app, [options] { return run_compile(*options); }};
 }
 

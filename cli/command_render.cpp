@@ -19,6 +19,7 @@
 #include "core/gl/pass_executor.h"
 #include "core/image/image.h"
 #include "core/image/image_io.h"
+#include "core/pass/pass_list_reader.h"
 #include "core/render/multipass_render.h"
 #include "core/support/internal_error.h"
 #include "core/support/output_file.h"
@@ -44,6 +45,7 @@ struct RenderOptions {
   std::string output;
   std::string png;
   std::vector<std::string> include_directories;
+  std::string passes;  // --passes FILE: run this pass list instead of compiling the shaders
 };
 
 int error(const std::string& message) {
@@ -101,19 +103,34 @@ nlohmann::json statistics_json(const render::MultipassRendering& rendering, cons
           {"compile_ms", rendering.compile_milliseconds}};
 }
 
+// --passes: the scene of the request (its light shaders' lights placed) runs the given list.
+std::variant<render::MultipassRendering, render::RenderFailure> render_pass_list(
+    const std::string& path, const scene::SceneRequest& request, const render::MultipassSettings& settings,
+    std::vector<pass::RunnableProgram>& programs) {
+  auto read = pass::read_pass_list_file(path);
+  if (const auto* problem = std::get_if<std::string>(&read)) return render::RenderFailure{*problem + "\n"};
+  programs = std::move(std::get<std::vector<pass::RunnableProgram>>(read));
+  auto placed = render::scene_with_shaded_lights(request, settings);
+  if (const auto* failure = std::get_if<render::RenderFailure>(&placed)) return *failure;
+  const scene::Scene& scene = std::get<scene::Scene>(placed);
+  return render::execute_programs(scene, render::object_programs(programs), settings,
+                                  textures::texture_resolver(scene.texture_directory));
+}
+
 int run_render(const RenderOptions& options, bool scene_flags) {
   Precision precision = *parse_precision(options.precision);
   if (!options.scene.test_file.empty() && scene_flags)
     return report_usage_error(
         "render", "a test file gives the scene itself: give TESTFILE or --shader and the scene options, not both");
-  if (options.scene.test_file.empty() && options.scene.shader_paths.empty())
-    return report_usage_error("render", "no --shader (or TESTFILE) given: nothing to render");
+  if (options.scene.test_file.empty() && options.scene.shader_paths.empty() && options.passes.empty())
+    return report_usage_error("render", "no --shader, --passes or TESTFILE given: nothing to render");
   auto built = build_scene(options.scene);
   if (const auto* problem = std::get_if<std::string>(&built)) return error(*problem);
   scene::SceneRequest& request = std::get<scene::SceneRequest>(built);
   scene::Scene& scene = request.scene;
 
   std::vector<std::filesystem::path> inputs = scene_input_files(options.scene);
+  if (!options.passes.empty()) inputs.emplace_back(options.passes);
   if (std::optional<std::string> problem =
           check_outputs({{"-o", options.output}, {"--png", options.png}, {"--stats", options.stats_path}}, inputs))
     return error(*problem);
@@ -149,7 +166,10 @@ int run_render(const RenderOptions& options, bool scene_flags) {
 
   try {
     gl::OffscreenContext context;
-    auto rendered = render::render_multipass(request, settings, textures::texture_resolver(scene.texture_directory));
+    std::vector<pass::RunnableProgram> given;  // --passes: the programs run instead of the compiler's
+    auto rendered = options.passes.empty() ? render::render_multipass(
+                                                 request, settings, textures::texture_resolver(scene.texture_directory))
+                                           : render_pass_list(options.passes, request, settings, given);
     if (const auto* failure = std::get_if<render::RenderFailure>(&rendered)) {
       std::fputs(failure->messages.c_str(), stderr);
       std::fprintf(stderr, "mpshade render: error: nothing rendered\n");
@@ -204,6 +224,9 @@ Command add_render_command(CLI::App& parent) {
   app->add_option("-I", options->include_directories, "Folder searched by #include after the including file's")
       ->type_name("DIR")
       ->allow_extra_args(false);
+  app->add_option("--passes", options->passes,
+                  "Run this pass-list file (mpshade compile -o) on the scene instead of compiling its shaders")
+      ->type_name("FILE.passes");
   app->add_option("-o", options->output, "Output image (EXR)")->required()->type_name("OUT.exr");
   app->add_option("--png", options->png, "Also write a PNG through the display transform")->type_name("OUT.png");
   return Command{app, [options, app] { return run_render(*options, scene_flags_given(*app)); }};

@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
   std::vector<Command> commands = {
       add_check_command(app), add_compile_command(app), add_render_command(app),       add_ref_command(app),
       add_diff_command(app),  add_conform_command(app), add_compare_runs_command(app), add_sweep_command(app),
-      add_perf_command(app),  add_info_command(app),
+      add_perf_command(app),  add_info_command(app),    add_triage_command(app),
   };
 
   // The input and memory bounds (core/support/resource_limits.h) apply to every subcommand alike.

@@ -127,10 +127,20 @@ ast::BinaryOp binary_of(ast::AssignOp op) {
 Value colour_value(const Colour& c) { return Value::of_color(c[0], c[1], c[2], c[3]); }
 Value lighting_value(const LightingResult& l) { return Value::of_color(l.r, l.g, l.b, l.a); }
 
-// A light's ISL lightVector (scene::light_vector_of: shadermatrix[2] distant, [3] point) as a colour value.
+// A light's ISL lightVector (spec XI) as a colour value, computed here from the light's placement and not by
+// scene::light_vector_of (which the compile driver uses), so that the reference and the compiler do not share
+// it: a distant light's shader space z axis, (0, 0, 1, 0) · shadermatrix, points toward the light; a point
+// light's origin, (0, 0, 0, 1) · shadermatrix, is where it sits (row vectors, ISL's convention); an ambient
+// light has none.
 Value light_vector_value(const scene::Light& light) {
-  const std::array<double, 4> row = scene::light_vector_of(light);
-  return Value::of_color(row[0], row[1], row[2], row[3]);
+  if (light.kind == scene::LightKind::ambient) return Value::of_color(0, 0, 0, 0);
+  const std::array<double, 4> axis =
+      light.kind == scene::LightKind::point ? std::array<double, 4>{0, 0, 0, 1} : std::array<double, 4>{0, 0, 1, 0};
+  std::array<double, 4> vector{};
+  for (int column = 0; column < 4; ++column)
+    for (int row = 0; row < 4; ++row)
+      vector[static_cast<std::size_t>(column)] += axis[static_cast<std::size_t>(row)] * light.shadermatrix[row][column];
+  return Value::of_color(vector[0], vector[1], vector[2], vector[3]);
 }
 
 bool is_light_kind(const ast::FunctionDef& function) {
@@ -268,6 +278,7 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
     ++node_evaluations;
     return ast::ConstVisitor<Interpreter, Value>::dispatch(node);
   }
+  StatementObserver after_statement;  // empty: nobody observes
 
   // Runs the light shaders of the scene at one pixel: each light's colour becomes the FB its shader
   // leaves (intensity 1) and its placement the lightVector the shader leaves (README: "Light shaders").
@@ -304,6 +315,7 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
     pixel_ = &pixel;
     object_ = &object;
     shader_ = &shader;
+    running_light_shader_ = light != nullptr;
     dialect_ = shader.program->dialect;
     fb_ = framebuffer;
     steps_ = 0;
@@ -464,6 +476,7 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
     count_step();
     Value value = dispatch(*s.value);
     for (auto target = s.targets.rbegin(); target != s.targets.rend(); ++target) assign(**target, s.op, value);
+    observe(s);
     return {};
   }
 
@@ -509,7 +522,14 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
 
   Value visit(const ast::CallStmt& s) {
     dispatch(*s.call);
+    observe(s);
     return {};
+  }
+
+  void observe(const ast::Node& statement) {
+    if (!after_statement || running_light_shader_) return;
+    after_statement(pixel_->x, pixel_->y, static_cast<int>(statement.range.begin.line),
+                    {fb_.numbers[0], fb_.numbers[1], fb_.numbers[2], fb_.numbers[3]});
   }
 
   Value visit(const ast::VarDecl& d) {
@@ -902,6 +922,7 @@ class Interpreter : public ast::ConstVisitor<Interpreter, Value> {
   const BoundShader* shader_ = nullptr;
   lang::Dialect dialect_ = lang::Dialect::isl;
   Value fb_;
+  bool running_light_shader_ = false;
   Value light_vector_;
   int configured_light_ = -1;  // index into scene.lights of the light setupLight configured
   bool returned_ = false;
@@ -991,7 +1012,8 @@ Rendering interpret(const scene::Scene& scene, const ObjectShaders& shaders, con
 }
 
 Rendering interpret(const scene::Scene& scene, const ObjectShaders& shaders, const SurfaceSamples& samples,
-                    const scene::TextureResolver& resolve_texture, const LightShaders& light_shaders) {
+                    const scene::TextureResolver& resolve_texture, const LightShaders& light_shaders,
+                    const StatementObserver& after_statement) {
   MPSHADE_ASSERT(shaders.size() <= scene.objects.size(), "more shader lists than scene objects");
   BoundScene bound_scene = bind_shaders(scene, shaders, light_shaders);
   const std::vector<std::vector<BoundShader>>& bound = bound_scene.surfaces;
@@ -1015,6 +1037,7 @@ Rendering interpret(const scene::Scene& scene, const ObjectShaders& shaders, con
   out.height = samples.height;
   out.pixels.assign(static_cast<size_t>(samples.width) * static_cast<size_t>(samples.height), {0, 0, 0, 0});
   Interpreter interpreter(scene, resolve_texture);
+  interpreter.after_statement = after_statement;
   PixelInputs pixel;
   for (int y = 0; y < samples.height; ++y)
     for (int x = 0; x < samples.width; ++x) {

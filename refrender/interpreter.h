@@ -12,6 +12,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -63,12 +64,18 @@ inline constexpr int while_iteration_bound = 1000;
 // Statements and expressions evaluated at one pixel before the evaluation is declared non-terminating.
 inline constexpr long long pixel_step_budget = 50'000'000;
 
+// Called after every assignment and call statement a surface shader executes (not its light shaders), with
+// the pixel (y counts from the bottom row, as in Rendering), the statement's first line and FB after it. `mpshade
+// triage` finds the first statement where the compiler's passes go wrong by it.
+using StatementObserver = std::function<void(int x, int y, int line, const std::array<double, 4>& framebuffer)>;
+
 // Shades every covered pixel with the surface shaders of the object seen there, after running the light
 // shaders of the scene's lights at that pixel. Shader parameters come from scene.parameters (NAME=VALUE, typed against
 // each shader's declaration; a name no shader declares is an error), textures through `resolve_texture`. Throws
 // InterpreterError for user errors; the samples must hold the attributes required_attributes() names.
 Rendering interpret(const scene::Scene& scene, const ObjectShaders& shaders, const SurfaceSamples& samples,
-                    const scene::TextureResolver& resolve_texture, const LightShaders& light_shaders = {});
+                    const scene::TextureResolver& resolve_texture, const LightShaders& light_shaders = {},
+                    const StatementObserver& after_statement = {});
 // The same from a G-buffer (its binary32 values widened to fp64).
 Rendering interpret(const scene::Scene& scene, const ObjectShaders& shaders, const gl::GBuffer& gbuffer,
                     const scene::TextureResolver& resolve_texture, const LightShaders& light_shaders = {});

@@ -36,10 +36,20 @@ struct Machine {
   double gpu(double value) const { return emulating() ? static_cast<double>(static_cast<float>(value)) : value; }
   Pixel gpu(const Pixel& p) const { return {gpu(p[0]), gpu(p[1]), gpu(p[2]), gpu(p[3])}; }
   // What a colour buffer of the precision holds after a write.
+  // A fixed-point (rgba8) colour buffer holds only [0, 1]: the compiler relies on that range (it adds no clamp
+  // passes at rgba8), so even exact mode keeps it, without the rounding.
+  bool fixed_point() const { return options.precision == Precision::rgba8; }
   double store(double value) const {
-    return emulating() ? emulate_framebuffer_store(options.precision, static_cast<float>(value)) : value;
+    if (emulating()) return emulate_framebuffer_store(options.precision, static_cast<float>(value));
+    return fixed_point() ? std::clamp(value, 0.0, 1.0) : value;
   }
   Pixel store(const Pixel& p) const { return {store(p[0]), store(p[1]), store(p[2]), store(p[3])}; }
+  // The GPU's clamp to [0, 1]: llvmpipe's fragment-colour clamp and GLSL's clamp() turn NaN into 0 (measured,
+  // docs/ARCHITECTURE.md "Known problems"); exact mode keeps NaN visible, as the reference does.
+  double clamp_unit(double value) const {
+    if (emulating() && std::isnan(value)) return 0;
+    return std::clamp(value, 0.0, 1.0);
+  }
 };
 
 bool compare(pass::Comparison comparison, double a, double b) {
@@ -88,14 +98,14 @@ double factor(pass::BlendFactor f, const Pixel& source, const Pixel& destination
 // blending, colour mask, store. The depth test has already passed: only visible pixels get here.
 void write_fragment(Machine& m, const pass::PassState& state, size_t p, Pixel source) {
   if (m.clamp_fragment_colours)
-    for (double& c : source) c = std::clamp(c, 0.0, 1.0);
+    for (double& c : source) c = m.clamp_unit(c);
   if (state.alpha_test.enabled) {
     // glAlphaFunc clamps its reference to [0, 1]; the fragment's alpha is compared unclamped (the
     // executor switches fragment colour clamping off).
     double reference = m.gpu(std::clamp(state.alpha_test.reference, 0.0, 1.0));
     if (!compare(state.alpha_test.comparison, source[3], reference)) return;
   }
-  if (m.emulating() && m.options.precision == Precision::rgba8) {
+  if (m.fixed_point()) {
     // Fixed-point colour buffers clamp the source colour before blending (GL 4.5 §17.3.6.1).
     for (double& c : source) c = std::clamp(c, 0.0, 1.0);
   }
@@ -278,7 +288,7 @@ SimulatedImage simulate_passes(const scene::Scene& scene, const std::vector<gl::
             } else if (const auto* lk = std::get_if<pass::ChannelLookup>(&copy->operation)) {
               const scene::TextureImage& table = tables.at(static_cast<size_t>(lk->table));
               for (size_t c = 0; c < 4; ++c) {
-                double index_value = m.gpu(std::clamp(in[c], 0.0, 1.0) * (table.width - 1));
+                double index_value = m.gpu(m.clamp_unit(in[c]) * (table.width - 1));
                 out[c] = sample_texture(table, m.gpu((index_value + 0.5) / table.width), 0.5)[c];
               }
             } else if (const auto* d = std::get_if<pass::DependentRead>(&copy->operation)) {
@@ -330,6 +340,7 @@ SimulatedImage simulate_passes(const scene::Scene& scene, const std::vector<gl::
             m.stencil[static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)] &=
                 ~clear->stencil_bits;
       }
+      if (options.after_pass) options.after_pass(object_number, index, m.framebuffer);
       index = next - 1;
     }
   }

@@ -3,8 +3,9 @@
 // It replays exactly what the GL executor does (core/gl/pass_executor.h) — per-object depth pre-pass with
 // the coverage stencil bit, then each pass with its blend, mask, stencil and alpha-test state — from the
 // same per-object G-buffers, with the reference's texture sampling and lighting formulas:
-// - exact mode: fp64 arithmetic, nothing rounded or clamped. Against the reference interpreter it
-//   isolates compiler bugs (wrong lowering), independent of precision.
+// - exact mode: fp64 arithmetic, nothing rounded; nothing clamped except what an rgba8 (fixed-point) buffer
+//   implies, since the compiler relies on that range: stores and blend sources in [0, 1]. Against the
+//   reference interpreter it isolates compiler bugs (wrong lowering).
 // - emulate mode: every GPU computation rounded to binary32 and every framebuffer, texture-variable and
 //   lookup-table store emulated for the precision (refrender/format_emulation.h). Against the GL executor
 //   it isolates executor and driver bugs.
@@ -15,6 +16,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <vector>
 
 #include "core/gl/gbuffer.h"
@@ -29,8 +31,12 @@ enum class SimulationMode { exact, emulate };
 
 struct SimulationOptions {
   SimulationMode mode = SimulationMode::exact;
-  Precision precision = Precision::fp32;  // emulate mode only
+  Precision precision = Precision::fp32;  // emulate mode: the format; exact mode: rgba8's range only
   pass::Colour background{0, 0, 0, 0};
+  // Called after every executed pass (loop bodies once per iteration) with the object's number in `objects`,
+  // the pass index and the framebuffer (bottom row first), as the executor's ExecutionOptions::after_pass.
+  std::function<void(std::size_t object, int pass_index, const std::vector<std::array<double, 4>>& framebuffer)>
+      after_pass;
 };
 
 struct SimulatedImage {

@@ -85,7 +85,8 @@ std::variant<ReferenceRendering, ReferenceFailure> render_reference(const scene:
   try {
     SurfaceSamples samples =
         settings.ray_cast ? ray_cast_samples(scene) : widen_gbuffer(gl::rasterize_gbuffer(scene, wanted));
-    result.rendering = interpret(scene, object_shaders, samples, resolve_texture, light_shaders);
+    result.rendering =
+        interpret(scene, object_shaders, samples, resolve_texture, light_shaders, settings.after_statement);
   } catch (const InterpreterError& error) {
     return ReferenceFailure{messages + "error: " + error.what() + "\n"};
   }

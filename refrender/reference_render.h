@@ -18,6 +18,7 @@ struct ReferenceSettings {
   bool ray_cast = false;  // analytic surface samples instead of the GL G-buffer
   std::string dialect;    // "", "isl" or "isl+": overrides each source's own when not empty
   std::vector<std::string> include_directories;
+  StatementObserver after_statement;  // FB after every surface-shader statement (interpreter.h), for triage
 };
 
 struct ReferenceRendering {

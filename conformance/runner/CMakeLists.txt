@@ -2,7 +2,7 @@
 # reference) runs in the supervised worker processes of `mpshade conform` and `mpshade sweep`.
 mpshade_add_library(mpshade_conformance_runner
   SOURCES case_evaluation.cpp case_runner.cpp corpus_index.cpp case_report.cpp corpus_run.cpp supervised_run.cpp
-          baseline.cpp shard.cpp run_comparison.cpp
+          baseline.cpp shard.cpp run_comparison.cpp triage.cpp
   DEPENDS mpshade_metrics mpshade_reference mpshade_render mpshade_testfile mpshade_gl mpshade_image mpshade_support
           nlohmann_json::nlohmann_json)
 

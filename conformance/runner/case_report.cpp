@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 
 #include "core/support/input_file.h"
@@ -95,6 +97,74 @@ std::variant<std::vector<CaseResult>, std::string> merge_runs(const std::vector<
   return merged;
 }
 
+nlohmann::json oracle_check_json(const OracleCheck& check) {
+  // JSON has no infinity: a NaN/Inf class mismatch is written as null with "class_mismatch".
+  nlohmann::json json = {{"bound", check.bound}, {"holds", check.holds()}};
+  if (std::isfinite(check.error)) {
+    json["error"] = check.error;
+  } else {
+    json["error"] = nullptr;
+    json["class_mismatch"] = true;
+  }
+  if (check.x >= 0)
+    json["worst"] = {{"x", check.x},
+                     {"y", check.y},
+                     {"channel", std::string(1, "RGBA"[check.channel])},
+                     {"expected", std::isfinite(check.expected) ? nlohmann::json(check.expected) : nlohmann::json()},
+                     {"actual", std::isfinite(check.actual) ? nlohmann::json(check.actual) : nlohmann::json()}};
+  return json;
+}
+
+namespace {
+
+OracleCheck check_from_json(const nlohmann::json& json) {
+  OracleCheck check;
+  check.bound = json.at("bound").get<double>();
+  check.error = json.at("error").is_null() ? std::numeric_limits<double>::infinity() : json["error"].get<double>();
+  if (json.contains("worst")) {
+    const nlohmann::json& worst = json["worst"];
+    check.x = worst.at("x").get<int>();
+    check.y = worst.at("y").get<int>();
+    check.channel = static_cast<int>(std::string("RGBA").find(worst.at("channel").get<std::string>()));
+    check.expected = worst["expected"].is_null() ? std::nan("") : worst["expected"].get<double>();
+    check.actual = worst["actual"].is_null() ? std::nan("") : worst["actual"].get<double>();
+  }
+  return check;
+}
+
+// The three numbers of a case as JUnit properties (compiler_error, executor_error in format units, their bounds,
+// precision_max_abs); none when the case was not rendered.
+std::string oracle_properties(const CaseResult& result) {
+  if (!result.evaluation) return "";
+  std::string text = "<properties>";
+  auto property = [&](const char* name, double value) {
+    char number[64];
+    std::snprintf(number, sizeof number, "%.6g", value);
+    text += std::string("<property name=\"") + name + "\" value=\"" + number + "\"/>";
+  };
+  if (const auto& check = result.evaluation->compiler) {
+    property("compiler_error", check->error);
+    property("compiler_bound", check->bound);
+  }
+  if (const auto& check = result.evaluation->executor) {
+    property("executor_error", check->error);
+    property("executor_bound", check->bound);
+  }
+  property("precision_max_abs", result.evaluation->metrics.at(testfile::Metric::max_abs));
+  return text + "</properties>";
+}
+
+// The oracles that disagreed, as the verdicts name them ("compiler, precision"); "" when none did.
+std::string disagreeing_names(const CaseResult& result) {
+  std::string names;
+  if (!result.evaluation) return names;
+  for (Oracle oracle : result.evaluation->disagreeing)
+    names += (names.empty() ? "" : ", ") + std::string(oracle_name(oracle));
+  return names;
+}
+
+}  // namespace
+
 std::string category_of(const std::string& test_id) { return test_id.substr(0, test_id.find('/')); }
 
 nlohmann::json case_json(const CaseResult& result) {
@@ -110,6 +180,7 @@ nlohmann::json case_json(const CaseResult& result) {
                          {"render_ms", result.render_milliseconds},
                          {"gpu_ms", result.gpu_milliseconds},
                          {"metrics_ms", result.metrics_milliseconds},
+                         {"simulator_ms", result.simulator_milliseconds},
                          {"reproduce", result.reproduce}};
   if (result.first_status) json["first_status"] = std::string(case_status_name(*result.first_status));
   if (result.divergence) json["divergence"] = *result.divergence;
@@ -125,6 +196,17 @@ nlohmann::json case_json(const CaseResult& result) {
                           {"result_nan", census.test_nan},
                           {"result_inf", census.test_inf},
                           {"failures", census.failures}};
+    // The three oracles: (a) compiler error, (b) executor error, (c) precision loss (the metrics above).
+    nlohmann::json oracles = {{"precision",
+                               {{"holds", result.evaluation->precision_holds},
+                                {"max_abs", result.evaluation->metrics.at(testfile::Metric::max_abs)},
+                                {"flip_mean", result.evaluation->metrics.at(testfile::Metric::flip_mean)}}}};
+    if (result.evaluation->compiler) oracles["compiler"] = oracle_check_json(*result.evaluation->compiler);
+    if (result.evaluation->executor) oracles["executor"] = oracle_check_json(*result.evaluation->executor);
+    json["oracles"] = oracles;
+    nlohmann::json disagreeing = nlohmann::json::array();
+    for (Oracle oracle : result.evaluation->disagreeing) disagreeing.push_back(std::string(oracle_name(oracle)));
+    json["disagreeing"] = disagreeing;
   }
   return json;
 }
@@ -151,6 +233,7 @@ CaseResult case_from_json(const nlohmann::json& json) {
   result.render_milliseconds = json.at("render_ms").get<double>();
   result.gpu_milliseconds = json.at("gpu_ms").get<double>();
   result.metrics_milliseconds = json.at("metrics_ms").get<double>();
+  result.simulator_milliseconds = json.value("simulator_ms", 0.0);
   result.reproduce = json.at("reproduce").get<std::string>();
   if (json.contains("divergence")) result.divergence = json["divergence"].get<std::string>();
   if (json.contains("artifacts")) result.artifacts = json["artifacts"].get<std::vector<std::string>>();
@@ -169,6 +252,16 @@ CaseResult case_from_json(const nlohmann::json& json) {
       evaluation.census.test_inf = census.at("result_inf").get<decltype(evaluation.census.test_inf)>();
       evaluation.census.failures = census.at("failures").get<decltype(evaluation.census.failures)>();
     }
+    if (json.contains("oracles")) {
+      const nlohmann::json& oracles = json["oracles"];
+      if (oracles.contains("compiler")) evaluation.compiler = check_from_json(oracles["compiler"]);
+      if (oracles.contains("executor")) evaluation.executor = check_from_json(oracles["executor"]);
+      evaluation.precision_holds = oracles.at("precision").at("holds").get<bool>();
+    }
+    if (json.contains("disagreeing"))
+      for (const nlohmann::json& name : json["disagreeing"])
+        for (Oracle oracle : {Oracle::compiler, Oracle::executor, Oracle::precision})
+          if (oracle_name(oracle) == name.get<std::string>()) evaluation.disagreeing.push_back(oracle);
     result.evaluation = std::move(evaluation);
   }
   return result;
@@ -179,6 +272,8 @@ std::string summary_table(const std::vector<CaseResult>& results) {
     std::array<int, std::size(all_case_statuses)> counts{};  // by CaseStatus
     double worst_flip = 0, worst_max_abs = 0;
     std::string worst_flip_case;
+    // (a) and (b) over every case, divergences included: the worst error as a fraction of its bound.
+    double worst_compiler = 0, worst_executor = 0;
   };
   std::map<std::pair<std::string, int>, Row> rows;  // (category, precision)
   std::array<int, 6> outcomes{};                    // by CaseOutcome
@@ -188,6 +283,12 @@ std::string summary_table(const std::vector<CaseResult>& results) {
       Row& row = rows[{category, static_cast<int>(result.precision)}];
       ++row.counts[static_cast<std::size_t>(result.status)];
       if (!result.evaluation) continue;
+      auto fraction = [](const std::optional<OracleCheck>& check) {
+        if (!check) return 0.0;
+        return check->bound > 0 ? check->error / check->bound : check->error;
+      };
+      row.worst_compiler = std::max(row.worst_compiler, fraction(result.evaluation->compiler));
+      row.worst_executor = std::max(row.worst_executor, fraction(result.evaluation->executor));
       double flip = result.evaluation->metrics.at(testfile::Metric::flip_mean);
       double max_abs = result.evaluation->metrics.at(testfile::Metric::max_abs);
       // Declared divergences are allowed to be far off; the worst figures are those of passing cases.
@@ -201,18 +302,18 @@ std::string summary_table(const std::vector<CaseResult>& results) {
   for (const auto& [key, row] : rows) width = std::max(width, static_cast<int>(key.first.size()));
   std::string text;
   char line[512];
-  std::snprintf(line, sizeof line, "%-*s %-6s %6s %9s %6s %6s %6s %7s %6s %11s %11s  %s\n", width, "category", "prec",
-                "pass", "exp-div", "fail", "error", "crash", "timeout", "other", "worst FLIP", "worst |Δ|",
-                "worst FLIP case (passing cases)");
+  std::snprintf(line, sizeof line, "%-*s %-6s %6s %9s %6s %6s %6s %7s %6s %9s %9s %11s %11s  %s\n", width, "category",
+                "prec", "pass", "exp-div", "fail", "error", "crash", "timeout", "other", "(a)/bound", "(b)/bound",
+                "worst FLIP", "worst |Δ|", "worst FLIP case (passing cases)");
   text += line;
   auto add = [&](const std::pair<std::string, int>& key, const Row& row) {
     auto count = [&](CaseStatus status) { return row.counts[static_cast<std::size_t>(status)]; };
-    std::snprintf(line, sizeof line, "%-*s %-6s %6d %9d %6d %6d %6d %7d %6d %11.5f %11.3g  %s\n", width,
+    std::snprintf(line, sizeof line, "%-*s %-6s %6d %9d %6d %6d %6d %7d %6d %9.3g %9.3g %11.5f %11.3g  %s\n", width,
                   key.first.c_str(), std::string(precision_name(static_cast<Precision>(key.second))).c_str(),
                   count(CaseStatus::pass), count(CaseStatus::expected_divergence), count(CaseStatus::fail),
                   count(CaseStatus::error), count(CaseStatus::crash), count(CaseStatus::timeout),
-                  count(CaseStatus::resource_error) + count(CaseStatus::not_supported), row.worst_flip,
-                  row.worst_max_abs, row.worst_flip_case.c_str());
+                  count(CaseStatus::resource_error) + count(CaseStatus::not_supported), row.worst_compiler,
+                  row.worst_executor, row.worst_flip, row.worst_max_abs, row.worst_flip_case.c_str());
     text += line;
   };
   for (const auto& [key, row] : rows)
@@ -240,13 +341,15 @@ std::string junit_xml(const std::vector<CaseResult>& results) {
     for (const CaseResult& result : results) {
       if (result.precision != precision) continue;
       ++count;
-      double time = (result.reference_milliseconds + result.render_milliseconds + result.metrics_milliseconds) / 1e3;
+      double time = (result.reference_milliseconds + result.render_milliseconds + result.simulator_milliseconds +
+                     result.metrics_milliseconds) /
+                    1e3;
       seconds += time;
       std::string name = result.test_id.substr(result.test_id.find('/') + 1);
       char attributes[64];
       std::snprintf(attributes, sizeof attributes, "%.3f", time);
       cases += "    <testcase classname=\"" + xml_escaped(category_of(result.test_id)) + "\" name=\"" +
-               xml_escaped(name) + "\" time=\"" + attributes + "\">";
+               xml_escaped(name) + "\" time=\"" + attributes + "\">" + oracle_properties(result);
       const std::string status(case_status_name(result.status));
       if (result.outcome == CaseOutcome::expected_failure || result.outcome == CaseOutcome::known_flake) {
         ++skipped;
@@ -258,7 +361,9 @@ std::string junit_xml(const std::vector<CaseResult>& results) {
                  " now: update the baseline</failure>";
       } else if (result.status == CaseStatus::fail) {
         ++failures;
-        cases += "<failure message=\"bound violated\">" +
+        std::string oracles = disagreeing_names(result);
+        cases += "<failure message=\"" +
+                 xml_escaped(oracles.empty() ? "bound violated" : oracles + " oracle disagreed") + "\">" +
                  xml_escaped(result.message + "reproduce: " + result.reproduce) + "</failure>";
       } else if (result.status == CaseStatus::not_supported) {
         ++skipped;

@@ -13,6 +13,9 @@
 namespace mpshade::conformance {
 
 nlohmann::json case_json(const CaseResult& result);
+// One oracle's check: error (null for a NaN/Inf class mismatch, with "class_mismatch"), bound, holds, the worst
+// pixel with both values (null when not finite).
+nlohmann::json oracle_check_json(const OracleCheck& check);
 // The inverse of case_json for what the summary and JUnit need (worker processes hand results over as JSON).
 CaseResult case_from_json(const nlohmann::json& json);
 

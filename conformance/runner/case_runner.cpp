@@ -8,6 +8,7 @@
 #include "core/image/exr_file.h"
 #include "core/render/multipass_render.h"
 #include "core/support/user_error.h"
+#include "refrender/pass_simulator.h"
 #include "refrender/reference_render.h"
 
 namespace mpshade::conformance {
@@ -18,10 +19,30 @@ double milliseconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
+// The simulator reads every attribute of the G-buffer (pass_simulator.h).
+const gl::AttributeSet simulator_attributes{true, true, false, true, true};
+
+}  // namespace
+
+image::Image picture_image(const reference::SimulatedImage& simulated) {
+  image::Image out(simulated.width, simulated.height);
+  for (int y = 0; y < simulated.height; ++y)
+    for (int x = 0; x < simulated.width; ++x) {
+      const auto& p = simulated.pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(simulated.width) +
+                                       static_cast<std::size_t>(x)];
+      out.at(x, simulated.height - 1 - y) = {static_cast<float>(p[0]), static_cast<float>(p[1]),
+                                             static_cast<float>(p[2]), static_cast<float>(p[3])};
+    }
+  return out;
+}
+
+namespace {
+
 std::string reproduce_commands(const std::string& path, Precision precision) {
   std::string p(precision_name(precision));
   return "mpshade ref " + path + " -o ref.exr && mpshade render " + path + " --precision " + p + " -o " + p +
-         ".exr && mpshade diff ref.exr " + p + ".exr --heatmap flip.png";
+         ".exr && mpshade diff ref.exr " + p + ".exr --heatmap flip.png && mpshade triage " + path + " --precision " +
+         p;
 }
 
 }  // namespace
@@ -58,7 +79,7 @@ CaseRunner::CaseRunner(std::string artifact_directory)
 
 CaseRunner::~CaseRunner() = default;
 
-const CaseRunner::CachedReference& CaseRunner::reference_for(const testfile::TestFile& test) {
+CaseRunner::CachedReference& CaseRunner::reference_for(const testfile::TestFile& test) {
   auto found = references_.find(test.path);
   if (found != references_.end()) return found->second;
   if (references_.size() > 8) references_.clear();  // a corpus is run test by test: keep memory flat
@@ -68,7 +89,8 @@ const CaseRunner::CachedReference& CaseRunner::reference_for(const testfile::Tes
   if (const auto* failure = std::get_if<reference::ReferenceFailure>(&rendered)) {
     cached.messages = failure->messages;
   } else {
-    cached.image = std::get<reference::ReferenceRendering>(rendered).rendering.to_image();
+    cached.fp64 = std::move(std::get<reference::ReferenceRendering>(rendered).rendering);
+    cached.image = cached.fp64.to_image();
   }
   cached.milliseconds = milliseconds_since(start);
   return references_.emplace(test.path, std::move(cached)).first->second;
@@ -83,7 +105,7 @@ CaseResult CaseRunner::run(const testfile::TestFile& test, const std::string& te
   result.divergence = expectation.divergence;
 
   bool cached = references_.count(test.path) > 0;
-  const CachedReference& reference = reference_for(test);
+  CachedReference& reference = reference_for(test);
   result.reference_milliseconds = cached ? 0 : reference.milliseconds;
   if (!reference.image) {
     result.message = "the reference could not render the test:\n" + reference.messages;
@@ -93,10 +115,33 @@ CaseResult CaseRunner::run(const testfile::TestFile& test, const std::string& te
   auto start = std::chrono::steady_clock::now();
   render::MultipassSettings settings;
   settings.precision = precision;
-  auto rendered = render::render_multipass(testfile::scene_request(test), settings, builtin_textures_only());
+  auto compiled_request = render::compile_request(testfile::scene_request(test), settings);
+  if (const auto* failure = std::get_if<render::RenderFailure>(&compiled_request)) {
+    result.render_milliseconds = milliseconds_since(start);
+    result.message = "the multipass compiler could not render the test:\n" + failure->messages;
+    return result;
+  }
+  const render::CompiledRequest& compiled = std::get<render::CompiledRequest>(compiled_request);
+  std::vector<pass::ObjectProgram> programs = render::object_programs(compiled);
+  std::vector<pass::ObjectProgram> gl_programs = programs;
+  // Fault injection (tests only): the changed programs live in these copies.
+  std::vector<pass::PassProgram> faulty(programs.size()), faulty_for_gl(programs.size());
+  for (std::size_t i = 0; i < programs.size(); ++i) {
+    if (faults_.compiled) {
+      faulty[i] = *programs[i].program;
+      faults_.compiled(faulty[i]);
+      programs[i].program = gl_programs[i].program = &faulty[i];
+    }
+    if (faults_.executor_only) {
+      faulty_for_gl[i] = *programs[i].program;
+      faults_.executor_only(faulty_for_gl[i]);
+      gl_programs[i].program = &faulty_for_gl[i];
+    }
+  }
+  auto rendered = render::execute_programs(compiled.scene, gl_programs, settings, builtin_textures_only());
   result.render_milliseconds = milliseconds_since(start);
   if (const auto* failure = std::get_if<render::RenderFailure>(&rendered)) {
-    result.message = "the multipass compiler could not render the test:\n" + failure->messages;
+    result.message = "the multipass compiler could not render the test:\n" + compiled.messages + failure->messages;
     return result;
   }
   const render::MultipassRendering& rendering = std::get<render::MultipassRendering>(rendered);
@@ -104,18 +149,54 @@ CaseResult CaseRunner::run(const testfile::TestFile& test, const std::string& te
   result.pixels_filled = rendering.statistics.pixels_touched;
   result.gpu_milliseconds = rendering.statistics.gpu_milliseconds;
 
+  // The second oracle: the same programs on the CPU, exact (against the reference) and emulating the
+  // precision (against GL), from the first object's G-buffer (the executor draws the first object only).
   start = std::chrono::steady_clock::now();
-  CaseEvaluation evaluation = evaluate_case(*reference.image, rendering.image, precision, expectation, *flip_);
+  SimulatedPair simulated = simulate_both(compiled.scene, programs, precision, reference);
+  result.simulator_milliseconds = milliseconds_since(start);
+
+  start = std::chrono::steady_clock::now();
+  const testfile::Expectation& judged =
+      faults_.expectation_precision ? test.expectation(*faults_.expectation_precision) : expectation;
+  CaseEvaluation evaluation = evaluate_case(*reference.image, rendering.image, precision, judged, *flip_);
+  std::vector<const pass::PassProgram*> program_pointers;
+  for (const pass::ObjectProgram& object : programs) program_pointers.push_back(object.program);
+  const Fp64Picture reference_picture{reference.fp64.width, reference.fp64.height, &reference.fp64.pixels};
+  const Fp64Picture exact{simulated.exact.width, simulated.exact.height, &simulated.exact.pixels};
+  const Fp64Picture emulated{simulated.emulated.width, simulated.emulated.height, &simulated.emulated.pixels};
+  add_oracle_checks(evaluation, compiler_check(reference_picture, exact, compiler_error_bound(program_pointers)),
+                    executor_check(emulated, rendering.image, precision,
+                                   executor_error_bound(program_pointers, result.pass_count, precision)),
+                    judged);
   result.metrics_milliseconds = milliseconds_since(start);
   result.status = evaluation.status;
   result.message = evaluation.explanation;
-  if (evaluation.status == CaseStatus::fail) write_artifacts(result, *reference.image, rendering.image, evaluation);
+  if (evaluation.status == CaseStatus::fail)
+    write_artifacts(result, *reference.image, rendering.image, evaluation,
+                    {{"simulator_exact.exr", picture_image(simulated.exact)},
+                     {"simulator_emulated.exr", picture_image(simulated.emulated)}});
   result.evaluation = std::move(evaluation);
   return result;
 }
 
+CaseRunner::SimulatedPair CaseRunner::simulate_both(const scene::Scene& scene,
+                                                    const std::vector<pass::ObjectProgram>& programs,
+                                                    Precision precision, CachedReference& cached) {
+  if (!cached.gbuffer) cached.gbuffer = gl::rasterize_gbuffer(scene, simulator_attributes, 0);
+  std::vector<gl::GBuffer> gbuffers(programs.size(), *cached.gbuffer);
+  reference::SimulationOptions options;
+  options.mode = reference::SimulationMode::exact;
+  options.precision = precision;  // exact mode keeps rgba8's [0, 1] range (pass_simulator.h)
+  SimulatedPair pair;
+  pair.exact = reference::simulate_passes(scene, gbuffers, programs, builtin_textures_only(), options);
+  options.mode = reference::SimulationMode::emulate;
+  pair.emulated = reference::simulate_passes(scene, gbuffers, programs, builtin_textures_only(), options);
+  return pair;
+}
+
 void CaseRunner::write_artifacts(CaseResult& result, const image::Image& reference, const image::Image& test,
-                                 const CaseEvaluation& evaluation) {
+                                 const CaseEvaluation& evaluation,
+                                 const std::vector<std::pair<std::string, image::Image>>& more) {
   if (artifact_directory_.empty()) return;
   std::string folder_name = result.test_id + "." + std::string(precision_name(result.precision));
   std::filesystem::path folder = std::filesystem::path(artifact_directory_) / folder_name;
@@ -127,6 +208,7 @@ void CaseRunner::write_artifacts(CaseResult& result, const image::Image& referen
                                                                        {"result.exr", &test}};
     image::Image heatmap = metrics::heatmap_image(evaluation.flip_map);
     images.emplace_back("flip_heatmap.exr", &heatmap);
+    for (const auto& [name, picture] : more) images.emplace_back(name, &picture);
     for (const auto& [name, picture] : images) {
       image::write_exr(*picture, folder / name);
       result.artifacts.push_back((folder / name).string());

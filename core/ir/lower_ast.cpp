@@ -13,6 +13,7 @@
 
 #include "core/ir/shader_builder.h"
 #include "core/lang/builtins.h"
+#include "core/pass/user_table.h"
 #include "core/support/internal_error.h"
 #include "core/support/user_error.h"
 
@@ -411,7 +412,7 @@ class Lowerer {
       fail(table_expr.range,
            "a lookup table needs at least two entries (GL colour tables interpolate between entries)");
     pass::LookupTable lut;
-    lut.function = "user table " + table_name(table_expr);
+    lut.function = std::string(pass::user_table_prefix) + table_name(table_expr);
     lut.size = static_cast<int>(value.elements.size());
     for (const Value& entry : value.elements) {
       pass::Colour c = colour_of(entry);

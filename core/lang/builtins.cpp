@@ -439,13 +439,15 @@ std::optional<Value> evaluate_builtin(const BuiltinSignature& signature, std::sp
       return Value::of_float(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
     }
     case BF::length: {
+      // hypot scales before squaring: √(x² + y² + z²) of 1e200 or 1e-200 components neither overflows nor
+      // underflows (found by conformance/unit/lang/builtins_independent_test.cpp).
       const auto& a = arguments[0].numbers;
-      return Value::of_float(std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]));
+      return Value::of_float(std::hypot(a[0], a[1], a[2]));
     }
     case BF::normalize: {
       Value result = arguments[0];
       const auto& a = arguments[0].numbers;
-      double length = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+      double length = std::hypot(a[0], a[1], a[2]);
       for (int i = 0; i < 3; ++i) result.numbers[i] = a[i] / length;
       return result;
     }

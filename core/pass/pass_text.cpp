@@ -35,6 +35,8 @@ std::string hex(unsigned value) {
   return text;
 }
 
+}  // namespace
+
 const char* name(BlendEquation equation) {
   switch (equation) {
     case BlendEquation::add: return "add";
@@ -87,6 +89,8 @@ const char* name(StencilOperation operation) {
   }
   MPSHADE_UNREACHABLE("StencilOperation");
 }
+
+namespace {
 
 std::string origin(const SourceOrigin& from) {
   if (from.file.empty()) return "  @compiler";
@@ -207,7 +211,12 @@ std::string format_pass_state(const PassState& state) {
 
 std::string format_pass(const Pass& pass) { return std::visit(PassText{}, pass); }
 
-std::string format_pass_program(const PassProgram& program) {
+namespace {
+
+const char* const channel_names[4] = {"red", "green", "blue", "alpha"};
+
+// The one writer of both forms: the golden form has neither entries nor parameter values.
+std::string program_text(const PassProgram& program, const std::vector<Colour>* hidden_parameters) {
   std::string text = "# mpshade passes: " + std::to_string(program.passes.size()) + " passes, " +
                      std::to_string(program.texture_variable_count) + " texture variables, " +
                      std::to_string(program.lookup_tables.size()) + " lookup tables, stencil bits " +
@@ -215,12 +224,31 @@ std::string format_pass_program(const PassProgram& program) {
   for (size_t index = 0; index < program.lookup_tables.size(); ++index) {
     const LookupTable& table = program.lookup_tables[index];
     text += "table " + std::to_string(index) + " size=" + std::to_string(table.size) + " " + table.function + "\n";
+    if (!hidden_parameters) continue;
+    for (std::size_t channel = 0; channel < 4; ++channel) {
+      text += std::string("  ") + channel_names[channel];
+      for (double entry : table.entries[channel]) text += " " + number(entry);
+      text += "\n";
+    }
   }
+  if (hidden_parameters)
+    for (std::size_t slot = 0; slot < hidden_parameters->size(); ++slot)
+      text += "parameter " + std::to_string(slot) + " " + colour((*hidden_parameters)[slot]) + "\n";
   for (size_t index = 0; index < program.passes.size(); ++index) {
     char label[32];
     std::snprintf(label, sizeof label, "%3zu ", index);
     text += label + format_pass(program.passes[index]) + "\n";
   }
+  return text;
+}
+
+}  // namespace
+
+std::string format_pass_program(const PassProgram& program) { return program_text(program, nullptr); }
+
+std::string format_pass_list(const std::vector<RunnableProgram>& programs) {
+  std::string text;
+  for (const RunnableProgram& runnable : programs) text += program_text(runnable.program, &runnable.hidden_parameters);
   return text;
 }
 

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "core/pass/pass.h"
 
@@ -17,5 +18,24 @@ std::string format_pass_program(const PassProgram& program);
 std::string format_pass(const Pass& pass);
 // A pass state as `blend=… mask=… stencil=… alpha=… depth=…`.
 std::string format_pass_state(const PassState& state);
+
+// A program with the values its hidden parameters have: what a pass-list file (`mpshade compile -o
+// FILE.passes`) holds, enough to run it without its shader.
+struct RunnableProgram {
+  PassProgram program;
+  std::vector<Colour> hidden_parameters;  // values of ConstantColour::parameter_slot / bias_parameter_slot
+};
+
+// The names the text uses for GL state (the reader matches them).
+const char* name(BlendEquation equation);
+const char* name(BlendFactor factor);
+const char* name(Comparison comparison);
+const char* name(StencilOperation operation);
+
+// The pass-list file form: format_pass_program's text with, after each `table` line, its entries (one line
+// per channel: `  red V0 V1 …`, then green, blue, alpha) and, after the tables, one `parameter N (r g b a)`
+// line per hidden parameter. Programs applied in turn to one object follow each other, each from its
+// header. pass_list_reader.h reads it back; writing what it read gives the same text.
+std::string format_pass_list(const std::vector<RunnableProgram>& programs);
 
 }  // namespace mpshade::pass

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <optional>
+#include <set>
 
 #include "core/gl/gl_error.h"
 #include "core/gl/offscreen_context.h"
@@ -44,8 +45,9 @@ pass::SourceOrigin origin_of_table(const pass::PassProgram& program, int table) 
 
 // Every limit of the executor and of this GL that user input can reach, checked before any GL call: a scene
 // over one is an error naming the limit and what to do, never a GL error or an executor assertion.
-std::optional<std::string> check_execution_limits(const CompiledRequest& compiled, const MultipassSettings& settings) {
-  const scene::Scene& scene = compiled.scene;
+std::optional<std::string> check_execution_limits(const scene::Scene& scene,
+                                                  const std::vector<pass::ObjectProgram>& objects,
+                                                  const MultipassSettings& settings) {
   const int max_texture_size = gl::current_context_info().max_texture_size;
   const int max_renderbuffer_size = gl::current_context_info().max_renderbuffer_size;
   const int max_image_side = std::min(max_texture_size, max_renderbuffer_size);
@@ -55,8 +57,8 @@ std::optional<std::string> check_execution_limits(const CompiledRequest& compile
                            " pixels a side (GL_MAX_TEXTURE_SIZE, GL_MAX_RENDERBUFFER_SIZE): give a smaller --size");
   long long texture_variables = 0, table_bytes = 0;
   const long long texel = bytes_per_texel(settings.precision);
-  for (const CompiledShader& shader : compiled.shaders) {
-    const pass::PassProgram& program = shader.selection.program;
+  for (const pass::ObjectProgram& object : objects) {
+    const pass::PassProgram& program = *object.program;
     texture_variables = std::max<long long>(texture_variables, program.texture_variable_count);
     for (std::size_t t = 0; t < program.lookup_tables.size(); ++t) {
       const pass::LookupTable& table = program.lookup_tables[t];
@@ -94,6 +96,95 @@ std::optional<std::string> check_execution_limits(const CompiledRequest& compile
   return std::nullopt;
 }
 
+// Every texture a pass of `objects` reads must exist (and fit this GL) before anything runs: the error names the
+// pass's source line. When `ranges` is given, each texture's measured value range is recorded there (ones
+// already in it are not loaded again).
+std::optional<std::string> check_textures(const std::vector<pass::ObjectProgram>& objects,
+                                          const scene::TextureResolver& resolve_texture,
+                                          const std::string& texture_directory, ir::TextureRanges* ranges) {
+  std::set<std::string> checked;
+  for (const pass::ObjectProgram& object : objects) {
+    for (const pass::Pass& p : object.program->passes) {
+      pass::SourceOrigin origin;
+      std::optional<std::string> name = texture_read_by(p, origin);
+      if (!name || !checked.insert(*name).second || (ranges && ranges->count(*name) != 0)) continue;
+      try {
+        std::optional<scene::TextureImage> texture = resolve_texture(*name);
+        if (!texture)
+          return located(origin, "unknown texture \"" + *name +
+                                     "\": neither a built-in texture nor NAME.png, NAME.exr or NAME.tif "
+                                     "in the texture folder" +
+                                     (texture_directory.empty() ? std::string(" (no texture folder given)")
+                                                                : " '" + texture_directory + "'"));
+        const int max_texture_size = gl::current_context_info().max_texture_size;
+        if (texture->width > max_texture_size || texture->height > max_texture_size)
+          return located(origin, "texture \"" + *name + "\" is " + std::to_string(texture->width) + "x" +
+                                     std::to_string(texture->height) + ", over this OpenGL's limit of " +
+                                     std::to_string(max_texture_size) +
+                                     " texels a side (GL_MAX_TEXTURE_SIZE): give a smaller image");
+        if (ranges) (*ranges)[*name] = texture_value_range(*texture);
+      } catch (const UserError& failure) {
+        return located(origin, failure.what());
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+// Runs `objects` (their textures checked) on `scene`: the limits, then the cold frame, the timed frames and the
+// per-pass frame that settings ask for, into `rendering`.
+std::variant<MultipassRendering, RenderFailure> run_checked(const scene::Scene& scene,
+                                                            const std::vector<pass::ObjectProgram>& objects,
+                                                            const MultipassSettings& settings,
+                                                            const scene::TextureResolver& resolve_texture,
+                                                            MultipassRendering rendering) {
+  if (std::optional<std::string> over = check_execution_limits(scene, objects, settings))
+    return RenderFailure{rendering.messages + *over};
+  rendering.pass_count = 0;
+  for (const pass::ObjectProgram& object : objects)
+    rendering.pass_count += static_cast<int>(object.program->passes.size());
+
+  gl::PassExecutor executor(scene, resolve_texture);
+  gl::ExecutionOptions execution;
+  execution.precision = settings.precision;
+  execution.check_gl_after_every_pass = settings.check_gl_after_every_pass;
+  execution.max_texture_bytes = settings.max_texture_bytes;
+  execution.after_pass = settings.after_pass;
+  execution.statistics = settings.statistics;
+  gl::FrameResult frame;
+  try {
+    frame = executor.run(objects, execution);
+    // Warm frames draw the same image again: only the first one is dumped and returned.
+    execution.after_pass = nullptr;
+    for (int timed = 0; timed < settings.timed_frames; ++timed)
+      rendering.timed_frames.push_back(executor.run(objects, execution).statistics);
+    if (settings.per_pass_statistics) {
+      execution.statistics = gl::StatisticsLevel::per_pass;
+      rendering.per_pass = executor.run(objects, execution).statistics;
+    }
+  } catch (const UserError& failure) {
+    return RenderFailure{rendering.messages + "error: " + failure.what() + "\n"};
+  }
+  rendering.image = image_from_framebuffer(frame.pixels, scene.width, scene.height);
+  rendering.statistics = std::move(frame.statistics);
+  return rendering;
+}
+
+// Reads and places every light shader of `request` into `compiled` (light_shaders, and their lights appended to
+// scene.lights, after the scene's own as the reference numbers them); false after an error (in
+// compiled.messages).
+bool read_light_shaders(const scene::SceneRequest& request, const CompileSettings& settings,
+                        CompiledRequest& compiled) {
+  compiled.light_shaders.reserve(request.light_shaders.size());
+  for (const scene::LightShaderSpec& spec : request.light_shaders) {
+    std::optional<LoweredLightShader> light = read_light_shader(spec, settings, compiled.messages);
+    if (!light) return false;
+    compiled.scene.lights.push_back(light->light);
+    compiled.light_shaders.push_back(std::move(*light));
+  }
+  return true;
+}
+
 }  // namespace
 
 image::Image image_from_framebuffer(const std::vector<gl::Rgba>& pixels, int width, int height) {
@@ -127,13 +218,7 @@ std::variant<CompiledRequest, RenderFailure> compile_request(const scene::SceneR
   // each is lowered once (its light counts include them all), and every surface shader's lighting built-ins
   // draw its colour (core/ir/README.md, "Light shaders").
   CompileSettings compile = settings_for();
-  compiled.light_shaders.reserve(request.light_shaders.size());
-  for (const scene::LightShaderSpec& spec : request.light_shaders) {
-    std::optional<LoweredLightShader> light = read_light_shader(spec, compile, compiled.messages);
-    if (!light) return RenderFailure{compiled.messages};
-    scene.lights.push_back(light->light);
-    compiled.light_shaders.push_back(std::move(*light));
-  }
+  if (!read_light_shaders(request, compile, compiled)) return RenderFailure{compiled.messages};
   compile = settings_for();
   for (LoweredLightShader& light : compiled.light_shaders)
     if (!lower_light_shader(light, compile, compiled.messages)) return RenderFailure{compiled.messages};
@@ -163,6 +248,15 @@ std::variant<CompiledRequest, RenderFailure> compile_request(const scene::SceneR
   return compiled;
 }
 
+std::variant<scene::Scene, RenderFailure> scene_with_shaded_lights(const scene::SceneRequest& request,
+                                                                   const MultipassSettings& settings) {
+  CompiledRequest placed{request.scene, {}, {}, {}};
+  CompileSettings compile = compile_settings_for(placed.scene, settings.precision);
+  compile.include_directories = settings.include_directories;
+  if (!read_light_shaders(request, compile, placed)) return RenderFailure{placed.messages};
+  return std::move(placed.scene);
+}
+
 std::vector<pass::ObjectProgram> object_programs(const CompiledRequest& compiled) {
   std::vector<pass::ObjectProgram> objects;
   objects.reserve(compiled.shaders.size());
@@ -171,11 +265,28 @@ std::vector<pass::ObjectProgram> object_programs(const CompiledRequest& compiled
   return objects;
 }
 
+std::vector<pass::ObjectProgram> object_programs(const std::vector<pass::RunnableProgram>& programs) {
+  std::vector<pass::ObjectProgram> objects;
+  objects.reserve(programs.size());
+  for (const pass::RunnableProgram& runnable : programs)
+    objects.push_back(pass::ObjectProgram{0, &runnable.program, runnable.hidden_parameters});
+  return objects;
+}
+
 int pass_count(const CompiledRequest& compiled) {
   int passes = 0;
   for (const CompiledShader& shader : compiled.shaders)
     passes += static_cast<int>(shader.selection.program.passes.size());
   return passes;
+}
+
+std::variant<MultipassRendering, RenderFailure> execute_programs(const scene::Scene& scene,
+                                                                 const std::vector<pass::ObjectProgram>& objects,
+                                                                 const MultipassSettings& settings,
+                                                                 const scene::TextureResolver& resolve_texture) {
+  if (std::optional<std::string> problem = check_textures(objects, resolve_texture, scene.texture_directory, nullptr))
+    return RenderFailure{*problem};
+  return run_checked(scene, objects, settings, resolve_texture, MultipassRendering{});
 }
 
 std::variant<MultipassRendering, RenderFailure> render_multipass(const scene::SceneRequest& request,
@@ -190,81 +301,24 @@ std::variant<MultipassRendering, RenderFailure> render_multipass(const scene::Sc
   rendering.messages = std::get<CompiledRequest>(compiled_request).messages;
   rendering.compile_milliseconds = compile_milliseconds;
 
-  // Every texture a pass reads must exist before anything runs: the error names the pass's source line. Each
-  // is measured as it loads; one outside [0, 1] changes what the value-range analysis may assume (a table over
-  // sqrt of an HDR texture must cover its values), so the request is compiled again knowing them.
+  // Each texture is measured as it is checked; one outside [0, 1] changes what the value-range analysis may
+  // assume (a table over sqrt of an HDR texture must cover its values), so the request is compiled again
+  // knowing them.
   MultipassSettings measured = settings;
+  if (std::optional<std::string> problem =
+          check_textures(object_programs(std::get<CompiledRequest>(compiled_request)), resolve_texture,
+                         request.scene.texture_directory, &measured.texture_ranges))
+    return RenderFailure{rendering.messages + *problem};
   bool outside_unit_range = false;
-  for (const CompiledShader& shader : std::get<CompiledRequest>(compiled_request).shaders) {
-    for (const pass::Pass& p : shader.selection.program.passes) {
-      pass::SourceOrigin origin;
-      std::optional<std::string> name = texture_read_by(p, origin);
-      if (!name || measured.texture_ranges.count(*name) != 0) continue;
-      try {
-        std::optional<scene::TextureImage> texture = resolve_texture(*name);
-        const int max_texture_size = gl::current_context_info().max_texture_size;
-        if (texture && (texture->width > max_texture_size || texture->height > max_texture_size))
-          return RenderFailure{rendering.messages +
-                               located(origin, "texture \"" + *name + "\" is " + std::to_string(texture->width) + "x" +
-                                                   std::to_string(texture->height) + ", over this OpenGL's limit of " +
-                                                   std::to_string(max_texture_size) +
-                                                   " texels a side (GL_MAX_TEXTURE_SIZE): give a smaller image")};
-        if (texture) {
-          ir::ChannelIntervals range = texture_value_range(*texture);
-          for (const ir::Interval& channel : range) outside_unit_range |= !(channel == ir::Interval{0, 1});
-          measured.texture_ranges[*name] = range;
-        }
-        if (!texture) {
-          return RenderFailure{rendering.messages +
-                               located(origin, "unknown texture \"" + *name +
-                                                   "\": neither a built-in texture nor NAME.png, NAME.exr or NAME.tif "
-                                                   "in the texture folder" +
-                                                   (request.scene.texture_directory.empty()
-                                                        ? std::string(" (no texture folder given)")
-                                                        : " '" + request.scene.texture_directory + "'"))};
-        }
-      } catch (const UserError& failure) {
-        return RenderFailure{rendering.messages + located(origin, failure.what())};
-      }
-    }
-  }
+  for (const auto& [name, range] : measured.texture_ranges)
+    if (settings.texture_ranges.count(name) == 0)
+      for (const ir::Interval& channel : range) outside_unit_range |= !(channel == ir::Interval{0, 1});
   if (outside_unit_range) {
     compiled_request = compile_request(request, measured);
     if (auto* failure = std::get_if<RenderFailure>(&compiled_request)) return *failure;
   }
-  CompiledRequest& compiled = std::get<CompiledRequest>(compiled_request);
-  const scene::Scene& scene = compiled.scene;
-
-  if (std::optional<std::string> over = check_execution_limits(compiled, settings))
-    return RenderFailure{rendering.messages + *over};
-
-  const std::vector<pass::ObjectProgram> objects = object_programs(compiled);
-  rendering.pass_count = pass_count(compiled);
-
-  gl::PassExecutor executor(scene, resolve_texture);
-  gl::ExecutionOptions execution;
-  execution.precision = settings.precision;
-  execution.check_gl_after_every_pass = settings.check_gl_after_every_pass;
-  execution.max_texture_bytes = settings.max_texture_bytes;
-  execution.after_pass = settings.after_pass;
-  execution.statistics = settings.statistics;
-  gl::FrameResult frame;
-  try {
-    frame = executor.run(objects, execution);
-    // Warm frames draw the same image again: only the first one is dumped and returned.
-    execution.after_pass = nullptr;
-    for (int timed = 0; timed < settings.timed_frames; ++timed)
-      rendering.timed_frames.push_back(executor.run(objects, execution).statistics);
-    if (settings.per_pass_statistics) {
-      execution.statistics = gl::StatisticsLevel::per_pass;
-      rendering.per_pass = executor.run(objects, execution).statistics;
-    }
-  } catch (const UserError& failure) {
-    return RenderFailure{rendering.messages + "error: " + failure.what() + "\n"};
-  }
-  rendering.image = image_from_framebuffer(frame.pixels, scene.width, scene.height);
-  rendering.statistics = std::move(frame.statistics);
-  return rendering;
+  const CompiledRequest& compiled = std::get<CompiledRequest>(compiled_request);
+  return run_checked(compiled.scene, object_programs(compiled), settings, resolve_texture, std::move(rendering));
 }
 
 }  // namespace mpshade::render

@@ -12,6 +12,7 @@
 
 #include "core/gl/pass_executor.h"
 #include "core/image/image.h"
+#include "core/pass/pass_text.h"
 #include "core/render/shader_compilation.h"
 #include "core/scene/scene.h"
 #include "core/scene/texture.h"
@@ -72,9 +73,25 @@ struct CompiledRequest {
 std::variant<CompiledRequest, RenderFailure> compile_request(const scene::SceneRequest& request,
                                                              const MultipassSettings& settings);
 
+// The request's scene with the lights its light shaders become appended after its own (as compile_request
+// places them), for running a pass list given without its shaders (`render --passes`). Light-shader problems
+// are a RenderFailure.
+std::variant<scene::Scene, RenderFailure> scene_with_shaded_lights(const scene::SceneRequest& request,
+                                                                   const MultipassSettings& settings);
+
 // The executor's input for `compiled`: each surface shader's program, in turn on object 0, with its hidden
 // parameters' values. The programs point into `compiled`, which must outlive the result.
 std::vector<pass::ObjectProgram> object_programs(const CompiledRequest& compiled);
+// The programs of a pass-list file (pass_list_reader.h), all on the scene's first object.
+std::vector<pass::ObjectProgram> object_programs(const std::vector<pass::RunnableProgram>& programs);
+
+// The executor's half of render_multipass: checks every texture the programs read (the error names the pass's
+// source line) and the executor's limits, then runs them on `scene`'s first object in turn (with the timed and
+// per-pass frames of `settings`). Requires a current gl::OffscreenContext.
+std::variant<MultipassRendering, RenderFailure> execute_programs(const scene::Scene& scene,
+                                                                 const std::vector<pass::ObjectProgram>& objects,
+                                                                 const MultipassSettings& settings,
+                                                                 const scene::TextureResolver& resolve_texture);
 
 // The passes the compiler emitted for a request, over all its surface shaders (MultipassRendering::pass_count;
 // `mpshade perf passcount` counts this without rendering).

@@ -67,3 +67,17 @@ add_test(NAME perf.dashboard_in_chromium
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/perf_test.sh $<TARGET_FILE:mpshade> perf-dashboard-draws-every-chart-in-chromium
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(perf.dashboard_in_chromium PROPERTIES LABELS "nightly;perf")
+# Pass-list files and mpshade triage (issue 15).
+foreach(case compile-o-writes-a-list-render-passes-runs-it malformed-pass-list-is-an-error-at-its-line-and-column
+             triage-edited-blend-blames-the-compiler-and-its-line conform-reports-the-three-oracles-of-every-case
+             triage-usage-errors-exit-2)
+  add_test(NAME cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/triage_test.sh $<TARGET_FILE:mpshade> ${case}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.${case} PROPERTIES LABELS "unit;cli;runner")
+endforeach()
+# Eighteen triages (six paper shaders at three precisions) take about half a minute: nightly.
+add_test(NAME cli.triage-paper-shaders-hold-at-every-precision
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/triage_test.sh $<TARGET_FILE:mpshade>
+                 triage-paper-shaders-hold-at-every-precision
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.triage-paper-shaders-hold-at-every-precision PROPERTIES LABELS "nightly;cli;runner")

@@ -179,7 +179,8 @@ PY
       --junit "$work/merged.xml"
     [[ $status -eq 0 ]] || fail "merge exited $status"
     diff "$out" "$work/whole.txt" >"$work/diff" || fail "the merged summary differs: $(cat "$work/diff")"
-    strip='[.cases[] | {test, precision, status, metrics, passes}]'
+    # The three oracles' numbers travel through the workers and the merge unchanged.
+    strip='[.cases[] | {test, precision, status, metrics, passes, oracles, disagreeing}]'
     diff <(jq "$strip" "$work/merged.json") <(jq "$strip" "$work/whole.json") >/dev/null || fail "merged JSON differs"
     run conform --merge "$work/shard1.json" "$work/shard1.json"
     [[ $status -eq 1 ]] && grep -q "is in both" "$err" || fail "overlapping shards were merged"

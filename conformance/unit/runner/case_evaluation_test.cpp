@@ -105,5 +105,81 @@ TEST_F(CaseEvaluationTest, NonFiniteRules) {
   EXPECT_EQ(evaluate_case(reference, test, Precision::fp32, expectation, flip).status, CaseStatus::pass);
 }
 
+// ---- The oracles (a) and (b) on hand-made fp64 pictures -------------------------------------------------------
+
+TEST(OracleChecks, FormatUnitsAreTheStepOfEachFormat) {
+  EXPECT_EQ(format_unit(Precision::rgba8, 0.3), 1.0 / 255);
+  EXPECT_EQ(format_unit(Precision::fp16, 1.5), 0x1p-10);   // binary16: 10 fraction bits, [1, 2)
+  EXPECT_EQ(format_unit(Precision::fp16, 3000), 2.0);      // [2048, 4096): 2^11 · 2^-10
+  EXPECT_EQ(format_unit(Precision::fp32, 1.5), 0x1p-23);   // binary32: 23 fraction bits
+  EXPECT_EQ(format_unit(Precision::fp32, 1e-3), 0x1p-23);  // below 1: the GPU's arithmetic floor 2^-23
+  EXPECT_EQ(format_unit(Precision::fp16, 1e-9), 0x1p-23);
+}
+
+TEST(OracleChecks, CompilerErrorIsAbsoluteBelowOneRelativeAboveAndClassMismatchIsInfinite) {
+  std::vector<std::array<double, 4>> reference = {{0.5, 4, 0, 1}, {0, 0, 0, 1}};
+  std::vector<std::array<double, 4>> simulated = {{0.5, 4.4, 0, 1}, {0, 0, 0, 1}};
+  // |4.4 − 4| / 4 = 0.1 at pixel 0 of a 1 × 2 picture (bottom row first).
+  OracleCheck check = compiler_check({1, 2, &reference}, {1, 2, &simulated}, 0.05);
+  EXPECT_NEAR(check.error, 0.1, 1e-15);
+  EXPECT_FALSE(check.holds());
+  EXPECT_EQ(check.x, 0);
+  EXPECT_EQ(check.y, 1);  // bottom-first row 0 is the top-first row 1
+  EXPECT_EQ(check.channel, 1);
+  simulated[1][0] = std::nan("");
+  EXPECT_TRUE(std::isinf(compiler_check({1, 2, &reference}, {1, 2, &simulated}, 1).error));
+  reference[1][0] = std::nan("");  // NaN in both: the same class, no error
+  EXPECT_NEAR(compiler_check({1, 2, &reference}, {1, 2, &simulated}, 1).error, 0.1, 1e-15);
+}
+
+TEST(OracleChecks, ExecutorErrorCountsFormatUnits) {
+  std::vector<std::array<double, 4>> emulated = {{128.0 / 255, 0, 0, 1}};
+  std::vector<std::array<double, 4>> gl = {{131.0 / 255, 0, 0, 1}};
+  OracleCheck check = executor_check({1, 1, &emulated}, {1, 1, &gl}, Precision::rgba8, 8);
+  EXPECT_NEAR(check.error, 3, 1e-9);  // three levels
+  EXPECT_TRUE(check.holds());
+  pass::PassProgram program;
+  EXPECT_EQ(executor_error_bound({&program}, 1, Precision::rgba8), 8);
+  EXPECT_EQ(executor_error_bound({&program}, 10, Precision::rgba8), 40);
+  // A lookup of a table with steps up to 0.5 adds 0.5/256 = 1/512: 255/512 rgba8 levels.
+  program.lookup_tables.push_back({"sqrt on [0, 1]", 3, {}});
+  for (auto& channel : program.lookup_tables[0].entries) channel = {0, 0.5, 0.75};
+  program.passes.emplace_back(pass::CopyPass{pass::ChannelLookup{0}, {}, {}});
+  EXPECT_DOUBLE_EQ(executor_error_bound({&program}, 10, Precision::rgba8), 40 + 255.0 / 512);
+}
+
+TEST(OracleChecks, TableBoundsCountMathTablesOnly) {
+  // Entries of x² on 0, 0.5, 1: steps 0.25 and 0.75, second difference 0.5: 4 · (0.75 + 0.5) = 5.
+  pass::LookupTable square{"pow on [0, 1]", 3, {}};
+  for (auto& channel : square.entries) channel = {0, 0.25, 1};
+  EXPECT_DOUBLE_EQ(table_interpolation_bound(square), 5);
+  pass::PassProgram program;
+  program.lookup_tables = {square, square};
+  program.lookup_tables[1].function = "user table t";
+  program.passes.emplace_back(pass::CopyPass{pass::ChannelLookup{1}, {}, {}});
+  // A shader's own table adds only its binary32 storage: the largest entry 1 times 2^-23.
+  EXPECT_DOUBLE_EQ(compiler_error_bound({&program}), 1e-9 + 0x1p-23);
+  program.passes.emplace_back(pass::CopyPass{pass::ChannelLookup{0}, {}, {}});
+  EXPECT_DOUBLE_EQ(compiler_error_bound({&program}), 1e-9 + 2 * 0x1p-23 + 5);
+}
+
+TEST(OracleChecks, ExecutorErrorFailsEvenADeclaredDivergenceButCompilerErrorDoesNot) {
+  testfile::Expectation divergence;
+  divergence.divergence = "declared";
+  OracleCheck over;
+  over.error = 2, over.bound = 1, over.x = 0, over.y = 0, over.channel = 0;
+  OracleCheck within;
+  CaseEvaluation evaluation;
+  add_oracle_checks(evaluation, over, within, divergence);
+  EXPECT_EQ(evaluation.status, CaseStatus::expected_divergence);
+  EXPECT_EQ(evaluation.disagreeing, std::vector<Oracle>{Oracle::compiler});
+  EXPECT_THAT(evaluation.explanation, HasSubstr("compiler oracle"));
+  add_oracle_checks(evaluation, within, over, divergence);
+  EXPECT_EQ(evaluation.status, CaseStatus::fail);
+  EXPECT_EQ(evaluation.disagreeing, std::vector<Oracle>{Oracle::executor});
+  add_oracle_checks(evaluation, over, within, testfile::Expectation{});
+  EXPECT_EQ(evaluation.status, CaseStatus::fail);
+}
+
 }  // namespace
 }  // namespace mpshade::conformance

@@ -72,6 +72,22 @@ TEST(Geometry, TorusVerticesLieAtMinorRadiusFromTheCoreCircle) {
   }
 }
 
+// The normals of the meshes are the reference's and the executor's alike (both shade from the G-buffer the
+// meshes rasterise into), so a wrong normal is invisible to the image comparisons: it is checked here against
+// what the shapes are, independently of how geometry.cpp builds them (and by the winding test above).
+
+// Torus: the outward normal at a surface point p is the normalised gradient of its implicit function
+// F(p) = (√(x² + z²) − R)² + y² − r² (R = 0.7, r = 0.3, core/scene/README.md):
+// ∇F = 2(ρ − R)·(x/ρ, 0, z/ρ) + (0, 2y, 0), ρ = √(x² + z²). F < 0 inside, so ∇F points out.
+TEST(Geometry, TorusNormalsAreTheOutwardGradientOfItsImplicitFunction) {
+  for (const Vertex& v : tessellate(GeometryKind::torus, {24, 12}).vertices) {
+    double rho = std::hypot(v.position.x, v.position.z);
+    Vec3 gradient{2 * (rho - 0.7) * v.position.x / rho, 2 * v.position.y, 2 * (rho - 0.7) * v.position.z / rho};
+    EXPECT_NEAR(dot(v.normal, normalize(gradient)), 1, 1e-12)
+        << "at (" << v.position.x << ", " << v.position.y << ", " << v.position.z << ")";
+  }
+}
+
 TEST(Geometry, CubeIsTwelveTriangles) { EXPECT_EQ(tessellate(GeometryKind::cube).indices.size(), 36u); }
 
 TEST(Geometry, NamesRoundTrip) {

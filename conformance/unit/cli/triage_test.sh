@@ -1,0 +1,106 @@
+#!/usr/bin/env bash
+# Pass-list files and mpshade triage (issue 15): compile -o, render --passes, triage's three buckets and its
+# blame. Usage: triage_test.sh PATH/TO/mpshade CASE (run from the repository root).
+source "$(dirname "$0")/test_prologue.sh" "$@"
+paper=corpus/shaders/paper
+
+# The textures the paper's figures name, as small gradient EXRs (as compile_render_test.sh makes them).
+make_textures() {
+  mkdir -p "$work/tex"
+  for name in noisebw.tx env celtic silk rot rock moss park.env sun leaves; do
+    oiiotool --pattern fill:topleft=0.1,0.2,0.3:topright=0.9,0.5,0.1:bottomleft=0.3,0.8,0.5:bottomright=1,1,1 \
+      16x16 3 -d float -o "$work/tex/$name.exr" || fail "oiiotool cannot make $name"
+  done
+}
+scene=(--geometry sphere --size 32x32 --light distant:0,1,1 --light ambient:0.1,0.1,0.1)
+
+case "$case_name" in
+  compile-o-writes-a-list-render-passes-runs-it)
+    make_textures
+    run compile "$paper/marble.isl" --precision fp16 -o "$work/marble.passes"
+    [[ $status -eq 0 && ! -s "$out" ]] || fail "compile -o exited $status or printed the listing"
+    # The file is the listing plus the table's entry lines (4 channels of 6 entries).
+    grep -q '^table 0 size=6 user table tab$' "$work/marble.passes" || fail "no table line"
+    [[ $(grep -c '^  red \|^  green \|^  blue \|^  alpha ' "$work/marble.passes") -eq 4 ]] || fail "no entry lines"
+    run render --shader "$paper/marble.isl" "${scene[@]}" --texture-dir "$work/tex" --precision fp16 -o "$work/compiled.exr"
+    [[ $status -eq 0 ]] || fail "render exited $status"
+    run render --passes "$work/marble.passes" "${scene[@]}" --texture-dir "$work/tex" --precision fp16 -o "$work/given.exr"
+    [[ $status -eq 0 ]] || fail "render --passes exited $status"
+    # The list holds every value the executor uses at binary32 precision (%.9g), so the images are identical.
+    run diff "$work/compiled.exr" "$work/given.exr" --json
+    python3 -c "import json,sys; m=json.load(open(sys.argv[1])); sys.exit(0 if m['maxabs']['value'] == 0 else 1)" "$out" \
+      || fail "render --passes differs from render" ;;
+  malformed-pass-list-is-an-error-at-its-line-and-column)
+    run compile "$paper/toon.isl" -o "$work/toon.passes"
+    [[ $status -eq 0 ]] || fail "compile -o exited $status"
+    sed -i 's/blend=add(one,one)/blend=add(one,once)/' "$work/toon.passes"
+    line=$(grep -n 'once' "$work/toon.passes" | head -1 | cut -d: -f1)
+    column=$(( $(sed -n "${line}p" "$work/toon.passes" | grep -bo 'once' | head -1 | cut -d: -f1) + 1 ))
+    run render --passes "$work/toon.passes" --shader "$paper/toon.isl" --precision fp32 -o "$work/x.exr"
+    [[ $status -eq 1 && ! -e "$work/x.exr" ]] || fail "a malformed list exited $status"
+    grep -q "^$work/toon.passes:$line:$column: error: expected a blend factor" "$err" \
+      || fail "the error does not name $work/toon.passes:$line:$column"
+    run triage --passes "$work/nonexistent.passes" --shader "$paper/toon.isl" --precision fp32
+    [[ $status -eq 1 ]] || fail "a missing list exited $status"
+    grep -q 'nonexistent.passes: error: cannot read' "$err" || fail "a missing list is not named" ;;
+  triage-paper-shaders-hold-at-every-precision)
+    make_textures
+    # leaves is a light shader: it lights a diffuse surface.
+    printf 'surface lit() { FB = diffuse(); }\n' >"$work/lit.isl"
+    for name in marble celtic bump shiprockrot toon leaves; do
+      shader=(--shader "$paper/$name.isl")
+      [[ $name == bump ]] && shader+=(--param b=rot --param tx=rock)
+      [[ $name == leaves ]] && shader=(--shader "$work/lit.isl" --light "$paper/leaves.isl@0,1,1")
+      for precision in rgba8 fp16 fp32; do
+        run triage "${shader[@]}" "${scene[@]}" --texture-dir "$work/tex" --precision $precision --json
+        [[ $status -eq 0 ]] || fail "triage of $name at $precision exited $status"
+        python3 - "$out" <<'PY' || fail "triage of $name at $precision: (a) or (b) over its bound"
+import json, sys
+report = json.load(open(sys.argv[1]))
+sys.exit(0 if report["compiler"]["holds"] and report["executor"]["holds"] else 1)
+PY
+      done
+    done ;;
+  triage-edited-blend-blames-the-compiler-and-its-line)
+    make_textures
+    run compile "$paper/marble.isl" -o "$work/marble.passes"
+    [[ $status -eq 0 ]] || fail "compile -o exited $status"
+    # Pass 12 is FB *= a (line 23): dst·src. Making its destination factor one draws FB·a + FB instead.
+    grep -q '^ 12 geom .*blend=add(dst_colour,zero).*marble.isl:23$' "$work/marble.passes" || fail "pass 12 moved"
+    sed -i '/^ 12 geom/s/blend=add(dst_colour,zero)/blend=add(dst_colour,one)/' "$work/marble.passes"
+    run triage --passes "$work/marble.passes" --shader "$paper/marble.isl" "${scene[@]}" --texture-dir "$work/tex" \
+      --precision fp32 --artifacts "$work/out"
+    [[ $status -eq 1 ]] || fail "triage of the edited list exited $status"
+    grep -q '^(a) compiler .*: OVER' "$out" || fail "the compiler bucket is not blamed"
+    grep -q '^(b) executor .*: holds' "$out" || fail "the executor bucket is blamed too (GL runs the same list)"
+    grep -q 'first statement whose FB differs: corpus/shaders/paper/marble.isl:23,' "$out" \
+      || fail "the edited pass's source line (23) is not named"
+    [[ -s "$work/out/reference.exr" && -s "$work/out/simulator_exact.exr" && -s "$work/out/gl.exr" ]] \
+      || fail "no images in --artifacts"
+    # Unedited, the same list holds.
+    run compile "$paper/marble.isl" -o "$work/clean.passes"
+    run triage --passes "$work/clean.passes" --shader "$paper/marble.isl" "${scene[@]}" --texture-dir "$work/tex" \
+      --precision fp32
+    [[ $status -eq 0 ]] || fail "triage of the unedited list exited $status" ;;
+  conform-reports-the-three-oracles-of-every-case)
+    run conform --corpus corpus/smoke --json "$work/r.json" --junit "$work/r.xml"
+    [[ $status -eq 0 ]] || fail "conform of the smoke tests exited $status"
+    # Every case: (a) and (b) with error, bound and holds, (c) with max abs; none disagreeing.
+    [[ $(jq '[.cases[] | select(.oracles.compiler.holds == true and .oracles.executor.holds == true
+              and (.oracles.compiler.error | type) == "number" and (.oracles.executor.bound | type) == "number"
+              and (.oracles.precision.max_abs | type) == "number" and (.disagreeing | length) == 0)] | length'           "$work/r.json") -eq $(jq '.cases | length' "$work/r.json") ]] || fail "a case lacks its three numbers"
+    grep -q '(a)/bound (b)/bound' "$out" || grep -q '(a)/bound (b)/bound' "$err" || fail "the summary has no oracle columns"
+    grep -q '<property name="compiler_error"' "$work/r.xml" || fail "JUnit carries no compiler error"
+    grep -q '<property name="executor_error"' "$work/r.xml" || fail "JUnit carries no executor error" ;;
+  triage-usage-errors-exit-2)
+    run triage --shader "$paper/toon.isl"
+    [[ $status -eq 2 ]] || fail "missing --precision exited $status"
+    run triage --precision fp32
+    [[ $status -eq 2 ]] || fail "no shader exited $status"
+    grep -q 'no --shader (or TESTFILE) given' "$err" || fail "no shader is not explained"
+    grep -q "mpshade triage --help" "$err" || fail "no hint line"
+    run triage corpus/smoke/diffuse_sphere.shader_test --geometry torus --precision fp32
+    [[ $status -eq 2 ]] || fail "TESTFILE with scene options exited $status" ;;
+  *) echo "unknown case $case_name"; exit 2 ;;
+esac
+echo "PASS: $case_name"
