@@ -60,7 +60,8 @@ int run_triage(const TriageOptions& options, bool scene_flags) {
         "triage", "a test file gives the scene itself: give TESTFILE or --shader and the scene options, not both");
   if (options.scene.test_file.empty() && options.scene.shader_paths.empty())
     return report_usage_error(
-        "triage", "no --shader (or TESTFILE) given: the reference needs the shader even when --passes gives the passes");
+        "triage",
+        "no --shader (or TESTFILE) given: the reference needs the shader even when --passes gives the passes");
   auto built = build_scene(options.scene);
   if (const auto* problem = std::get_if<std::string>(&built)) return error(*problem);
   const scene::SceneRequest& request = std::get<scene::SceneRequest>(built);
