@@ -189,9 +189,15 @@ double executor_error_bound(const std::vector<const pass::PassProgram*>& program
                             Precision precision) {
   // llvmpipe's bilinear weights have 8 fractional bits (core/select/README.md, "Error"), the emulation's are
   // exact: each lookup pass may differ by its table's largest step / 256, counted in units at 1.
-  double filtering = 0;
+  double filtering = 0, amplified = 0;
   for (const pass::PassProgram* program : programs)
-    for (const pass::Pass& p : program->passes)
+    for (const pass::Pass& p : program->passes) {
+      // specular(e) raises N·H to e: a relative rounding error of GLSL's N·H becomes e times larger
+      // (refrender/README.md measured 20 ulp for e = 20), so such a pass gets 4·e units instead of 4.
+      if (const auto* geom = std::get_if<pass::GeomPass>(&p))
+        if (const auto* light = std::get_if<pass::Lighting>(&geom->source);
+            light && light->term == pass::LightingTerm::specular)
+          amplified += 4 * std::max(0.0, std::fabs(light->specular_exponent) - 1);
       if (const auto* copy = std::get_if<pass::CopyPass>(&p))
         if (const auto* lookup = std::get_if<pass::ChannelLookup>(&copy->operation)) {
           const pass::LookupTable& table = program->lookup_tables.at(static_cast<std::size_t>(lookup->table));
@@ -201,7 +207,8 @@ double executor_error_bound(const std::vector<const pass::PassProgram*>& program
               step = std::max(step, std::fabs(entries[i] - entries[i - 1]));
           filtering += step / 256;
         }
-  return std::max(8.0, 4.0 * pass_count) + filtering / format_unit(precision, 1.0);
+    }
+  return std::max(8.0, 4.0 * pass_count) + amplified + filtering / format_unit(precision, 1.0);
 }
 
 void add_oracle_checks(CaseEvaluation& evaluation, const OracleCheck& compiler, const OracleCheck& executor,
