@@ -1,12 +1,16 @@
 // Metrics of one case and the rule that turns them into a verdict (see case_evaluation.h).
 #include "conformance/runner/case_evaluation.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 
 #include "conformance/metrics/statistics.h"
 #include "core/pass/user_table.h"
+#include "core/scene/texture.h"
 #include "core/support/internal_error.h"
 #include "refrender/format_emulation.h"
 
@@ -161,54 +165,162 @@ double table_interpolation_bound(const pass::LookupTable& table) {
   return 4 * (step + turn);
 }
 
+namespace {
+
+using ChannelErrors = std::array<double, 4>;
+
+// The largest step between neighbouring entries of each channel of a table.
+ChannelErrors table_steps(const pass::LookupTable& table) {
+  ChannelErrors steps{};
+  for (std::size_t c = 0; c < 4; ++c)
+    for (std::size_t i = 1; i < table.entries[c].size(); ++i)
+      steps[c] = std::max(steps[c], std::fabs(table.entries[c][i] - table.entries[c][i - 1]));
+  return steps;
+}
+
+// The largest slope of each channel of a table as a function of its input in [0, 1]: the largest step
+// times (size − 1), the slope of the interpolation between entries.
+ChannelErrors table_slopes(const pass::LookupTable& table) {
+  ChannelErrors slopes = table_steps(table);
+  for (double& slope : slopes) slope *= std::max(1, table.size - 1);
+  return slopes;
+}
+
+// First-order propagation of errors through a program's passes: before each pass adds its own error
+// (`injected`, the same in every channel), the error carried so far goes through the pass's gain per channel.
+// A colour matrix (row vector · M, as the executor and the simulator apply it) makes channel j's error
+// Σ_i |M[i][j]|·e_i; a table lookup multiplies channel c's error by the table's slope in c; a scale by
+// |scale_c|. Draws, blends and clamps are counted with gain 1 (a blend adds a fresh value whose error is
+// that pass's own term; a clamp only shrinks). Returns the largest channel's error after the last pass.
+double propagated_error(const pass::PassProgram& program, const std::function<double(const pass::Pass&)>& injected) {
+  ChannelErrors carried{};
+  for (const pass::Pass& p : program.passes) {
+    if (const auto* copy = std::get_if<pass::CopyPass>(&p)) {
+      if (const auto* lookup = std::get_if<pass::ChannelLookup>(&copy->operation)) {
+        ChannelErrors slopes = table_slopes(program.lookup_tables.at(static_cast<std::size_t>(lookup->table)));
+        for (std::size_t c = 0; c < 4; ++c) carried[c] *= slopes[c];
+      } else if (const auto* matrix = std::get_if<pass::ColourMatrix>(&copy->operation)) {
+        ChannelErrors out{};
+        for (int j = 0; j < 4; ++j)
+          for (int i = 0; i < 4; ++i)
+            out[static_cast<std::size_t>(j)] += std::fabs(matrix->matrix[i][j]) * carried[static_cast<std::size_t>(i)];
+        carried = out;
+      } else if (const auto* scale = std::get_if<pass::ScaleBias>(&copy->operation)) {
+        for (std::size_t c = 0; c < 4; ++c) carried[c] *= std::fabs(scale->scale[c]);
+      }
+    }
+    const double own = injected(p);
+    for (double& channel : carried) channel += own;
+  }
+  return *std::max_element(carried.begin(), carried.end());
+}
+
+}  // namespace
+
 double compiler_error_bound(const std::vector<const pass::PassProgram*>& programs) {
   double bound = 1e-9;
   for (const pass::PassProgram* program : programs) {
-    std::vector<bool> read(program->lookup_tables.size(), false);
-    for (const pass::Pass& p : program->passes)
-      if (const auto* copy = std::get_if<pass::CopyPass>(&p))
-        if (const auto* lookup = std::get_if<pass::ChannelLookup>(&copy->operation))
-          read.at(static_cast<std::size_t>(lookup->table)) = true;
     // Every table the simulator reads holds binary32 entries (a texture, as on the GPU): up to half an ulp of
     // the largest entry, counted as a whole one. A shader's own table adds nothing more (the reference
-    // interpolates it as the passes do); a math table adds its interpolation error.
-    for (std::size_t i = 0; i < read.size(); ++i) {
-      if (!read[i]) continue;
-      const pass::LookupTable& table = program->lookup_tables[i];
+    // interpolates it as the passes do); a math table adds its interpolation error. The passes after a
+    // table carry what it injected on, scaled by their gains (propagated_error): published/mp_julia_orbit3
+    // reads its table three times, each read followed by J (column sum up to 12) and the next read's slope,
+    // and measured 2.2e-6 against the 1.2e-7 of the unpropagated sum.
+    bound += propagated_error(*program, [program](const pass::Pass& p) {
+      const auto* copy = std::get_if<pass::CopyPass>(&p);
+      const auto* lookup = copy ? std::get_if<pass::ChannelLookup>(&copy->operation) : nullptr;
+      if (!lookup) return 0.0;
+      const pass::LookupTable& table = program->lookup_tables.at(static_cast<std::size_t>(lookup->table));
       double largest = 0;
       for (const std::vector<double>& entries : table.entries)
         for (double entry : entries) largest = std::max(largest, std::fabs(entry));
-      bound += largest * 0x1p-23;
-      if (!table.function.starts_with(pass::user_table_prefix)) bound += table_interpolation_bound(table);
-    }
+      double error = largest * 0x1p-23;
+      if (!table.function.starts_with(pass::user_table_prefix)) error += table_interpolation_bound(table);
+      return error;
+    });
   }
   return bound;
 }
 
+namespace {
+
+// How far GL's bilinear read of texture `name` may stray from the emulation's, in absolute value. The texels
+// are binary32, so llvmpipe filters them in float (its 8-bit fixed-point weights are the AoS path of unorm8
+// formats only; lp_bld_sample_soa lerps float texels with float weights) and the weights are the emulation's:
+// what differs is the coordinate. GL computes the texel coordinate s·W in binary32 (vertex transform,
+// rasteriser interpolation, the divisions of projective and sphere-map lookups): count 4 roundings of
+// 2^-24 relative each, on coordinates of magnitude ≤ 2 (the corpus's texture coordinates are the unit square
+// rotated or scaled by ≤ 2, sphere-map coordinates lie in [0, 1], projected positions are those of unit-size
+// objects), so the coordinate may be off by 4·2·2^-24·W = W·2^-21 texels per axis. Bilinear filtering
+// changes by at most the largest step Δ between neighbouring texels per texel moved, per axis: the value may
+// differ by 2·W·2^-21·Δ = W·Δ·2^-20 (W the larger side). Measured (issue 15, fp32): checker (W = 64, Δ = 1)
+// 32 to 64 units of 2^-23 against this 512, bricks (W = 256, Δ = 0.6) up to 179 against 1229.
+double texture_coordinate_error(const std::string& name) {
+  std::optional<scene::TextureImage> texture = scene::builtin_texture(name);
+  if (!texture) return 0;
+  double step = 0;
+  auto compare = [&](const scene::Texel& a, const scene::Texel& b) {
+    for (std::size_t c = 0; c < 4; ++c) step = std::max(step, std::fabs(double(a[c]) - double(b[c])));
+  };
+  for (int row = 0; row < texture->height; ++row)
+    for (int column = 0; column < texture->width; ++column) {
+      // Neighbours with the wrap: repeat joins the last texel to the first.
+      if (column + 1 < texture->width || texture->wrap == scene::TextureWrap::repeat)
+        compare(texture->at(column, row), texture->at((column + 1) % texture->width, row));
+      if (row + 1 < texture->height || texture->wrap == scene::TextureWrap::repeat)
+        compare(texture->at(column, row), texture->at(column, (row + 1) % texture->height));
+    }
+  return std::max(texture->width, texture->height) * step * 0x1p-20;
+}
+
+// The texture a pass reads through a computed coordinate, or nullptr.
+const std::string* texture_read_by(const pass::Pass& p) {
+  if (const auto* geom = std::get_if<pass::GeomPass>(&p)) {
+    if (const auto* lookup = std::get_if<pass::TextureLookup>(&geom->source)) return &lookup->texture;
+    if (const auto* lookup = std::get_if<pass::ProjectiveLookup>(&geom->source)) return &lookup->texture;
+    if (const auto* lookup = std::get_if<pass::EnvironmentLookup>(&geom->source)) return &lookup->texture;
+  }
+  if (const auto* copy = std::get_if<pass::CopyPass>(&p))
+    if (const auto* read = std::get_if<pass::DependentRead>(&copy->operation)) return &read->texture;
+  return nullptr;
+}
+
+}  // namespace
+
 double executor_error_bound(const std::vector<const pass::PassProgram*>& programs, int pass_count,
                             Precision precision) {
-  // llvmpipe's bilinear weights have 8 fractional bits (core/select/README.md, "Error"), the emulation's are
-  // exact: each lookup pass may differ by its table's largest step / 256, counted in units at 1.
-  double filtering = 0, amplified = 0;
-  for (const pass::PassProgram* program : programs)
-    for (const pass::Pass& p : program->passes) {
-      // specular(e) raises N·H to e: a relative rounding error of GLSL's N·H becomes e times larger
-      // (refrender/README.md measured 20 ulp for e = 20), so such a pass gets 4·e units instead of 4.
-      if (const auto* geom = std::get_if<pass::GeomPass>(&p))
-        if (const auto* light = std::get_if<pass::Lighting>(&geom->source);
-            light && light->term == pass::LightingTerm::specular)
-          amplified += 4 * std::max(0.0, std::fabs(light->specular_exponent) - 1);
-      if (const auto* copy = std::get_if<pass::CopyPass>(&p))
-        if (const auto* lookup = std::get_if<pass::ChannelLookup>(&copy->operation)) {
-          const pass::LookupTable& table = program->lookup_tables.at(static_cast<std::size_t>(lookup->table));
-          double step = 0;
-          for (const std::vector<double>& entries : table.entries)
-            for (std::size_t i = 1; i < entries.size(); ++i)
-              step = std::max(step, std::fabs(entries[i] - entries[i - 1]));
-          filtering += step / 256;
-        }
-    }
-  return std::max(8.0, 4.0 * pass_count) + amplified + filtering / format_unit(precision, 1.0);
+  // Each pass may round differently on GL and in the emulation: 4 units (at least 8 in all). On top:
+  // - specular(e) raises N·H to e: a relative rounding error of GLSL's N·H becomes e times larger
+  //   (refrender/README.md measured 20 ulp for e = 20), so such a pass gets 4·e units instead of 4;
+  // - a lookup table pass: llvmpipe's bilinear weights on the table texture have 8 fractional bits
+  //   (core/select/README.md, "Error"), the emulation's are exact: the table's largest step / 256;
+  // - a texture read: the coordinate's binary32 rounding (texture_coordinate_error).
+  // What one pass adds, the later passes' gains carry on (propagated_error): the excess of the propagated
+  // sum over the plain sum is added too (0 where every later gain is ≤ 1).
+  const double unit = format_unit(precision, 1.0);
+  auto extra = [&](const pass::PassProgram& program, const pass::Pass& p) {
+    double units = 0, absolute = 0;
+    if (const auto* geom = std::get_if<pass::GeomPass>(&p))
+      if (const auto* light = std::get_if<pass::Lighting>(&geom->source);
+          light && light->term == pass::LightingTerm::specular)
+        units += 4 * std::max(0.0, std::fabs(light->specular_exponent) - 1);
+    if (const std::string* texture = texture_read_by(p)) absolute += texture_coordinate_error(*texture);
+    if (const auto* copy = std::get_if<pass::CopyPass>(&p))
+      if (const auto* lookup = std::get_if<pass::ChannelLookup>(&copy->operation)) {
+        ChannelErrors steps = table_steps(program.lookup_tables.at(static_cast<std::size_t>(lookup->table)));
+        absolute += *std::max_element(steps.begin(), steps.end()) / 256;
+      }
+    return units + absolute / unit;
+  };
+  double extras = 0, growth = 0;
+  for (const pass::PassProgram* program : programs) {
+    double plain = 0;
+    for (const pass::Pass& p : program->passes) plain += 4 + extra(*program, p);
+    extras += plain - 4.0 * static_cast<double>(program->passes.size());
+    growth +=
+        std::max(0.0, propagated_error(*program, [&](const pass::Pass& p) { return 4 + extra(*program, p); }) - plain);
+  }
+  return std::max(8.0, 4.0 * pass_count) + extras + growth;
 }
 
 void add_oracle_checks(CaseEvaluation& evaluation, const OracleCheck& compiler, const OracleCheck& executor,

@@ -84,7 +84,8 @@ double format_unit(Precision precision, double value);
 // math table a pass reads, the table's interpolation error (table_interpolation_bound) — the only
 // approximation the compiler makes on purpose (core/select/README.md, "Error"). A shader's own table
 // (pass::user_table_prefix) adds only the binary32 storage of its entries (2⁻²³ of the largest): the
-// reference interpolates it as the passes do.
+// reference interpolates it as the passes do. What each read injects is carried through the later passes'
+// gains (colour matrices, later tables' slopes, scales; first-order propagation, case_evaluation.cpp).
 double compiler_error_bound(const std::vector<const pass::PassProgram*>& programs);
 // The linear interpolation error of a table's entries, bounded from the entries alone: within a cell where f
 // is monotone, f lies between the two entries, so |f − interpolation| ≤ the step; where f turns inside a
@@ -94,7 +95,8 @@ double compiler_error_bound(const std::vector<const pass::PassProgram*>& program
 double table_interpolation_bound(const pass::LookupTable& table);
 // The bound of (b): a few format units per pass (4 per pass run, at least 8), plus for every lookup pass of
 // the programs its table's largest step / 256 (llvmpipe filters with 8-bit weights, the emulation exactly),
-// in units at 1.
+// in units at 1; 4·(e − 1) units per specular(e) pass; per texture read the binary32 rounding of its
+// coordinate (texture size · largest texel step · 2⁻²⁰); and what the later passes' gains add to all these.
 double executor_error_bound(const std::vector<const pass::PassProgram*>& programs, int pass_count, Precision precision);
 
 struct CaseEvaluation {

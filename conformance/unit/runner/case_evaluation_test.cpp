@@ -160,7 +160,37 @@ TEST(OracleChecks, TableBoundsCountMathTablesOnly) {
   // A shader's own table adds only its binary32 storage: the largest entry 1 times 2^-23.
   EXPECT_DOUBLE_EQ(compiler_error_bound({&program}), 1e-9 + 0x1p-23);
   program.passes.emplace_back(pass::CopyPass{pass::ChannelLookup{0}, {}, {}});
-  EXPECT_DOUBLE_EQ(compiler_error_bound({&program}), 1e-9 + 2 * 0x1p-23 + 5);
+  // The second read carries the first's 2^-23 through x²'s largest slope (step 0.75 · (3 − 1) = 1.5), then
+  // adds its own storage 2^-23 and interpolation 5.
+  EXPECT_DOUBLE_EQ(compiler_error_bound({&program}), 1e-9 + 2.5 * 0x1p-23 + 5);
+}
+
+TEST(OracleChecks, TableErrorsGrowThroughLaterColourMatricesAndScales) {
+  pass::PassProgram program;
+  program.lookup_tables = {{"user table t", 2, {}}};
+  for (auto& channel : program.lookup_tables[0].entries) channel = {0, 1};
+  program.passes.emplace_back(pass::CopyPass{pass::ChannelLookup{0}, {}, {}});
+  // out = in · M: out_G = 2·R − 3·B, so G's error is 2e + 3e = 5e (the largest column sum of |M|).
+  pass::ColourMatrix matrix;
+  matrix.matrix = scene::Matrix4{};
+  matrix.matrix[0][1] = 2, matrix.matrix[2][1] = -3, matrix.matrix[1][0] = 1;
+  program.passes.emplace_back(pass::CopyPass{matrix, {}, {}});
+  EXPECT_DOUBLE_EQ(compiler_error_bound({&program}), 1e-9 + 5 * 0x1p-23);
+  // A scale of 4 in G (and 1/2 elsewhere) multiplies the largest channel error by 4: 20 · 2^-23.
+  program.passes.emplace_back(pass::CopyPass{pass::ScaleBias{{0.5, 4, 0.5, 0.5}, {0, 0, 0, 0}}, {}, {}});
+  EXPECT_DOUBLE_EQ(compiler_error_bound({&program}), 1e-9 + 20 * 0x1p-23);
+}
+
+TEST(OracleChecks, TextureReadsAddTheirCoordinateRounding) {
+  // checker: 64 × 64, neighbouring texels differ by up to 1 (black to white at a square's edge), so a read may
+  // differ by 64 · 1 · 2^-20 = 2^-14: 2^9 = 512 binary32 units at 1 (texture_coordinate_error's argument).
+  pass::PassProgram program;
+  pass::GeomPass draw;
+  draw.source = pass::TextureLookup{"checker"};
+  program.passes.emplace_back(draw);
+  EXPECT_DOUBLE_EQ(executor_error_bound({&program}, 1, Precision::fp32), 8 + 512);
+  // At rgba8 the same 2^-14 is 255 · 2^-14 levels.
+  EXPECT_DOUBLE_EQ(executor_error_bound({&program}, 1, Precision::rgba8), 8 + 255 * 0x1p-14);
 }
 
 TEST(OracleChecks, ExecutorErrorFailsEvenADeclaredDivergenceButCompilerErrorDoesNot) {
