@@ -5,13 +5,17 @@
 //
 // What the comparison can and cannot say. The two differ on purpose at silhouettes (a tessellated outline
 // against the exact one) and by the tessellation's normal and position error inside, so agreement is a
-// fraction, not a bound. The assertion is a floor argued from the geometry, not from this code's output: a
-// silhouette pixel disagrees only where its centre lies between a facet's chord and the true outline, a band a
-// fraction of a pixel wide at the corpus's 32×32 views (an outline of at most ~4·32 pixels), so well under
-// 10 % of the pixels; inside, a shading difference above 0.05 needs a normal off by more than ~3° (diffuse's
-// derivative is at most 1 per radian), more than core/scene's tessellations give (their normals are the
-// analytic ones at the vertices, interpolated across facets a few degrees wide). So at least 90 % of the
-// pixels of every geometry agree within 0.05 unless the surface samples of one side are wrong.
+// fraction, not a bound. The floor asserted is argued from the geometry, not from this code's output:
+// - a silhouette pixel disagrees only where its centre lies between a facet's chord and the true outline. The
+//   curved shapes have 96 segments × 48 rings (core/scene/geometry.h), facets at most 3.75° wide, so on an
+//   outline of radius R ≤ 16 pixels (the corpus's 32×32 views) the band is R·(1 − cos 1.875°) < 0.01 pixel
+//   wide; over the at most ~2·π·32 pixels of a torus's two outlines that is about 2 pixel centres an image,
+//   0.2 % of 1024;
+// - inside, a shading difference above 0.05 needs a normal off by more than ~3° (diffuse's derivative is at
+//   most 1 per radian); the interpolated normals of 3.75° facets are off by far less, so only pixels where a
+//   texture edge or a high specular exponent amplifies the position and normal error can differ.
+// So at least 98 % of every geometry's pixels agree within 0.05 unless one side's surface samples are wrong:
+// torus normals turned inward (a scratch build, session 5) give 94.25 % on the torus and fail here.
 // Measured (session 5): sphere 99.90 %, torus 99.99 %, cylinder, cube, plane and quad 100 % within 0.05.
 #include <gtest/gtest.h>
 
@@ -90,7 +94,7 @@ TEST(RayCastAgreement, EveryCorpusTestPerGeometry) {
     std::printf("%-10s %6d %10lld %9.2f%% %9.2f%% %12.3g\n", geometry.c_str(), agreement.tests, agreement.pixels,
                 100 * agreement.within_thousandth / pixels, 100 * agreement.within_twentieth / pixels,
                 agreement.max_abs[agreement.max_abs.size() / 2]);
-    EXPECT_GE(agreement.within_twentieth / pixels, 0.9) << geometry;
+    EXPECT_GE(agreement.within_twentieth / pixels, 0.98) << geometry;
   }
   std::printf("%d tests the reference refuses (both ways)\n", unrendered);
 }
