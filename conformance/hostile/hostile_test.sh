@@ -307,7 +307,9 @@ t data-loss conform-two-outputs-one-file 1 'names the same file' -- conform --co
 # A full disk after the first of two outputs: the JUnit XML of three cases (< 1 KiB) is written, their JSON
 # (> 1 KiB) is not,
 # and the message says so.
-t data-loss conform-full-disk-says-what-was-written 1 "--json: .*(File too large|No space).*written before it, complete: --junit '$W/r.xml'" -- limit:1 conform --corpus "$G/okcorpus" --precision fp32 --junit "$W/r.xml" --json "$W/r.json"
+# 2 KiB: the JUnit of three cases (about 1.2 KB with each case's oracle properties) fits, their JSON (about 4 KB)
+# does not.
+t data-loss conform-full-disk-says-what-was-written 1 "--json: .*(File too large|No space).*written before it, complete: --junit '$W/r.xml'" -- limit:2 conform --corpus "$G/okcorpus" --precision fp32 --junit "$W/r.xml" --json "$W/r.json"
 c "the JUnit file written before the failure is whole" grep -q '</testsuites>' "$W/r.xml"
 c "no JSON file after the failed write" test ! -e "$W/r.json"
 t unclear conform-missing-corpus 1 'missing' -- conform --corpus "$G/missing"
