@@ -9,6 +9,7 @@
 // everything, but GLSL may flush subnormal arithmetic to zero, GLSL 4.50 §4.7.1) and says, per
 // precision, what must hold: a bound, `non-finite: match` where the reference is NaN or ±Inf, `forbid`
 // where the format must saturate instead, and a divergence naming what the format loses.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -426,6 +427,20 @@ void subnormal_chains(Category& category) {
       at(e, Precision::rgba8) = expectation(
           {bound(Metric::max_abs, v + rgba8_unit + rgba8_read_back)}, NonFiniteRule::forbid,
           "rgba8 rounds the intermediate 2^" + std::to_string(lowest) + " to 0: the product cannot recover it");
+    } else if (const int largest = *std::max_element(chain.exponents.begin() + 1, chain.exponents.end());
+               largest > 0 && v >= 0x1p-20 && v < rgba8_unit / 2) {
+      // A factor above 1 is a blend whose source colour rgba8 clamps to 1: the pass program multiplies by 1
+      // there, which oracle (a) sees wherever the lost factor changes the value beyond binary64 noise. The
+      // stored image cannot show it when the exact result is below half a step too.
+      at(e, Precision::rgba8) = expectation(
+          {bound(Metric::max_abs, v + rgba8_unit + rgba8_read_back)}, NonFiniteRule::forbid,
+          "the compiler multiplies by the constant " +
+              std::to_string(static_cast<long long>(std::ldexp(1.0, largest))) + " (2^" + std::to_string(largest) +
+              ") with a blend whose source colour rgba8 clamps to 1 (GL 4.5 section 17.3.6.1), so the pass program "
+              "computes FB *= 1 there and the exact simulator differs from the reference (a compiler limitation, "
+              "conformance/runner/README.md); the stored image cannot differ, since rgba8 already stores the small "
+              "intermediate as 0 and 2^" +
+              std::to_string(exponent) + " rounds to 0 too (below half a step, 1/510)");
     } else {
       at(e, Precision::rgba8) =
           expectation({bound(Metric::max_abs, v + rgba8_unit + rgba8_read_back)}, NonFiniteRule::forbid);

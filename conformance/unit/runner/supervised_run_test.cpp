@@ -129,7 +129,11 @@ TEST(SupervisedRun, WorkersAreReusedAcrossCases) {
   auto results = std::get<std::vector<CaseResult>>(run_supervised(items, misbehaving_cases(), options));
   std::set<std::string> processes;
   for (const CaseResult& result : results) processes.insert(result.message);
-  EXPECT_EQ(processes.size(), 2u);  // two workers for twelve cases: one GL context each, not one per case
+  // At most two workers for all the cases: one GL context each, not one per case. Work is handed out as workers
+  // ask for it, so a worker that is ready first may take every case before the other starts: one is fine too.
+  EXPECT_GE(processes.size(), 1u);
+  EXPECT_LE(processes.size(), 2u);
+  EXPECT_LT(processes.size(), results.size());
 }
 
 // A corpus run with an unexpected failure that passes when rerun is a flake; one that fails again is an
