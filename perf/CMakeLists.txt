@@ -3,13 +3,15 @@
 
 # The perf tracking library behind `mpshade perf`: pass-count gate, history, regression check, dashboard.
 set(dashboard_asset_files ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/index.html ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/dashboard.js
-                          ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/dashboard.css)
+                          ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/dashboard.css ${PROJECT_SOURCE_DIR}/reports/page/page_common.js
+                          ${PROJECT_SOURCE_DIR}/reports/page/page_common.css)
 add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/dashboard_assets.cpp
   COMMAND ${CMAKE_COMMAND} -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/dashboard_assets.cpp
-          "-DASSETS=index.html|${CMAKE_CURRENT_SOURCE_DIR}/dashboard/index.html|dashboard.js|${CMAKE_CURRENT_SOURCE_DIR}/dashboard/dashboard.js|dashboard.css|${CMAKE_CURRENT_SOURCE_DIR}/dashboard/dashboard.css"
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_text_files.cmake
-  DEPENDS ${dashboard_asset_files} ${CMAKE_CURRENT_SOURCE_DIR}/embed_text_files.cmake
+          "-DASSETS=index.html|${CMAKE_CURRENT_SOURCE_DIR}/dashboard/index.html|dashboard.js|${CMAKE_CURRENT_SOURCE_DIR}/dashboard/dashboard.js|dashboard.css|${CMAKE_CURRENT_SOURCE_DIR}/dashboard/dashboard.css|page_common.js|${PROJECT_SOURCE_DIR}/reports/page/page_common.js|page_common.css|${PROJECT_SOURCE_DIR}/reports/page/page_common.css"
+          -DHEADER=perf/dashboard.h -DNAMESPACE=mpshade::perf -DTYPE=DashboardAsset -DFUNCTION=dashboard_assets
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_text_files.cmake
+  DEPENDS ${dashboard_asset_files} ${PROJECT_SOURCE_DIR}/cmake/embed_text_files.cmake
   COMMENT "Embedding the perf dashboard's page, script and styles"
   VERBATIM)
 mpshade_add_library(mpshade_perf

@@ -15,6 +15,7 @@
 #include "core/support/output_file.h"
 #include "perf/mann_whitney.h"
 #include "perf/regression_check.h"
+#include "reports/chart_js.h"
 
 namespace mpshade::perf {
 
@@ -178,29 +179,15 @@ nlohmann::json dashboard_data(const HistoryDatabase& database, const std::string
 
 std::string write_dashboard(const HistoryDatabase& database, const std::string& database_path,
                             const std::string& folder) {
-  std::filesystem::path chart_js;
-  for (const char* name : {"chart.umd.js", "chart.min.js", "Chart.min.js", "chart.js"}) {
-    std::filesystem::path candidate = std::filesystem::path(chart_js_folder) / name;
-    std::error_code ignored;
-    if (std::filesystem::is_regular_file(candidate, ignored)) {
-      chart_js = candidate;
-      break;
-    }
-  }
-  if (chart_js.empty())
-    return std::string("Chart.js not found in ") + chart_js_folder +
-           ": install the Debian package libjs-chart.js (./ci/setup installs it)";
-  std::ifstream chart_in(chart_js, std::ios::binary);
-  std::ostringstream chart_text;
-  chart_text << chart_in.rdbuf();
-  if (!chart_in) return "cannot read " + chart_js.string();
+  const reports::ChartJs chart_js = reports::read_chart_js();
+  if (!chart_js.problem.empty()) return chart_js.problem;
 
   const std::string data = "window.MPSHADE_PERF = " + dashboard_data(database, database_path).dump() + ";\n";
   std::error_code failure;
   std::filesystem::create_directories(folder, failure);
   if (!std::filesystem::is_directory(folder, failure)) return "-o '" + folder + "': cannot create the folder";
   const std::filesystem::path root(folder);
-  std::vector<std::pair<std::string, std::string>> files = {{"chart.min.js", chart_text.str()}, {"data.js", data}};
+  std::vector<std::pair<std::string, std::string>> files = {{"chart.min.js", chart_js.text}, {"data.js", data}};
   for (const DashboardAsset& asset : dashboard_assets()) files.emplace_back(asset.name, asset.text);
   for (const auto& [name, text] : files)
     if (!write_text_file_atomically(root / name, text)) return "-o '" + folder + "': cannot write " + name;

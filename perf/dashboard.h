@@ -16,11 +16,9 @@ struct DashboardAsset {
   const char* name;  // file name in the site
   const char* text;
 };
-// index.html, dashboard.js and dashboard.css from perf/dashboard/ (embedded at build time).
+// index.html, dashboard.js and dashboard.css from perf/dashboard/, page_common.js and page_common.css from
+// reports/page/ (the code and styles both static pages share), embedded at build time.
 const std::vector<DashboardAsset>& dashboard_assets();
-
-// Where Debian's libjs-chart.js puts Chart.js; the first file found is copied as chart.min.js.
-inline constexpr const char* chart_js_folder = "/usr/share/javascript/chart.js";
 
 // Everything the page shows, as the object data.js assigns to window.MPSHADE_PERF.
 nlohmann::json dashboard_data(const HistoryDatabase& database, const std::string& database_path);

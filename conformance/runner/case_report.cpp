@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 
 #include "core/support/input_file.h"
@@ -111,6 +113,23 @@ nlohmann::json case_json(const CaseResult& result) {
                          {"gpu_ms", result.gpu_milliseconds},
                          {"metrics_ms", result.metrics_milliseconds},
                          {"reproduce", result.reproduce}};
+  json["lut_size"] = result.lut_size;
+  json["cost_model"] = std::string(select::cost_model_name(result.cost_model));
+  json["texture_bytes"] = result.texture_bytes;
+  json["framebuffer_bytes"] = result.framebuffer_bytes;
+  if (!result.folded_into.empty()) json["folded_into"] = result.folded_into;
+  if (result.warm)
+    json["warm"] = {{"frames", result.warm->frames},
+                    {"wall_median_ms", result.warm->wall_median},
+                    {"wall_min_ms", result.warm->wall_min},
+                    {"wall_max_ms", result.warm->wall_max},
+                    {"gpu_median_ms", result.warm->gpu_median}};
+  // JSON has no infinity: identical images (PSNR +inf) are written as null.
+  if (result.extra)
+    json["extra_metrics"] = {{"flip_max", result.extra->flip_max},
+                             {"psnr", std::isfinite(result.extra->psnr) ? nlohmann::json(result.extra->psnr) : nullptr},
+                             {"ulp_max", result.extra->ulp_max},
+                             {"ulp_mean", result.extra->ulp_mean}};
   if (result.first_status) json["first_status"] = std::string(case_status_name(*result.first_status));
   if (result.divergence) json["divergence"] = *result.divergence;
   if (!result.artifacts.empty()) json["artifacts"] = result.artifacts;
@@ -142,6 +161,29 @@ CaseResult case_from_json(const nlohmann::json& json) {
     if (!parse_case_outcome(outcome))
       throw std::invalid_argument("field 'outcome': '" + outcome + "' is not a case outcome");
     result.outcome = *parse_case_outcome(outcome);
+  }
+  if (json.contains("lut_size")) result.lut_size = json["lut_size"].get<int>();
+  if (json.contains("cost_model")) {
+    const std::string model = json["cost_model"].get<std::string>();
+    if (!select::parse_cost_model(model))
+      throw std::invalid_argument("field 'cost_model': '" + model + "' is not a cost model");
+    result.cost_model = *select::parse_cost_model(model);
+  }
+  if (json.contains("texture_bytes")) result.texture_bytes = json["texture_bytes"].get<long long>();
+  if (json.contains("framebuffer_bytes")) result.framebuffer_bytes = json["framebuffer_bytes"].get<long long>();
+  if (json.contains("folded_into")) result.folded_into = json["folded_into"].get<std::string>();
+  if (json.contains("warm")) {
+    const nlohmann::json& warm = json["warm"];
+    result.warm = WarmTiming{warm.at("frames").get<int>(), warm.at("wall_median_ms").get<double>(),
+                             warm.at("wall_min_ms").get<double>(), warm.at("wall_max_ms").get<double>(),
+                             warm.at("gpu_median_ms").get<double>()};
+  }
+  if (json.contains("extra_metrics")) {
+    const nlohmann::json& extra = json["extra_metrics"];
+    result.extra = ExtraMetrics{
+        extra.at("flip_max").get<double>(),
+        extra.at("psnr").is_null() ? std::numeric_limits<double>::infinity() : extra.at("psnr").get<double>(),
+        extra.at("ulp_max").get<double>(), extra.at("ulp_mean").get<double>()};
   }
   if (json.contains("first_status")) result.first_status = parse_case_status(json["first_status"].get<std::string>());
   result.message = json.at("message").get<std::string>();

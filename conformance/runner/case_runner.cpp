@@ -1,12 +1,17 @@
 // Render the reference (cached per test) and the multipass image, evaluate, write failure images.
 #include "conformance/runner/case_runner.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 
 #include "conformance/metrics/heatmap.h"
 #include "core/image/exr_file.h"
+#include "core/image/image_io.h"
+#include "core/pass/pass_text.h"
 #include "core/render/multipass_render.h"
+#include "core/support/quantiles.h"
 #include "core/support/user_error.h"
 #include "refrender/reference_render.h"
 
@@ -18,13 +23,69 @@ double milliseconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-std::string reproduce_commands(const std::string& path, Precision precision) {
-  std::string p(precision_name(precision));
-  return "mpshade ref " + path + " -o ref.exr && mpshade render " + path + " --precision " + p + " -o " + p +
+std::string reproduce_commands(const std::string& path, const CaseConfiguration& configuration) {
+  std::string p(precision_name(configuration.precision));
+  std::string compiler;
+  if (configuration.lut_size != 0) compiler += " --lut-size " + std::to_string(configuration.lut_size);
+  if (configuration.cost_model != select::CostModel::passes)
+    compiler += " --cost-model " + std::string(select::cost_model_name(configuration.cost_model));
+  return "mpshade ref " + path + " -o ref.exr && mpshade render " + path + " --precision " + p + compiler + " -o " + p +
          ".exr && mpshade diff ref.exr " + p + ".exr --heatmap flip.png";
 }
 
+// The program every surface shader of the test compiles to, as pass text: two configurations whose texts are
+// equal render the same image at the same cost. Empty when the test does not compile (it is then rendered, so
+// that the failure is reported as the render reports it).
+std::string compiled_program_text(const testfile::TestFile& test, const render::MultipassSettings& settings) {
+  auto compiled = render::compile_request(testfile::scene_request(test), settings);
+  const auto* request = std::get_if<render::CompiledRequest>(&compiled);
+  if (!request) return "";
+  std::string text;
+  for (const render::CompiledShader& shader : request->shaders)
+    text += pass::format_pass_program(shader.selection.program) + "\n----\n";
+  return text;
+}
+
+ExtraMetrics extra_metrics(const image::Image& reference, const image::Image& test, Precision precision,
+                           const CaseEvaluation& evaluation) {
+  ExtraMetrics extra;
+  for (double value : evaluation.flip_map.values)
+    if (std::isfinite(value)) extra.flip_max = std::max(extra.flip_max, value);
+  extra.psnr = metrics::numeric_metrics(reference, test).psnr;
+  if (precision != Precision::rgba8) {
+    metrics::UlpMetrics ulp = metrics::ulp_metrics(
+        reference, test,
+        precision == Precision::fp16 ? metrics::FloatFormat::binary16 : metrics::FloatFormat::binary32);
+    extra.ulp_max = ulp.max;
+    extra.ulp_mean = ulp.mean;
+  }
+  return extra;
+}
+
+WarmTiming warm_timing(const std::vector<gl::FrameStatistics>& frames) {
+  std::vector<double> wall, gpu;
+  for (const gl::FrameStatistics& frame : frames) {
+    wall.push_back(frame.wall_milliseconds);
+    gpu.push_back(frame.gpu_milliseconds);
+  }
+  Quantiles wall_quantiles = quantiles_of(wall);
+  WarmTiming timing;
+  timing.frames = static_cast<int>(frames.size());
+  timing.wall_median = wall_quantiles.median;
+  timing.wall_min = wall_quantiles.min;
+  timing.wall_max = wall_quantiles.max;
+  timing.gpu_median = quantiles_of(gpu).median;
+  return timing;
+}
+
 }  // namespace
+
+std::string configuration_label(const CaseConfiguration& configuration) {
+  int lut_size =
+      configuration.lut_size != 0 ? configuration.lut_size : select::default_lut_size(configuration.precision);
+  return std::string(precision_name(configuration.precision)) + " lut " + std::to_string(lut_size) + " " +
+         std::string(select::cost_model_name(configuration.cost_model));
+}
 
 std::string_view case_outcome_name(CaseOutcome outcome) {
   switch (outcome) {
@@ -53,8 +114,8 @@ scene::TextureResolver builtin_textures_only() {
   return [](const std::string& name) { return scene::builtin_texture(name); };
 }
 
-CaseRunner::CaseRunner(std::string artifact_directory)
-    : flip_(std::make_unique<metrics::FlipEvaluator>()), artifact_directory_(std::move(artifact_directory)) {}
+CaseRunner::CaseRunner(CaseRunnerOptions options)
+    : flip_(std::make_unique<metrics::FlipEvaluator>()), options_(std::move(options)) {}
 
 CaseRunner::~CaseRunner() = default;
 
@@ -74,11 +135,48 @@ const CaseRunner::CachedReference& CaseRunner::reference_for(const testfile::Tes
   return references_.emplace(test.path, std::move(cached)).first->second;
 }
 
-CaseResult CaseRunner::run(const testfile::TestFile& test, const std::string& test_id, Precision precision) {
+CaseResult CaseRunner::run(const testfile::TestFile& test, const std::string& test_id,
+                           const CaseConfiguration& configuration) {
+  const Precision precision = configuration.precision;
   CaseResult result;
   result.test_id = test_id;
   result.precision = precision;
-  result.reproduce = reproduce_commands(test.path, precision);
+  result.lut_size = configuration.lut_size != 0 ? configuration.lut_size : select::default_lut_size(precision);
+  result.cost_model = configuration.cost_model;
+  result.reproduce = reproduce_commands(test.path, configuration);
+  render::MultipassSettings settings;
+  settings.precision = precision;
+  settings.lut_size = configuration.lut_size;
+  settings.cost_model = configuration.cost_model;
+  settings.timed_frames = options_.warm_frames;
+
+  // Folding: a configuration that compiles to a program already run for this test and precision is that run.
+  std::string program;
+  if (options_.fold_identical_programs) {
+    if (folding_test_ != test.path) folding_test_ = test.path, programs_run_.clear();
+    program = std::string(precision_name(precision)) + "\n" + compiled_program_text(test, settings);
+    for (const auto& [earlier_program, earlier] : programs_run_) {
+      if (earlier_program != program) continue;
+      CaseResult folded = earlier;
+      folded.lut_size = result.lut_size;
+      folded.cost_model = result.cost_model;
+      folded.reproduce = result.reproduce;
+      folded.folded_into =
+          earlier.folded_into.empty() ? configuration_label(earlier.configuration()) : earlier.folded_into;
+      folded.reference_milliseconds = folded.render_milliseconds = folded.metrics_milliseconds = 0;
+      folded.artifacts.clear();
+      return folded;
+    }
+  }
+  result = run_unfolded(test, settings, std::move(result));
+  if (options_.fold_identical_programs && program.size() > std::string(precision_name(precision)).size() + 1)
+    programs_run_.emplace_back(std::move(program), result);
+  return result;
+}
+
+CaseResult CaseRunner::run_unfolded(const testfile::TestFile& test, const render::MultipassSettings& settings,
+                                    CaseResult result) {
+  const Precision precision = settings.precision;
   const testfile::Expectation& expectation = test.expectation(precision);
   result.divergence = expectation.divergence;
 
@@ -91,8 +189,6 @@ CaseResult CaseRunner::run(const testfile::TestFile& test, const std::string& te
   }
 
   auto start = std::chrono::steady_clock::now();
-  render::MultipassSettings settings;
-  settings.precision = precision;
   auto rendered = render::render_multipass(testfile::scene_request(test), settings, builtin_textures_only());
   result.render_milliseconds = milliseconds_since(start);
   if (const auto* failure = std::get_if<render::RenderFailure>(&rendered)) {
@@ -103,22 +199,29 @@ CaseResult CaseRunner::run(const testfile::TestFile& test, const std::string& te
   result.pass_count = rendering.pass_count;
   result.pixels_filled = rendering.statistics.pixels_touched;
   result.gpu_milliseconds = rendering.statistics.gpu_milliseconds;
+  result.texture_bytes = rendering.statistics.texture_bytes;
+  const long long bytes_per_channel = precision == Precision::rgba8 ? 1 : precision == Precision::fp16 ? 2 : 4;
+  result.framebuffer_bytes =
+      static_cast<long long>(rendering.image.width()) * rendering.image.height() * 4 * bytes_per_channel;
+  if (!rendering.timed_frames.empty()) result.warm = warm_timing(rendering.timed_frames);
 
   start = std::chrono::steady_clock::now();
   CaseEvaluation evaluation = evaluate_case(*reference.image, rendering.image, precision, expectation, *flip_);
+  result.extra = extra_metrics(*reference.image, rendering.image, precision, evaluation);
   result.metrics_milliseconds = milliseconds_since(start);
   result.status = evaluation.status;
   result.message = evaluation.explanation;
   if (evaluation.status == CaseStatus::fail) write_artifacts(result, *reference.image, rendering.image, evaluation);
+  if (!options_.image_directory.empty()) write_gallery_images(result, *reference.image, rendering.image, evaluation);
   result.evaluation = std::move(evaluation);
   return result;
 }
 
 void CaseRunner::write_artifacts(CaseResult& result, const image::Image& reference, const image::Image& test,
                                  const CaseEvaluation& evaluation) {
-  if (artifact_directory_.empty()) return;
+  if (options_.artifact_directory.empty()) return;
   std::string folder_name = result.test_id + "." + std::string(precision_name(result.precision));
-  std::filesystem::path folder = std::filesystem::path(artifact_directory_) / folder_name;
+  std::filesystem::path folder = std::filesystem::path(options_.artifact_directory) / folder_name;
   try {
     std::error_code unmade;
     std::filesystem::create_directories(folder, unmade);
@@ -133,6 +236,32 @@ void CaseRunner::write_artifacts(CaseResult& result, const image::Image& referen
     }
   } catch (const UserError& failure) {
     result.message += "(could not write the failure images into " + folder.string() + ": " + failure.what() + ")\n";
+  }
+}
+
+// The folder of a case's gallery images: TEST_ID with '/' as '.', then the configuration ("lighting.x.fp16-256-time").
+std::string gallery_folder_name(const CaseResult& result) {
+  std::string name = result.test_id;
+  std::replace(name.begin(), name.end(), '/', '.');
+  return name + "." + std::string(precision_name(result.precision)) + "-" + std::to_string(result.lut_size) + "-" +
+         std::string(select::cost_model_name(result.cost_model));
+}
+
+void CaseRunner::write_gallery_images(CaseResult& result, const image::Image& reference, const image::Image& test,
+                                      const CaseEvaluation& evaluation) {
+  std::filesystem::path folder = std::filesystem::path(options_.image_directory) / gallery_folder_name(result);
+  try {
+    std::error_code unmade;
+    std::filesystem::create_directories(folder, unmade);
+    if (unmade) throw UserError("cannot create the folder: " + unmade.message());
+    // write_png applies the OCIO display transform; the heatmap is scene-linear magma, so it shows as magma.
+    image::write_png(reference, folder / "reference.png");
+    image::write_png(test, folder / "result.png");
+    image::write_png(metrics::heatmap_image(evaluation.flip_map), folder / "flip_heatmap.png");
+    for (const char* name : {"reference.png", "result.png", "flip_heatmap.png"})
+      result.artifacts.push_back((folder / name).string());
+  } catch (const UserError& failure) {
+    result.message += "(could not write the gallery images into " + folder.string() + ": " + failure.what() + ")\n";
   }
 }
 

@@ -12,7 +12,9 @@
 
 #include "conformance/runner/case_evaluation.h"
 #include "core/gl/offscreen_context.h"
+#include "core/render/multipass_render.h"
 #include "core/scene/texture.h"
+#include "core/select/gl12.h"
 #include "core/testfile/test_file.h"
 
 namespace mpshade::conformance {
@@ -31,9 +33,43 @@ std::string_view case_outcome_name(CaseOutcome outcome);  // "as-expected", "exp
 std::optional<CaseOutcome> parse_case_outcome(std::string_view name);
 bool case_outcome_is_unexpected(CaseOutcome outcome);
 
+// What a case compiles and runs with beyond the test itself: the framebuffer precision, and the compiler's
+// isl+ table size and cost model (the axes of `mpshade sweep`). A precision alone is the default configuration
+// (what `mpshade conform` runs).
+struct CaseConfiguration {
+  Precision precision = Precision::fp32;
+  int lut_size = 0;  // entries of isl+ math tables; 0: select::default_lut_size(precision)
+  select::CostModel cost_model = select::CostModel::passes;
+
+  CaseConfiguration() = default;
+  CaseConfiguration(Precision precision_alone) : precision(precision_alone) {}  // NOLINT(google-explicit-constructor)
+  CaseConfiguration(Precision precision_, int lut_size_, select::CostModel cost_model_)
+      : precision(precision_), lut_size(lut_size_), cost_model(cost_model_) {}
+  bool operator==(const CaseConfiguration&) const = default;
+};
+// "fp16 lut 256 passes": the table size as used (the precision's default when lut_size is 0).
+std::string configuration_label(const CaseConfiguration& configuration);
+
+// Warm-frame timing of a case (CaseRunnerOptions::warm_frames frames after the cold one): wall and GPU
+// milliseconds of each frame, median, min and max.
+struct WarmTiming {
+  int frames = 0;
+  double wall_median = 0, wall_min = 0, wall_max = 0;
+  double gpu_median = 0;
+};
+
+// Metrics the verdict does not use but a sweep reports (computed for every rendered case).
+struct ExtraMetrics {
+  double flip_max = 0;               // the largest per-pixel LDR-FLIP
+  double psnr = 0;                   // dB with peak 1 (metrics::numeric_metrics); +inf for identical images
+  double ulp_max = 0, ulp_mean = 0;  // in the precision's IEEE format (binary16 / binary32); 0 at rgba8
+};
+
 struct CaseResult {
   std::string test_id;  // the test's path below the corpus root, without ".shader_test"
   Precision precision = Precision::fp32;
+  int lut_size = 0;  // the isl+ table size the case compiled with (the precision's default resolved)
+  select::CostModel cost_model = select::CostModel::passes;
   std::string target = "gl12";  // the machine the compiler targeted
   CaseStatus status = CaseStatus::error;
   CaseOutcome outcome = CaseOutcome::as_expected;  // set by the corpus runner
@@ -49,18 +85,38 @@ struct CaseResult {
   double metrics_milliseconds = 0;
   std::vector<std::string> artifacts;  // images written for a failure
   std::string reproduce;               // commands that reproduce the case from a shell
+  long long texture_bytes = 0;         // texture variables, lookup tables and copy scratch of one frame
+  long long framebuffer_bytes = 0;     // the colour framebuffer: width · height · 4 channels at the precision
+  std::optional<ExtraMetrics> extra;   // absent when the case could not be rendered
+  std::optional<WarmTiming> warm;      // when the runner times warm frames
+  // The label of an earlier configuration of the same test and precision whose compiled program is identical
+  // (a table size for a program without tables, a cost model that chose the same passes): the case was not
+  // rendered again, its figures are that configuration's. Empty for a case that ran.
+  std::string folded_into;
+
+  CaseConfiguration configuration() const { return {precision, lut_size, cost_model}; }
+};
+
+struct CaseRunnerOptions {
+  std::string artifact_directory;  // failure images are written below it (none when empty)
+  int warm_frames = 0;             // warm frames timed after the cold one (0: the cold frame only)
+  // Compile each configuration first and fold it into an earlier configuration of the same test and precision
+  // whose program is the same (CaseResult::folded_into), instead of rendering it again.
+  bool fold_identical_programs = false;
+  // Write reference.png, result.png and flip_heatmap.png (through the OCIO display transform) of every case
+  // below this folder, in TEST_ID.CONFIGURATION folders (none when empty): the sweep report's gallery.
+  std::string image_directory;
 };
 
 class CaseRunner {
  public:
-  // Creates the OSMesa context (throws gl::GlError when OSMesa cannot provide one). Failure images are
-  // written below `artifact_directory` (none when it is empty).
-  explicit CaseRunner(std::string artifact_directory = "");
+  // Creates the OSMesa context (throws gl::GlError when OSMesa cannot provide one).
+  explicit CaseRunner(CaseRunnerOptions options = {});
   ~CaseRunner();
   CaseRunner(const CaseRunner&) = delete;
   CaseRunner& operator=(const CaseRunner&) = delete;
 
-  CaseResult run(const testfile::TestFile& test, const std::string& test_id, Precision precision);
+  CaseResult run(const testfile::TestFile& test, const std::string& test_id, const CaseConfiguration& configuration);
 
  private:
   struct CachedReference {
@@ -69,14 +125,23 @@ class CaseRunner {
     double milliseconds = 0;
   };
   const CachedReference& reference_for(const testfile::TestFile& test);
+  CaseResult run_unfolded(const testfile::TestFile& test, const render::MultipassSettings& settings, CaseResult result);
   void write_artifacts(CaseResult& result, const image::Image& reference, const image::Image& test,
                        const CaseEvaluation& evaluation);
+  void write_gallery_images(CaseResult& result, const image::Image& reference, const image::Image& test,
+                            const CaseEvaluation& evaluation);
 
   gl::OffscreenContext context_;
   std::unique_ptr<metrics::FlipEvaluator> flip_;
-  std::string artifact_directory_;
+  CaseRunnerOptions options_;
   std::map<std::string, CachedReference> references_;  // by test path; the last few tests only
+  // For folding: the current test's compiled programs (as pass text, with the precision) and their results.
+  std::string folding_test_;
+  std::vector<std::pair<std::string, CaseResult>> programs_run_;
 };
+
+// The folder below CaseRunnerOptions::image_directory that holds a case's gallery images.
+std::string gallery_folder_name(const CaseResult& result);
 
 // The built-in textures only: conformance tests read no texture files (corpus/README.md).
 scene::TextureResolver builtin_textures_only();

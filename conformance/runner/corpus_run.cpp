@@ -37,7 +37,14 @@ std::variant<std::vector<CaseResult>, std::string> run_corpus(const CorpusRunOpt
   }
 
   std::vector<WorkItem> selected;
+  std::vector<int> lut_sizes = options.lut_sizes;
+  if (lut_sizes.empty()) lut_sizes.push_back(0);
+  std::vector<select::CostModel> cost_models = options.cost_models;
+  if (cost_models.empty()) cost_models.push_back(select::CostModel::passes);
   for (const CorpusEntry& entry : listing.entries) {
+    if (!options.test_ids.empty() &&
+        std::find(options.test_ids.begin(), options.test_ids.end(), entry.id) == options.test_ids.end())
+      continue;
     WorkItem item{entry.path, entry.id, {}};
     if (options.quick) {
       auto read = testfile::read_test_file(entry.path);
@@ -46,10 +53,16 @@ std::variant<std::vector<CaseResult>, std::string> run_corpus(const CorpusRunOpt
     }
     for (Precision precision : precisions) {
       std::string name = entry.id + "/" + std::string(precision_name(precision));
-      if (!filter || std::regex_search(name, *filter)) item.precisions.push_back(precision);
+      if (filter && !std::regex_search(name, *filter)) continue;
+      for (int lut_size : lut_sizes)
+        for (select::CostModel cost_model : cost_models)
+          item.configurations.push_back({precision, lut_size, cost_model});
     }
-    if (!item.precisions.empty()) selected.push_back(std::move(item));
+    if (!item.configurations.empty()) selected.push_back(std::move(item));
   }
+  for (const std::string& id : options.test_ids)
+    if (std::none_of(selected.begin(), selected.end(), [&](const WorkItem& item) { return item.id == id; }))
+      return "test '" + id + "': not in the corpus '" + options.corpus + "' (or not kept by --filter, --quick)";
   if (selected.empty()) return "no test of '" + options.corpus + "' matches (see --filter, --precision, --quick)";
 
   std::vector<WorkItem> items = std::move(selected);
@@ -65,7 +78,12 @@ std::variant<std::vector<CaseResult>, std::string> run_corpus(const CorpusRunOpt
   }
   if (items.empty()) return std::vector<CaseResult>{};  // more shards than tests: this one has none
 
-  CaseFunctionFactory factory = options.case_function ? options.case_function : case_runner_factory(options.artifacts);
+  CaseRunnerOptions runner_options;
+  runner_options.artifact_directory = options.artifacts;
+  runner_options.warm_frames = options.warm_frames;
+  runner_options.fold_identical_programs = options.fold_identical_programs;
+  runner_options.image_directory = options.image_directory;
+  CaseFunctionFactory factory = options.case_function ? options.case_function : case_runner_factory(runner_options);
   SupervisorOptions supervision;
   supervision.jobs = options.jobs;
   supervision.timeout_seconds = options.timeout_seconds;
@@ -95,7 +113,7 @@ std::variant<std::vector<CaseResult>, std::string> run_corpus(const CorpusRunOpt
   for (std::size_t i = 0; i < results.size(); ++i) {
     if (results[i].outcome != CaseOutcome::unexpected_failure) continue;
     const WorkItem& item = *item_by_id.at(results[i].test_id);
-    rerun_items.push_back({item.path, item.id, {results[i].precision}});
+    rerun_items.push_back({item.path, item.id, {results[i].configuration()}});
     rerun_indices.push_back(i);
   }
   if (rerun_items.empty()) return results;

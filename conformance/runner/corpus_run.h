@@ -21,8 +21,16 @@ namespace mpshade::conformance {
 struct CorpusRunOptions {
   std::string corpus = "corpus";
   std::string target = "gl12";
-  std::vector<Precision> precisions;            // empty: all three
+  std::vector<Precision> precisions;  // empty: all three
+  // The sweep's other axes: every precision runs at each table size and each cost model, in this order
+  // (empty: the precision's default table size; the `passes` model).
+  std::vector<int> lut_sizes;
+  std::vector<select::CostModel> cost_models;
+  int warm_frames = 0;                          // warm frames timed after each case's cold one
+  bool fold_identical_programs = false;         // CaseRunnerOptions::fold_identical_programs
+  std::string image_directory;                  // CaseRunnerOptions::image_directory
   std::string filter;                           // ECMAScript regex over "ID/PRECISION"; empty keeps every case
+  std::vector<std::string> test_ids;            // when not empty, only these tests (ids below the corpus root)
   bool quick = false;                           // only the tests marked quick
   std::string artifacts;                        // failure images are written below it (none when empty)
   int jobs = 1;                                 // worker processes

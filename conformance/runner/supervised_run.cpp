@@ -1,7 +1,7 @@
 // Supervised worker processes for conformance cases (see supervised_run.h).
 //
 // Protocol: a worker says "ready\n" once it is set up (or "fatal: MESSAGE" when it cannot be); then the
-// parent writes "ITEM FIRST\n" (run precisions FIRST… of work item ITEM) to the worker's command pipe, and
+// parent writes "ITEM FIRST\n" (run configurations FIRST… of work item ITEM) to the worker's command pipe, and
 // the worker answers one JSON line per case (case_report.h's case_json) on its result pipe. Closing the
 // command pipe tells a worker to exit. The parent learns of a crash from the end of the result pipe, and of
 // a hang from the time since the worker's last line.
@@ -42,10 +42,14 @@ bool write_all(int fd, const std::string& text) {
 }
 
 // A case result that the worker could not produce itself.
-CaseResult supervision_verdict(const WorkItem& item, Precision precision, CaseStatus status, std::string message) {
+CaseResult supervision_verdict(const WorkItem& item, const CaseConfiguration& configuration, CaseStatus status,
+                               std::string message) {
+  const Precision precision = configuration.precision;
   CaseResult result;
   result.test_id = item.id;
   result.precision = precision;
+  result.lut_size = configuration.lut_size != 0 ? configuration.lut_size : select::default_lut_size(precision);
+  result.cost_model = configuration.cost_model;
   result.status = status;
   result.message = std::move(message) + "\n";
   result.reproduce =
@@ -54,18 +58,19 @@ CaseResult supervision_verdict(const WorkItem& item, Precision precision, CaseSt
 }
 
 // One case in the worker, with exceptions turned into verdicts.
-CaseResult run_guarded(const CaseFunction& run_case, const WorkItem& item, Precision precision) {
+CaseResult run_guarded(const CaseFunction& run_case, const WorkItem& item, const CaseConfiguration& configuration) {
   try {
-    return run_case(item, precision);
+    return run_case(item, configuration);
   } catch (const std::bad_alloc&) {
-    return supervision_verdict(item, precision, CaseStatus::resource_error,
+    return supervision_verdict(item, configuration, CaseStatus::resource_error,
                                "the case ran out of memory (std::bad_alloc under the worker's memory limit; see "
                                "--memory-limit)");
   } catch (const InternalError& failure) {
-    return supervision_verdict(item, precision, CaseStatus::crash,
+    return supervision_verdict(item, configuration, CaseStatus::crash,
                                std::string("internal error of mpshade (a bug): ") + failure.what());
   } catch (const std::exception& failure) {
-    return supervision_verdict(item, precision, CaseStatus::error, std::string("the case threw: ") + failure.what());
+    return supervision_verdict(item, configuration, CaseStatus::error,
+                               std::string("the case threw: ") + failure.what());
   }
 }
 
@@ -102,8 +107,8 @@ CaseResult run_guarded(const CaseFunction& run_case, const WorkItem& item, Preci
     std::size_t item_index = 0, first = 0;
     if (std::sscanf(line, "%zu %zu", &item_index, &first) != 2 || item_index >= items.size()) break;
     const WorkItem& item = items[item_index];
-    for (std::size_t k = first; k < item.precisions.size(); ++k) {
-      CaseResult result = run_guarded(run_case, item, item.precisions[k]);
+    for (std::size_t k = first; k < item.configurations.size(); ++k) {
+      CaseResult result = run_guarded(run_case, item, item.configurations[k]);
       if (!write_all(result_fd, case_json(result).dump() + "\n")) ::_exit(5);
     }
   }
@@ -140,7 +145,7 @@ class Supervisor {
     std::size_t slots = 0;
     for (const WorkItem& item : items_) {
       first_slot_.push_back(slots);
-      slots += item.precisions.size();
+      slots += item.configurations.size();
       queue_.push_back({first_slot_.size() - 1, 0});
     }
     results_.resize(slots);
@@ -278,7 +283,7 @@ class Supervisor {
     }
     worker.last_heard = Clock::now();
     record(*worker.item, worker.next, std::move(result));
-    if (++worker.next == items_[*worker.item].precisions.size()) worker.item.reset();
+    if (++worker.next == items_[*worker.item].configurations.size()) worker.item.reset();
   }
 
   void record(std::size_t item, std::size_t precision_index, CaseResult result) {
@@ -300,7 +305,7 @@ class Supervisor {
     ::close(worker.result_fd);
     if (worker.item) {
       const WorkItem& item = items_[*worker.item];
-      Precision precision = item.precisions[worker.next];
+      const CaseConfiguration& configuration = item.configurations[worker.next];
       CaseStatus verdict = CaseStatus::crash;
       std::string cause = describe_exit(status, timed_out);
       if (timed_out) {
@@ -316,8 +321,8 @@ class Supervisor {
       } else {
         cause = "the worker process " + cause + " while running the case";
       }
-      record(*worker.item, worker.next, supervision_verdict(item, precision, verdict, cause));
-      if (worker.next + 1 < item.precisions.size()) queue_.push_front({*worker.item, worker.next + 1});
+      record(*worker.item, worker.next, supervision_verdict(item, configuration, verdict, cause));
+      if (worker.next + 1 < item.configurations.size()) queue_.push_front({*worker.item, worker.next + 1});
     } else if (!worker.ready && fatal_.empty()) {
       // Dying before it could take work would repeat in every replacement: the run cannot go on.
       fatal_ = "a worker process " + describe_exit(status, false) + " before it was ready";
@@ -386,23 +391,26 @@ std::variant<std::vector<CaseResult>, std::string> run_supervised(const std::vec
   return outcome;
 }
 
-CaseFunctionFactory case_runner_factory(std::string artifact_directory) {
-  return [artifact_directory]() -> CaseFunction {
-    auto runner = std::make_shared<CaseRunner>(artifact_directory);
-    // The file of the item being run, read once for all its precisions.
+CaseFunctionFactory case_runner_factory(CaseRunnerOptions runner_options) {
+  return [runner_options]() -> CaseFunction {
+    auto runner = std::make_shared<CaseRunner>(runner_options);
+    // The file of the item being run, read once for all its configurations.
     auto current = std::make_shared<std::pair<std::string, std::variant<testfile::TestFile, testfile::ReadFailure>>>();
-    return [runner, current](const WorkItem& item, Precision precision) {
+    return [runner, current](const WorkItem& item, const CaseConfiguration& configuration) {
       if (current->first != item.path || current->first.empty())
         *current = {item.path, testfile::read_test_file(item.path)};
       if (const auto* failure = std::get_if<testfile::ReadFailure>(&current->second)) {
         CaseResult result;
         result.test_id = item.id;
-        result.precision = precision;
+        result.precision = configuration.precision;
+        result.lut_size =
+            configuration.lut_size != 0 ? configuration.lut_size : select::default_lut_size(configuration.precision);
+        result.cost_model = configuration.cost_model;
         result.status = CaseStatus::error;
         result.message = failure->render();
         return result;
       }
-      return runner->run(std::get<testfile::TestFile>(current->second), item.id, precision);
+      return runner->run(std::get<testfile::TestFile>(current->second), item.id, configuration);
     };
   };
 }

@@ -21,16 +21,17 @@
 
 namespace mpshade::conformance {
 
-// One test of the corpus and the precisions to run it at; a worker runs them in this order.
+// One test of the corpus and the configurations (precisions, for conform) to run it at; a worker runs them in
+// this order.
 struct WorkItem {
   std::string path;  // the test file
   std::string id;    // its id below the corpus root (corpus_index.h)
-  std::vector<Precision> precisions;
+  std::vector<CaseConfiguration> configurations;
 };
 
 // Runs one case in a worker process. Exceptions are verdicts: std::bad_alloc is `resource-error`,
 // InternalError `crash`, anything else `error`; all name the exception's message.
-using CaseFunction = std::function<CaseResult(const WorkItem& item, Precision precision)>;
+using CaseFunction = std::function<CaseResult(const WorkItem& item, const CaseConfiguration& configuration)>;
 // Called once in each worker, after the fork, to make that worker's case function (and its GL context).
 using CaseFunctionFactory = std::function<CaseFunction()>;
 
@@ -43,14 +44,13 @@ struct SupervisorOptions {
   std::function<void(const CaseResult& result, std::size_t done, std::size_t total)> on_result;
 };
 
-// Runs every case of `items`; results in item order, each item's in its precisions' order. Fails (with a
+// Runs every case of `items`; results in item order, each item's in its configurations' order. Fails (with a
 // message) only when no worker can be started or a worker cannot set itself up (no GL context).
 std::variant<std::vector<CaseResult>, std::string> run_supervised(const std::vector<WorkItem>& items,
                                                                   const CaseFunctionFactory& make_case_function,
                                                                   const SupervisorOptions& options);
 
-// The product's case function: a CaseRunner (failure images below `artifact_directory` when not empty) that
-// reads each test file once per item.
-CaseFunctionFactory case_runner_factory(std::string artifact_directory);
+// The product's case function: a CaseRunner with these options that reads each test file once per item.
+CaseFunctionFactory case_runner_factory(CaseRunnerOptions runner_options);
 
 }  // namespace mpshade::conformance

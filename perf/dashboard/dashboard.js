@@ -1,52 +1,21 @@
 // The mpshade perf dashboard: builds every chart and table from window.MPSHADE_PERF (data.js, written by
-// `mpshade perf dashboard`) with Chart.js, then checks that every chart drew something and writes the outcome
-// into #status (data-state ok/failed, data-charts, data-drawn, data-errors), which the headless test reads.
+// `mpshade perf dashboard`) with Chart.js; reports/page/page_common.js checks that every chart drew something.
 "use strict";
 (function () {
-  const errors = [];
-  window.addEventListener("error", (event) => errors.push(String(event.message)));
-  const consoleError = console.error;
-  console.error = (...parts) => {
-    errors.push(parts.map(String).join(" "));
-    consoleError.apply(console, parts);
-  };
   const data = window.MPSHADE_PERF;
   const precisions = ["rgba8", "fp16", "fp32"];
   const palette = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
                    "#bcbd22", "#17becf", "#393b79", "#637939"];
   const seriesPerChart = 8;
-  const charts = [];
-  Chart.defaults.animation = false;
-  Chart.defaults.font.size = 10;
-
-  function element(tag, attributes, text) {
-    const node = document.createElement(tag);
-    for (const [name, value] of Object.entries(attributes || {})) node.setAttribute(name, value);
-    if (text !== undefined) node.textContent = text;
-    return node;
-  }
-  function format(value) {
-    if (value === null || value === undefined) return "";
-    const magnitude = Math.abs(value);
-    if (value === 0 || (magnitude >= 1e-3 && magnitude < 1e7)) return Number(value.toPrecision(4)).toString();
-    return value.toExponential(3);
+  const {element, format, table} = window.MpshadePage;
+  function addChart(container, title, config, flagged) {
+    window.MpshadePage.addChart(container, title, config, {flagged: flagged});
   }
   function transparent(colour) { return colour + "33"; }
   const runsById = new Map(data.runs.map((run) => [run.id, run]));
   function runLabel(id) {
     const run = runsById.get(id);
     return "#" + id + " " + (run ? run.commit.slice(0, 10) : "");
-  }
-
-  // A chart in a card of `container`; flagged cards get a red border.
-  function addChart(container, title, config, flagged) {
-    const card = element("div", {class: "chart" + (flagged ? " flagged" : "")});
-    card.appendChild(element("h3", {}, title));
-    const canvas = element("canvas", {width: "460", height: "240"});
-    card.appendChild(canvas);
-    container.appendChild(card);
-    config.options = Object.assign({responsive: false, animation: false}, config.options || {});
-    charts.push({canvas: canvas, chart: new Chart(canvas, config), title: title});
   }
 
   function nameParts(name) { return name.split("/"); }
@@ -150,22 +119,6 @@
     }
   }
 
-  function table(headers, rows, rowClass) {
-    const node = element("table");
-    const head = element("tr");
-    for (const header of headers) head.appendChild(element("th", {}, header));
-    node.appendChild(head);
-    rows.forEach((row, index) => {
-      const line = element("tr", rowClass ? {class: rowClass(index)} : {});
-      for (const cell of row) {
-        const isNumber = typeof cell === "number";
-        line.appendChild(element("td", isNumber ? {class: "number"} : {}, isNumber ? format(cell) : String(cell)));
-      }
-      node.appendChild(line);
-    });
-    return node;
-  }
-
   function checkSection() {
     const body = document.getElementById("check-body");
     const check = data.latest_check;
@@ -219,29 +172,7 @@
         data.runs.slice().reverse().map((r) => ["#" + r.id, r.commit, r.date, r.machine, r.build, r.files])));
   }
 
-  function finish() {
-    let drawn = 0;
-    for (const entry of charts) {
-      const context = entry.canvas.getContext("2d");
-      const pixels = context.getImageData(0, 0, entry.canvas.width, entry.canvas.height).data;
-      let painted = false;
-      for (let i = 3; i < pixels.length; i += 4) {
-        if (pixels[i] !== 0) { painted = true; break; }
-      }
-      if (painted) drawn++;
-      else errors.push("chart not drawn: " + entry.title);
-    }
-    const status = document.getElementById("status");
-    status.dataset.charts = String(charts.length);
-    status.dataset.drawn = String(drawn);
-    status.dataset.errors = String(errors.length);
-    const ok = errors.length === 0 && drawn === charts.length && charts.length > 0;
-    status.dataset.state = ok ? "ok" : "failed";
-    status.textContent = (ok ? "ok: " : "FAILED: ") + drawn + " of " + charts.length + " charts drawn" +
-                         (errors.length ? "; errors: " + errors.join(" | ") : "");
-  }
-
-  try {
+  window.MpshadePage.run(() => {
     document.getElementById("generated").textContent =
         "Generated " + data.generated + " from " + data.database + ": " + data.runs.length + " run(s).";
     checkSection();
@@ -250,8 +181,5 @@
     trendCharts(document.getElementById("summary-charts"), data.series.filter((s) => s.kind === "summary"));
     passCountSection();
     runsSection();
-  } catch (failure) {
-    errors.push(String(failure && failure.stack ? failure.stack : failure));
-  }
-  window.requestAnimationFrame(() => setTimeout(finish, 0));
+  });
 })();

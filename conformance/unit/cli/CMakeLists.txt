@@ -67,3 +67,15 @@ add_test(NAME perf.dashboard_in_chromium
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/perf_test.sh $<TARGET_FILE:mpshade> perf-dashboard-draws-every-chart-in-chromium
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(perf.dashboard_in_chromium PROPERTIES LABELS "nightly;perf")
+# mpshade sweep (issue 20): configurations, folding, the advisor, the report folder, reproducibility, errors.
+foreach(case sweep-configurations-fold-and-advise sweep-same-command-same-numbers sweep-usage-errors-exit-2-with-hint
+             sweep-input-errors-exit-1-naming-the-input)
+  add_test(NAME cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:mpshade> ${case}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.${case} PROPERTIES LABELS "unit;cli;sweep")
+endforeach()
+# Headless Chromium takes seconds and depends on the browser: nightly.
+add_test(NAME sweep.report_in_chromium
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:mpshade> sweep-page-draws-every-chart-in-chromium
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(sweep.report_in_chromium PROPERTIES LABELS "nightly;sweep")

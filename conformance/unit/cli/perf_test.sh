@@ -253,11 +253,11 @@ case "$case_name" in
     record "$work/a.json"; record "$work/b.json"
     run perf dashboard --db "$db" -o "$work/site"
     [[ $status -eq 0 ]] || fail "dashboard exited $status"
-    for file in index.html dashboard.js dashboard.css data.js chart.min.js; do
+    for file in index.html dashboard.js dashboard.css page_common.js page_common.css data.js chart.min.js; do
       [[ -s $work/site/$file ]] || fail "$file not written"
     done
     # No network assets: every src and href is a file beside the page or an anchor.
-    if grep -oE '(src|href)="[^"]*"' "$work/site/index.html" | grep -vE '="(#[a-z-]*|[a-z.]+\.(js|css))"'; then
+    if grep -oE '(src|href)="[^"]*"' "$work/site/index.html" | grep -vE '="(#[a-z-]*|[a-z_.]+\.(js|css))"'; then
       fail "the page refers to something that is not beside it"
     fi
     grep -q '"regressions":\[2\]' "$work/site/data.js" || fail "data.js does not flag run 2's regression"
@@ -277,22 +277,8 @@ case "$case_name" in
     record "$work/b.json" "$work/fewer.json"
     run perf dashboard --db "$db" -o "$work/site"
     [[ $status -eq 0 ]] || fail "dashboard exited $status"
-    chromium=(chromium --headless --no-sandbox --disable-gpu --allow-file-access-from-files
-              --user-data-dir="$work/chromium-profile" --virtual-time-budget=10000)
-    "${chromium[@]}" --enable-logging=stderr --v=0 --dump-dom "file://$work/site/index.html" \
-      >"$work/dom.html" 2>"$work/chromium.log"
-    grep -o '<div id="status"[^>]*>[^<]*' "$work/dom.html" >"$out" || fail "no status in the page: $(head -c 2000 "$work/chromium.log")"
-    grep -q 'data-state="ok"' "$out" || fail "the page reports a failure: $(cat "$out")"
-    # The page logs nothing itself, so any console message (Chromium writes them as "INFO:CONSOLE…" lines,
-    # without their level) is a failure; the page also counts console.error calls into data-errors.
-    if grep -qE 'CONSOLE|Uncaught' "$work/chromium.log"; then
-      fail "console messages: $(grep -E 'CONSOLE|Uncaught' "$work/chromium.log" | head -n 5)"
-    fi
-    charts=$(sed -n 's/.*data-charts="\([0-9]*\)".*/\1/p' "$out")
-    [[ ${charts:-0} -ge 4 ]] || fail "only ${charts:-0} charts"
-    "${chromium[@]}" --hide-scrollbars --window-size=1400,2400 --screenshot="$work/dashboard.png" \
-      "file://$work/site/index.html" >/dev/null 2>&1
-    [[ $(stat -c %s "$work/dashboard.png" 2>/dev/null || echo 0) -gt 20000 ]] || fail "no screenshot written"
+    source "$(dirname "$0")/page_in_chromium.sh"
+    check_page_in_chromium "$work/site/index.html" 4 "$work/dashboard.png"
     if [[ -n ${MPSHADE_DASHBOARD_SCREENSHOT:-} ]]; then cp "$work/dashboard.png" "$MPSHADE_DASHBOARD_SCREENSHOT"; fi ;;
   *)
     fail "unknown case $case_name" ;;

@@ -29,7 +29,8 @@ WorkItem item(const std::string& id) { return {id + ".shader_test", id, {Precisi
 // Misbehaves when the test id says so; a pass otherwise.
 CaseFunctionFactory misbehaving_cases() {
   return [] {
-    return [](const WorkItem& work, Precision precision) -> CaseResult {
+    return [](const WorkItem& work, const CaseConfiguration& configuration) -> CaseResult {
+      const Precision precision = configuration.precision;
       const bool at_fp32 = precision == Precision::fp32;
       if (work.id == "bad/segfault" && at_fp32) ::raise(SIGSEGV);
       if (work.id == "bad/abort") std::abort();
@@ -152,7 +153,8 @@ TEST(CorpusRun, RerunsTellFlakesFromFailuresAndTheBaselineDecidesTheRest) {
   ASSERT_TRUE(std::holds_alternative<Baseline>(parsed));
   options.baseline = std::get<Baseline>(parsed);
   options.case_function = [flaky_marker] {
-    return [flaky_marker](const WorkItem& work, Precision precision) {
+    return [flaky_marker](const WorkItem& work, const CaseConfiguration& configuration) {
+      const Precision precision = configuration.precision;
       CaseResult result;
       result.test_id = work.id;
       result.precision = precision;
