@@ -27,8 +27,10 @@ std::string number(double value) {
 
 std::string percent(double part, double whole) {
   if (whole <= 0) return "–";
+  // Whole percents, one decimal below 10 % (so that 10 of 2157 does not read as 0 %).
+  const double value = 100.0 * part / whole;
   char text[32];
-  std::snprintf(text, sizeof text, "%.0f %%", 100.0 * part / whole);
+  std::snprintf(text, sizeof text, std::fabs(value) < 10 && value != 0 ? "%.1f %%" : "%.0f %%", value);
   return text;
 }
 

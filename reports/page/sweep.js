@@ -6,7 +6,12 @@
   const precisions = ["rgba8", "fp16", "fp32"];
   const colours = {rgba8: "#d62728", fp16: "#ff7f0e", fp32: "#1f77b4"};
   const {element, format, addChart, table} = window.MpshadePage;
-  function percent(part, whole) { return whole > 0 ? (100 * part / whole).toFixed(0) + " %" : "–"; }
+  // Whole percents, one decimal below 10 % (so that 10 of 2157 does not read as 0 %).
+  function percent(part, whole) {
+    if (!(whole > 0)) return "–";
+    const value = 100 * part / whole;
+    return value.toFixed(Math.abs(value) < 10 && value !== 0 ? 1 : 0) + " %";
+  }
   // Points that ran (not folded) with finite error and time.
   function plotted(point) {
     return point.rendered && !point.folded_into && point.flip_mean !== null && point.time_ms !== null;
@@ -168,10 +173,13 @@
       const chosen = test.cheapest !== null ? test.points[test.cheapest] : null;
       const fp32 = test.fp32 !== null ? test.points[test.fp32] : null;
       return [test.test, chosen ? chosen.label : "none adequate", chosen ? chosen.flip_mean : "",
-              chosen ? chosen.time_ms : "", fp32 ? fp32.time_ms : "", test.pareto.map((i) => test.points[i].label).join("; ")];
+              chosen ? chosen.time_ms : "", chosen ? chosen.passes : "", chosen ? chosen.pixels_filled / 1e6 : "",
+              chosen ? chosen.memory_bytes : "", fp32 ? fp32.time_ms : "", fp32 ? fp32.memory_bytes : "",
+              test.pareto.map((i) => test.points[i].label).join("; ")];
     });
     document.getElementById("choices-table").appendChild(table(
-        ["test", "cheapest adequate", "its FLIP mean", "its time (ms)", "fp32 time (ms)", "Pareto front"], rows));
+        ["test", "cheapest adequate", "its FLIP mean", "its time (ms)", "passes", "MPix filled", "memory (bytes)",
+         "fp32 time (ms)", "fp32 memory (bytes)", "Pareto front"], rows));
   }
 
   window.MpshadePage.run(() => {
