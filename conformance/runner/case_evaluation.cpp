@@ -89,6 +89,7 @@ CaseEvaluation evaluate_case(const image::Image& reference, const image::Image& 
   evaluation.metrics[testfile::Metric::max_abs] = numeric.max_abs;
   evaluation.metrics[testfile::Metric::mean_abs] = numeric.mean_abs;
   evaluation.metrics[testfile::Metric::rmse] = numeric.rmse;
+  evaluation.psnr = numeric.psnr;
   evaluation.metrics[testfile::Metric::flip_mean] = metrics::summarize(evaluation.flip_map).mean;
   evaluation.metrics[testfile::Metric::stored_max_abs] = stored.max_abs;
   evaluation.census = metrics::non_finite_census(reference, test);

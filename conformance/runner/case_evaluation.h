@@ -42,6 +42,7 @@ struct CaseEvaluation {
   CaseStatus status = CaseStatus::pass;
   std::map<testfile::Metric, double> metrics;  // every metric, bounded or not
   metrics::NonFiniteCensus census;
+  double psnr = 0;          // dB with peak 1 (metrics::numeric_metrics), reported, never bounded
   metrics::Plane flip_map;  // LDR-FLIP per pixel, for the heatmap of a failure
   std::string explanation;  // for a failure: each violated bound with its value; empty otherwise
 };

@@ -51,7 +51,7 @@ ExtraMetrics extra_metrics(const image::Image& reference, const image::Image& te
   ExtraMetrics extra;
   for (double value : evaluation.flip_map.values)
     if (std::isfinite(value)) extra.flip_max = std::max(extra.flip_max, value);
-  extra.psnr = metrics::numeric_metrics(reference, test).psnr;
+  extra.psnr = evaluation.psnr;
   if (precision != Precision::rgba8) {
     metrics::UlpMetrics ulp = metrics::ulp_metrics(
         reference, test,
