@@ -39,6 +39,7 @@ struct SweepOptions {
   std::string precision_list, lut_size_list, cost_model_list, target_list;
   std::string budget;
   int repetitions = 5;
+  double time_tolerance = 0.05;
   std::string from;
   std::string output;
   int worst = 10;
@@ -230,6 +231,7 @@ int run_sweep(const SweepOptions& options) {
     if (const auto* problem = std::get_if<std::string>(&parsed)) return usage("--targets: " + *problem);
   }
   reports::AdvisorSettings advisor;
+  advisor.time_tolerance = options.time_tolerance;
   if (!options.budget.empty()) {
     auto parsed = reports::parse_budget(options.budget);
     if (const auto* problem = std::get_if<std::string>(&parsed)) return usage("--budget: " + *problem);
@@ -248,6 +250,7 @@ int run_sweep(const SweepOptions& options) {
   report.provenance.command = command_line();
   report.provenance.started = utc_now();
   report.budget = reports::budget_text(advisor.budget);
+  report.time_tolerance = advisor.time_tolerance;
   std::string corpus = corpus_options.corpus;
   auto start = std::chrono::steady_clock::now();
   std::vector<conformance::CaseResult> results;
@@ -294,6 +297,7 @@ int run_sweep(const SweepOptions& options) {
   recorded["targets"] = options.target_list.empty() ? corpus_options.target : options.target_list;
   recorded["budget"] = report.budget;
   recorded["repetitions"] = options.repetitions;
+  recorded["time_tolerance"] = options.time_tolerance;
   recorded["filter"] = corpus_options.filter;
   recorded["quick"] = corpus_options.quick;
   recorded["jobs"] = corpus_options.jobs;
@@ -336,8 +340,8 @@ int run_sweep(const SweepOptions& options) {
   report.provenance.load_average = load_average();
   probe_gl(report);
 
-  const std::string markdown =
-      reports::sweep_markdown(sweep, corpus) + reports::advice_markdown(report.advice, report.budget);
+  const std::string markdown = reports::sweep_markdown(sweep, corpus) +
+                               reports::advice_markdown(report.advice, report.budget, advisor.time_tolerance);
   if (!write_text_file_atomically(staged / "precision_sweep.md", markdown) ||
       !write_text_file_atomically(staged / "precision_sweep.json", reports::sweep_json(sweep, corpus).dump(1) + "\n"))
     return abandon("-o '" + options.output + "': cannot write the report files into " + staged.string());
@@ -347,7 +351,7 @@ int run_sweep(const SweepOptions& options) {
 
   // The headline table and the advice on stdout.
   std::fputs(markdown.substr(0, markdown.find("\n## Per category")).c_str(), stdout);
-  std::fputs(reports::advice_markdown(report.advice, report.budget).c_str(), stdout);
+  std::fputs(reports::advice_markdown(report.advice, report.budget, advisor.time_tolerance).c_str(), stdout);
   std::printf("\n%zu cases of %zu tests in %.1f s (load average %s); wrote %s\n", report.results.size(),
               report.advice.tests.size(), report.provenance.wall_seconds, report.provenance.load_average.c_str(),
               (target / "index.html").c_str());
@@ -397,6 +401,13 @@ Command add_sweep_command(CLI::App& parent) {
   app->add_option("--repetitions", options->repetitions, "Warm frames timed per case after the cold one")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
+  app->add_option("--time-tolerance", options->time_tolerance,
+                  "Times within this fraction of the fastest adequate configuration count as equal; among them the "
+                  "lowest precision is the cheapest (a huge value, 1e9, picks by precision, passes and memory alone, "
+                  "independent of timing noise)")
+      ->check(CLI::Range(0.0, 1e9))
+      ->capture_default_str()
+      ->type_name("F");
   app->add_option("--from", options->from, "Summarise this `mpshade conform --json` file instead of running")
       ->type_name("RESULTS.json");
   app->add_option("--worst", options->worst, "Cases listed per precision under 'largest losses' (Markdown)")

@@ -137,6 +137,7 @@ nlohmann::json sweep_report_json(const SweepReport& report) {
                         {"started", provenance.started},          {"wall_seconds", provenance.wall_seconds},
                         {"load_average", provenance.load_average}};
   json["budget"] = report.budget;
+  json["time_tolerance"] = report.time_tolerance;
   nlohmann::json categories = nlohmann::json::array();
   for (const CategoryAdvice& category : report.advice.categories)
     categories.push_back({{"category", category.category},
@@ -218,12 +219,15 @@ std::string sweep_csv(const SweepReport& report) {
   return csv;
 }
 
-std::string advice_markdown(const SweepAdvice& advice, const std::string& budget) {
-  std::string text = "\n## Cheapest adequate precision\n\nAdequate: meets " + budget +
-                     ". Cheapest: the fastest adequate configuration (warm frames), the lowest precision among those "
-                     "within 5 % of it. Saved: time and memory of the choice against always fp32, over the tests "
-                     "with a choice.\n\n| category | tests | rgba8 | fp16 | fp32 | none adequate | time saved | "
-                     "memory saved |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+std::string advice_markdown(const SweepAdvice& advice, const std::string& budget, double time_tolerance) {
+  std::string text =
+      "\n## Cheapest adequate precision\n\nAdequate: meets " + budget +
+      ". Cheapest: the fastest adequate configuration (warm frames), the lowest precision among those "
+      "within " +
+      (time_tolerance >= 1e6 ? std::string("any factor (timings ignored)") : percent(time_tolerance, 1)) +
+      " of it. Saved: time and memory of the choice against always fp32, over the tests "
+      "with a choice.\n\n| category | tests | rgba8 | fp16 | fp32 | none adequate | time saved | "
+      "memory saved |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const CategoryAdvice& category : advice.categories) {
     auto share = [&](int count) { return std::to_string(count) + " (" + percent(count, category.tests) + ")"; };
     text += "| " + category.category + " | " + std::to_string(category.tests) + " | " +

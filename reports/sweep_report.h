@@ -54,7 +54,8 @@ std::vector<GalleryEntry> worst_offenders(const SweepAdvice& advice, int count);
 
 struct SweepReport {
   SweepProvenance provenance;
-  std::string budget;  // budget_text
+  std::string budget;            // budget_text
+  double time_tolerance = 0.05;  // AdvisorSettings::time_tolerance
   std::vector<conformance::CaseResult> results;
   SweepAdvice advice;
   std::vector<ExtremesRow> extremes;
@@ -66,7 +67,7 @@ nlohmann::json sweep_report_json(const SweepReport& report);
 // One row per test × configuration: the configuration, whether folded, status, every error and cost figure.
 std::string sweep_csv(const SweepReport& report);
 // The advice as Markdown (per category shares and savings), appended to precision_sweep.md.
-std::string advice_markdown(const SweepAdvice& advice, const std::string& budget);
+std::string advice_markdown(const SweepAdvice& advice, const std::string& budget, double time_tolerance);
 
 // Whether a file or folder of this name is one a report folder holds (the page's files, the data, the Markdown,
 // images/): a folder holding anything else is never replaced by a report.

@@ -36,7 +36,8 @@
   function advice() {
     document.getElementById("advice-explain").textContent =
         "Adequate: meets " + data.budget + " (a declared divergence is not adequate under the tests' own bounds). " +
-        "Cheapest: the fastest adequate configuration by median warm-frame time; among those within 5 % of it, the " +
+        "Cheapest: the fastest adequate configuration by median warm-frame time; among those within " +
+        (data.time_tolerance >= 1e6 ? "any factor (timings ignored)" : percent(data.time_tolerance, 1)) + " of it, the " +
         "lowest precision, then the fewest passes, then the least memory. Saved: summed time and memory " +
         "(texture variables, tables and the colour framebuffer) of each test's choice against its first fp32 " +
         "configuration.";

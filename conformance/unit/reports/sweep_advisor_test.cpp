@@ -125,6 +125,10 @@ TEST(SweepAdvisor, CheapestIsTheFastestAdequateAndTheLowestPrecisionWithinTheTol
   EXPECT_EQ(cheapest_adequate(points, 0.05), 2u);
   // With 20 %: up to 1.08, all three; the lowest precision, rgba8, wins.
   EXPECT_EQ(cheapest_adequate(points, 0.20), 0u);
+  // A huge tolerance ignores timings: the lowest adequate precision, even were it 1000 times slower.
+  points[0].time_ms = 900;
+  EXPECT_EQ(cheapest_adequate(points, 1e9), 0u);
+  points[0].time_ms = 1.04;
   // rgba8 inadequate: of fp16 and fp32 (both within 20 %), fp16.
   points[0].adequate = false;
   EXPECT_EQ(cheapest_adequate(points, 0.20), 1u);
