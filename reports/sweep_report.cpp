@@ -109,6 +109,7 @@ std::vector<GalleryEntry> worst_offenders(const SweepAdvice& advice, int count) 
     const ConfigurationPoint* worst = nullptr;
     for (const ConfigurationPoint& point : test.points)
       if (point.rendered && point.folded_into.empty() && std::isfinite(point.flip_mean) &&
+          point.status != conformance::CaseStatus::expected_divergence &&
           (!worst || point.flip_mean > worst->flip_mean))
         worst = &point;
     if (!worst) continue;

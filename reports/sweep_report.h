@@ -49,7 +49,8 @@ struct GalleryEntry {
   std::string reference_png, result_png, heatmap_png;  // empty when the images could not be written
 };
 
-// The worst offenders: per test its highest-FLIP configuration that ran (not folded), the `count` highest.
+// The worst offenders: per test its highest-FLIP configuration that ran (not folded) and is not a declared
+// divergence (those are known and shown in the extremes table), the `count` highest.
 std::vector<GalleryEntry> worst_offenders(const SweepAdvice& advice, int count);
 
 struct SweepReport {

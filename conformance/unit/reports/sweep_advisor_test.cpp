@@ -179,11 +179,15 @@ TEST(SweepAdvisor, CategorySharesAndSavingsAgainstFp32) {
 TEST(SweepAdvisor, WorstOffendersOnePerTestHighestFirstFoldedSkipped) {
   CaseResult folded = result("a/p", Precision::rgba8, 0.9, 1, 3, CaseStatus::pass, 1024);
   folded.folded_into = "rgba8 lut 256 passes";
-  std::vector<CaseResult> results = {result("a/p", Precision::rgba8, 0.2, 1), folded,
-                                     result("a/p", Precision::fp32, 0.0, 1), result("a/q", Precision::fp16, 0.3, 1),
-                                     result("a/r", Precision::fp16, 0.1, 1)};
+  std::vector<CaseResult> results = {result("a/p", Precision::rgba8, 0.2, 1),
+                                     folded,
+                                     result("a/p", Precision::fp32, 0.0, 1),
+                                     result("a/q", Precision::fp16, 0.3, 1),
+                                     result("a/r", Precision::fp16, 0.1, 1),
+                                     result("a/s", Precision::rgba8, 0.99, 1, 3, CaseStatus::expected_divergence)};
   std::vector<GalleryEntry> worst = worst_offenders(advise(results, AdvisorSettings{}), 2);
-  // Per test the worst that ran: a/p 0.2 (the folded 0.9 is not a run), a/q 0.3, a/r 0.1; the two highest.
+  // Per test the worst that ran: a/p 0.2 (the folded 0.9 is not a run), a/q 0.3, a/r 0.1, a/s none (its 0.99 is
+  // a declared divergence); the two highest.
   ASSERT_EQ(worst.size(), 2u);
   EXPECT_EQ(worst[0].test_id, "a/q");
   EXPECT_EQ(worst[1].test_id, "a/p");
