@@ -182,7 +182,9 @@ nlohmann::json sweep_report_json(const SweepReport& report) {
     for (std::size_t i = 0; i < all_precisions.size() && i < row.measured.size(); ++i) {
       double expected = ieee_expectation(all_precisions[i], row.written, row.additive);
       double measured = row.measured[i];
-      bool same = (std::isnan(expected) && std::isnan(measured)) || expected == measured;
+      // The GL reads back binary32: the expectation is compared as binary32 too (128/255 is not a float).
+      bool same = (std::isnan(expected) && std::isnan(measured)) ||
+                  static_cast<float>(expected) == static_cast<float>(measured);
       // Non-finite values as text: JSON has no NaN or infinity, and the table must show them.
       per_precision.push_back({{"precision", std::string(precision_name(all_precisions[i]))},
                                {"measured", number(measured)},
