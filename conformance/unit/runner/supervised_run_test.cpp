@@ -127,7 +127,16 @@ TEST(SupervisedRun, WorkersAreReusedAcrossCases) {
   for (int i = 0; i < 6; ++i) items.push_back(item("good/" + std::to_string(i)));
   SupervisorOptions options;
   options.jobs = 2;
-  auto results = std::get<std::vector<CaseResult>>(run_supervised(items, misbehaving_cases(), options));
+  // Each case takes 20 ms, so that the second worker is ready before the first has run everything (trivial
+  // cases on a loaded machine let one worker take all twelve, and the test failed without a fault).
+  CaseFunctionFactory slow_cases = [] {
+    CaseFunction run_case = misbehaving_cases()();
+    return [run_case](const WorkItem& work, const CaseConfiguration& configuration) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      return run_case(work, configuration);
+    };
+  };
+  auto results = std::get<std::vector<CaseResult>>(run_supervised(items, slow_cases, options));
   std::set<std::string> processes;
   for (const CaseResult& result : results) processes.insert(result.message);
   EXPECT_EQ(processes.size(), 2u);  // two workers for twelve cases: one GL context each, not one per case
