@@ -29,7 +29,8 @@ WorkItem item(const std::string& id) { return {id + ".shader_test", id, {Precisi
 // Misbehaves when the test id says so; a pass otherwise.
 CaseFunctionFactory misbehaving_cases() {
   return [] {
-    return [](const WorkItem& work, Precision precision) -> CaseResult {
+    return [](const WorkItem& work, const CaseConfiguration& configuration) -> CaseResult {
+      const Precision precision = configuration.precision;
       const bool at_fp32 = precision == Precision::fp32;
       if (work.id == "bad/segfault" && at_fp32) ::raise(SIGSEGV);
       if (work.id == "bad/abort") std::abort();
@@ -126,7 +127,16 @@ TEST(SupervisedRun, WorkersAreReusedAcrossCases) {
   for (int i = 0; i < 6; ++i) items.push_back(item("good/" + std::to_string(i)));
   SupervisorOptions options;
   options.jobs = 2;
-  auto results = std::get<std::vector<CaseResult>>(run_supervised(items, misbehaving_cases(), options));
+  // Each case takes 20 ms, so that the second worker is ready before the first has run everything (trivial
+  // cases on a loaded machine let one worker take all twelve, and the test failed without a fault).
+  CaseFunctionFactory slow_cases = [] {
+    CaseFunction run_case = misbehaving_cases()();
+    return [run_case](const WorkItem& work, const CaseConfiguration& configuration) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      return run_case(work, configuration);
+    };
+  };
+  auto results = std::get<std::vector<CaseResult>>(run_supervised(items, slow_cases, options));
   std::set<std::string> processes;
   for (const CaseResult& result : results) processes.insert(result.message);
   // At most two workers for all the cases: one GL context each, not one per case. Work is handed out as workers
@@ -156,7 +166,8 @@ TEST(CorpusRun, RerunsTellFlakesFromFailuresAndTheBaselineDecidesTheRest) {
   ASSERT_TRUE(std::holds_alternative<Baseline>(parsed));
   options.baseline = std::get<Baseline>(parsed);
   options.case_function = [flaky_marker] {
-    return [flaky_marker](const WorkItem& work, Precision precision) {
+    return [flaky_marker](const WorkItem& work, const CaseConfiguration& configuration) {
+      const Precision precision = configuration.precision;
       CaseResult result;
       result.test_id = work.id;
       result.precision = precision;
