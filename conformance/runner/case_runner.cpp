@@ -6,8 +6,8 @@
 
 #include "conformance/metrics/heatmap.h"
 #include "core/image/exr_file.h"
-#include "core/render/multipass_render.h"
 #include "core/image/image_io.h"
+#include "core/render/multipass_render.h"
 #include "core/support/quantiles.h"
 #include "core/support/user_error.h"
 #include "refrender/pass_simulator.h"
@@ -95,7 +95,6 @@ WarmTiming warm_timing(const std::vector<gl::FrameStatistics>& frames) {
   timing.gpu_median = quantiles_of(gpu).median;
   return timing;
 }
-
 
 }  // namespace
 
