@@ -14,6 +14,7 @@
 #include "conformance/runner/case_report.h"
 #include "conformance/runner/corpus_run.h"
 #include "conformance/runner/run_comparison.h"
+#include "core/support/internal_error.h"
 #include "core/support/output_file.h"
 
 namespace mpshade::cli {
@@ -136,16 +137,18 @@ int run_conform(const ConformOptions& options) {
   }
   std::fputs(findings.c_str(), stderr);
   std::fputs(conformance::summary_table(results).c_str(), stdout);
+  // Compared once, for the table and for --compare-json (which requires --compare).
+  std::optional<conformance::RunComparison> comparison;
   if (earlier) {
-    conformance::RunComparison comparison = conformance::compare_runs(earlier->cases, results, options.drift);
-    std::fputs(("\n" + conformance::comparison_table(comparison, options.compare, "this run")).c_str(), stdout);
+    comparison = conformance::compare_runs(earlier->cases, results, options.drift);
+    std::fputs(("\n" + conformance::comparison_table(*comparison, options.compare, "this run")).c_str(), stdout);
   }
   std::optional<std::string> unwritten = write_outputs(
       {{{"--compare-json", options.compare_json},
         [&](const std::filesystem::path& path) {
-          conformance::RunComparison comparison = conformance::compare_runs(earlier->cases, results, options.drift);
+          MPSHADE_ASSERT(comparison.has_value(), "--compare-json without --compare (CLI11 requires it)");
           write_file_atomically(path,
-                                conformance::comparison_json(comparison, options.compare, "this run").dump(1) + "\n");
+                                conformance::comparison_json(*comparison, options.compare, "this run").dump(1) + "\n");
         }},
        {{"--junit", options.junit},
         [&](const std::filesystem::path& path) { write_file_atomically(path, conformance::junit_xml(results)); }},
