@@ -51,11 +51,10 @@ std::string reproduce_commands(const std::string& path, const CaseConfiguration&
          p + compiler;
 }
 
-// The program every surface shader of the test compiles to, as pass text: two configurations whose texts are
+// The program every surface shader of the test compiled to, as pass text: two configurations whose texts are
 // equal render the same image at the same cost. Empty when the test does not compile (it is then rendered, so
 // that the failure is reported as the render reports it).
-std::string compiled_program_text(const testfile::TestFile& test, const render::MultipassSettings& settings) {
-  auto compiled = render::compile_request(testfile::scene_request(test), settings);
+std::string compiled_program_text(const CompileOutcome& compiled) {
   const auto* request = std::get_if<render::CompiledRequest>(&compiled);
   if (!request) return "";
   std::string text;
@@ -170,10 +169,16 @@ CaseResult CaseRunner::run(const testfile::TestFile& test, const std::string& te
   settings.timed_frames = options_.warm_frames;
 
   // Folding: a configuration that compiles to a program already run for this test and precision is that run.
+  // The compile that folding needs is the one the render uses (run_unfolded), done once.
   std::string program;
+  std::optional<CompileOutcome> compiled;
+  double compile_milliseconds = 0;
   if (options_.fold_identical_programs) {
     if (folding_test_ != test.path) folding_test_ = test.path, programs_run_.clear();
-    program = std::string(precision_name(precision)) + "\n" + compiled_program_text(test, settings);
+    const auto start = std::chrono::steady_clock::now();
+    compiled = render::compile_request(testfile::scene_request(test), settings);
+    compile_milliseconds = milliseconds_since(start);
+    program = std::string(precision_name(precision)) + "\n" + compiled_program_text(*compiled);
     for (const auto& [earlier_program, earlier] : programs_run_) {
       if (earlier_program != program) continue;
       CaseResult folded = earlier;
@@ -187,14 +192,15 @@ CaseResult CaseRunner::run(const testfile::TestFile& test, const std::string& te
       return folded;
     }
   }
-  result = run_unfolded(test, settings, std::move(result));
+  result = run_unfolded(test, settings, std::move(result), std::move(compiled));
+  result.render_milliseconds += compile_milliseconds;
   if (options_.fold_identical_programs && program.size() > std::string(precision_name(precision)).size() + 1)
     programs_run_.emplace_back(std::move(program), result);
   return result;
 }
 
 CaseResult CaseRunner::run_unfolded(const testfile::TestFile& test, const render::MultipassSettings& settings,
-                                    CaseResult result) {
+                                    CaseResult result, std::optional<CompileOutcome> compiled_already) {
   const Precision precision = settings.precision;
   const testfile::Expectation& expectation = test.expectation(precision);
   result.divergence = expectation.divergence;
@@ -208,7 +214,8 @@ CaseResult CaseRunner::run_unfolded(const testfile::TestFile& test, const render
   }
 
   auto start = std::chrono::steady_clock::now();
-  auto compiled_request = render::compile_request(testfile::scene_request(test), settings);
+  CompileOutcome compiled_request = compiled_already ? std::move(*compiled_already)
+                                                     : render::compile_request(testfile::scene_request(test), settings);
   if (const auto* failure = std::get_if<render::RenderFailure>(&compiled_request)) {
     result.render_milliseconds = milliseconds_since(start);
     result.message = "the multipass compiler could not render the test:\n" + failure->messages;

@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "conformance/runner/case_evaluation.h"
@@ -124,6 +125,9 @@ struct FaultInjection {
   std::optional<Precision> expectation_precision;
 };
 
+// What render::compile_request gives: the compiled request or the failure to report.
+using CompileOutcome = std::variant<render::CompiledRequest, render::RenderFailure>;
+
 class CaseRunner {
  public:
   // Creates the OSMesa context (throws gl::GlError when OSMesa cannot provide one).
@@ -146,7 +150,9 @@ class CaseRunner {
     double milliseconds = 0;
   };
   CachedReference& reference_for(const testfile::TestFile& test);
-  CaseResult run_unfolded(const testfile::TestFile& test, const render::MultipassSettings& settings, CaseResult result);
+  // Renders and evaluates one configuration; `compiled_already`, when given, is the test's compile under `settings`.
+  CaseResult run_unfolded(const testfile::TestFile& test, const render::MultipassSettings& settings, CaseResult result,
+                          std::optional<CompileOutcome> compiled_already = std::nullopt);
   struct SimulatedPair {
     reference::SimulatedImage exact, emulated;
   };
