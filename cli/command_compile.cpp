@@ -34,6 +34,7 @@ struct CompileOptions {
 
 int run_compile(const CompileOptions& options) {
   render::CompileSettings settings;
+  settings.target = options.target;
   settings.dialect = options.dialect;
   settings.include_directories = options.include_directories;
   settings.precision = *parse_precision(options.precision);
@@ -41,6 +42,14 @@ int run_compile(const CompileOptions& options) {
   settings.cost_model = options.compiler.parsed_cost_model();
   if (options.frame < 0) {
     std::fprintf(stderr, "mpshade compile: error: --frame %d: frames count from 0\n", options.frame);
+    return exit_failure;
+  }
+  // The pass-list reader knows gl12's passes only: a file it could not read back is not written.
+  if (!options.output.empty() && options.target != select::default_target_name) {
+    std::fprintf(stderr,
+                 "mpshade compile: error: -o %s: pass-list files hold gl12 passes; target %s's shader passes cannot "
+                 "be read back yet, so none is written (leave out -o to print the listing)\n",
+                 options.output.c_str(), options.target.c_str());
     return exit_failure;
   }
   if (!options.output.empty())
@@ -109,7 +118,9 @@ Command add_compile_command(CLI::App& parent) {
       "values), which render --passes and triage --passes run, e.g. after editing a pass by hand.\n"
       "Exit status: 0 compiled, 1 the shader has an error or gl12 cannot express it, 2 usage errors.");
   app->add_option("FILE", options->file, "ISL shader file")->required()->type_name("FILE");
-  app->add_option("--target", options->target, "Target machine")->check(CLI::IsMember({"gl12"}))->capture_default_str();
+  app->add_option("--target", options->target, target_option_help())
+      ->check(CLI::IsMember(select::target_names()))
+      ->capture_default_str();
   app->add_option("--precision", options->precision, "Framebuffer precision: rgba8, fp16 or fp32")
       ->check(CLI::IsMember({"rgba8", "fp16", "fp32"}))
       ->capture_default_str();

@@ -58,7 +58,7 @@ nlohmann::json spread_json(const Quantiles& q) { return {{"median", q.median}, {
 // Per-pass figures of one frame, the frame's work (the same every frame), the timed warm frames' spread and
 // the rate from their median, and the cold first frame and the compile time on their own.
 nlohmann::json statistics_json(const render::MultipassRendering& rendering, const scene::Scene& scene,
-                               Precision precision) {
+                               Precision precision, const std::string& target) {
   const gl::FrameStatistics& cold = rendering.statistics;
   const gl::FrameStatistics& last = rendering.timed_frames.empty() ? cold : rendering.timed_frames.back();
   nlohmann::json passes = nlohmann::json::array();
@@ -83,7 +83,7 @@ nlohmann::json statistics_json(const render::MultipassRendering& rendering, cons
   const Quantiles wall_spread = quantiles_of(wall), gpu_spread = quantiles_of(gpu);
   const double mpix = static_cast<double>(last.pixels_touched) / 1e6;
   const double median_seconds = wall_spread.median / 1e3;
-  return {{"target", "gl12"},
+  return {{"target", target},
           {"precision", std::string(precision_name(precision))},
           {"width", scene.width},
           {"height", scene.height},
@@ -142,6 +142,7 @@ int run_render(const RenderOptions& options, bool scene_flags) {
   }
 
   render::MultipassSettings settings;
+  settings.target = options.target;
   settings.precision = precision;
   settings.lut_size = options.compiler.lut_size;
   settings.cost_model = options.compiler.parsed_cost_model();
@@ -181,7 +182,7 @@ int run_render(const RenderOptions& options, bool scene_flags) {
         {{{"-o", options.output}, [&](const std::filesystem::path& path) { image::write_exr(rendering.image, path); }},
          {{"--png", options.png}, [&](const std::filesystem::path& path) { image::write_png(rendering.image, path); }},
          {{"--stats", options.stats_path}, [&](const std::filesystem::path& path) {
-            write_file_atomically(path, statistics_json(rendering, scene, precision).dump(2) + "\n");
+            write_file_atomically(path, statistics_json(rendering, scene, precision, options.target).dump(2) + "\n");
           }}});
     if (unwritten) return error(*unwritten);
   } catch (const UserError& failure) {
@@ -205,7 +206,9 @@ Command add_render_command(CLI::App& parent) {
   app->add_option("--precision", options->precision, "Framebuffer precision: rgba8, fp16 or fp32")
       ->required()
       ->check(CLI::IsMember({"rgba8", "fp16", "fp32"}));
-  app->add_option("--target", options->target, "Target machine")->check(CLI::IsMember({"gl12"}))->capture_default_str();
+  app->add_option("--target", options->target, target_option_help())
+      ->check(CLI::IsMember(select::target_names()))
+      ->capture_default_str();
   add_compiler_options(*app, options->compiler);
   app->add_flag("--check-gl", options->check_gl, "Check for GL errors after every pass");
   app->add_option("--max-texture-mb", options->max_texture_mb,

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "cli/command.h"
+#include "cli/compiler_options.h"
 #include "cli/exit_codes.h"
 #include "cli/scene_options.h"
 #include "conformance/runner/case_report.h"
@@ -28,6 +29,7 @@ namespace {
 struct TriageOptions {
   SceneOptions scene;
   std::string precision;
+  std::string target{select::default_target_name};
   std::string passes;
   bool json = false;
   std::string artifacts;
@@ -67,6 +69,7 @@ int run_triage(const TriageOptions& options, bool scene_flags) {
   const scene::SceneRequest& request = std::get<scene::SceneRequest>(built);
 
   conformance::TriageSettings settings;
+  settings.target = options.target;
   settings.precision = *parse_precision(options.precision);
   settings.resolve_texture = textures::texture_resolver(request.scene.texture_directory);
   if (!options.scene.test_file.empty()) {
@@ -203,6 +206,9 @@ Command add_triage_command(CLI::App& parent) {
   app->add_option("--precision", options->precision, "Framebuffer precision: rgba8, fp16 or fp32")
       ->required()
       ->check(CLI::IsMember({"rgba8", "fp16", "fp32"}));
+  app->add_option("--target", options->target, target_option_help())
+      ->check(CLI::IsMember(select::target_names()))
+      ->capture_default_str();
   app->add_option("--passes", options->passes, "Run this pass-list file instead of compiling the shaders")
       ->type_name("FILE.passes");
   app->add_flag("--json", options->json, "Print the buckets as JSON");

@@ -3,6 +3,14 @@
 
 namespace mpshade::cli {
 
+std::string target_option_help() {
+  std::string text = "What the shaders compile for:";
+  for (const select::Target* target : select::all_targets())
+    text += " " + std::string(target->name()) + " (" + std::string(target->summary()) + ");";
+  text.back() = '.';
+  return text;
+}
+
 void add_compiler_options(CLI::App& app, CompilerOptions& options) {
   app.add_option("--lut-size", options.lut_size,
                  "Entries of each lookup table for isl+ math on varying values (default 256 at rgba8, 1024 "

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/select/gl12.h"
+#include "core/select/target.h"
 
 namespace mpshade::cli {
 
@@ -15,6 +16,9 @@ struct CompilerOptions {
 
   select::CostModel parsed_cost_model() const { return *select::parse_cost_model(cost_model); }
 };
+
+// The help text of --target: every target with its one-line summary.
+std::string target_option_help();
 
 // Declares --lut-size and --cost-model on `app`, checked by CLI11 (bad values are usage errors, exit 2).
 void add_compiler_options(CLI::App& app, CompilerOptions& options);

@@ -15,8 +15,10 @@ std::variant<LoadedCase, std::string> load_case(const std::string& path, int siz
   return loaded;
 }
 
-std::variant<std::unique_ptr<CompiledCase>, std::string> compile_case(const LoadedCase& loaded, Precision precision) {
+std::variant<std::unique_ptr<CompiledCase>, std::string> compile_case(const LoadedCase& loaded, Precision precision,
+                                                                      const std::string& target) {
   render::MultipassSettings settings;
+  settings.target = target;
   settings.precision = precision;
   auto compiled = render::compile_request(loaded.request, settings);
   if (const auto* failure = std::get_if<render::RenderFailure>(&compiled)) return failure->messages;

@@ -27,7 +27,9 @@ struct CompiledCase {
   std::vector<pass::ObjectProgram> objects;  // point into `compiled`
 };
 
-// Compiles a loaded case at `precision`; errors are the compiler's messages.
-std::variant<std::unique_ptr<CompiledCase>, std::string> compile_case(const LoadedCase& loaded, Precision precision);
+// Compiles a loaded case at `precision` for `target`; errors are the compiler's messages.
+std::variant<std::unique_ptr<CompiledCase>, std::string> compile_case(
+    const LoadedCase& loaded, Precision precision,
+    const std::string& target = std::string(select::default_target_name));
 
 }  // namespace mpshade::perf

@@ -53,18 +53,28 @@ std::variant<CorpusPassCounts, std::string> count_corpus_passes(const std::strin
       continue;
     }
     const scene::SceneRequest request = testfile::scene_request(std::get<testfile::TestFile>(read));
-    for (Precision precision : all_precisions) {
-      render::MultipassSettings settings;
-      settings.precision = precision;
-      auto compiled = render::compile_request(request, settings);
-      const std::string precision_text(precision_name(precision));
-      if (const auto* failure = std::get_if<render::RenderFailure>(&compiled)) {
-        result.errors.push_back(entry.id + " at " + precision_text + ": the compiler failed:\n" + failure->messages);
-        continue;
+    for (const std::string& target : select::target_names())
+      for (Precision precision : all_precisions) {
+        render::MultipassSettings settings;
+        settings.target = target;
+        settings.precision = precision;
+        auto compiled = render::compile_request(request, settings);
+        const std::string precision_text(precision_name(precision));
+        if (const auto* failure = std::get_if<render::RenderFailure>(&compiled)) {
+          result.errors.push_back(entry.id + " on " + target + " at " + precision_text + ": the compiler failed:\n" +
+                                  failure->messages);
+          continue;
+        }
+        const auto& request_compiled = std::get<render::CompiledRequest>(compiled);
+        const int passes = render::pass_count(request_compiled);
+        // A target that runs a whole shader in one pass must do so for every test: the count is the shaders'.
+        if (select::find_target(target)->capabilities().whole_shader_in_one_pass &&
+            passes != static_cast<int>(request_compiled.shaders.size()))
+          result.errors.push_back(entry.id + " on " + target + " at " + precision_text + ": " + std::to_string(passes) +
+                                  " passes for " + std::to_string(request_compiled.shaders.size()) +
+                                  " surface shaders, where the target draws each in one pass");
+        result.counts.push_back({entry.id, target, precision_text, passes});
       }
-      result.counts.push_back(
-          {entry.id, gl12_target, precision_text, render::pass_count(std::get<render::CompiledRequest>(compiled))});
-    }
   }
   sort_counts(result.counts);
   return result;

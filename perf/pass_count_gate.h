@@ -1,6 +1,6 @@
-// The pass-count gate: the pass count of every corpus test at every precision (compiled only; no OpenGL), the
-// checked-in baseline of those counts (perf/baselines/passcounts.txt: one "TEST TARGET PRECISION PASSES" line
-// each, sorted, so a change diffs as the lines it changes), and the comparison that fails when a count rises.
+// The pass-count gate: the pass count of every corpus test on every target at every precision (compiled only; no
+// OpenGL), the checked-in baseline of those counts (perf/baselines/passcounts.txt: one "TEST TARGET PRECISION PASSES"
+// line each, sorted, so a change diffs as the lines it changes), and the comparison that fails when a count rises.
 #pragma once
 
 #include <optional>
@@ -11,9 +11,6 @@
 #include "perf/run_inputs.h"
 
 namespace mpshade::perf {
-
-// The only target the compiler has today.
-inline constexpr const char* gl12_target = "gl12";
 
 struct CorpusPassCounts {
   std::vector<PassCount> counts;    // sorted by test, target, precision

@@ -7,14 +7,20 @@
 // passes, occlusion queries), texture_MiB (texture variables, tables and the copy scratch), fps and
 // MPix_per_s from the wall time, gpu_ms (GL_TIME_ELAPSED of the frame). Timed frames run without queries; the
 // counts and the GPU time come from one untimed warm frame with them. ci/main prints the Table 1 rows.
+// targets/SHADER/PRECISION/512: the Table 1 shaders compiled for every target, one warm frame of each target in
+// turn per iteration, so that `TARGET_vs_gl12` (TARGET's median frame time over gl12's) is a ratio measured in
+// the same run under the same load; the iteration time is the sum of one frame of each.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/gl/pass_executor.h"
 #include "core/scene/texture.h"
+#include "core/select/target.h"
 #include "perf/benchmark_main.h"
 #include "perf/corpus_cases.h"
 #include "perf/pass_programs.h"
@@ -94,6 +100,69 @@ void shader_frame(benchmark::State& state, std::string test, Precision precision
   state.counters["gpu_ms"] = counted.statistics.gpu_milliseconds;
 }
 
+// One warm frame of `objects` on `executor` without queries, in seconds.
+double warm_frame_seconds(gl::PassExecutor& executor, const std::vector<pass::ObjectProgram>& objects,
+                          const gl::ExecutionOptions& options) {
+  const Clock::time_point start = Clock::now();
+  gl::FrameResult frame = executor.run(objects, options);
+  benchmark::DoNotOptimize(frame.pixels.data());
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  return values.empty() ? 0 : values[values.size() / 2];
+}
+
+void target_frames(benchmark::State& state, std::string test, Precision precision) {
+  perf::benchmark_context();
+  auto loaded = perf::load_case(perf::source_corpus() + "/" + test + ".shader_test", frame_size);
+  if (const auto* error = std::get_if<std::string>(&loaded)) {
+    state.SkipWithError(error->c_str());
+    return;
+  }
+  struct Compiled {
+    std::string target;
+    std::unique_ptr<perf::CompiledCase> shader;
+    std::unique_ptr<gl::PassExecutor> executor;
+    std::vector<double> seconds;
+  };
+  std::vector<Compiled> targets;
+  gl::ExecutionOptions options;
+  options.precision = precision;
+  options.statistics = gl::StatisticsLevel::none;
+  for (const std::string& target : select::target_names()) {
+    auto compiled = perf::compile_case(std::get<perf::LoadedCase>(loaded), precision, target);
+    if (const auto* error = std::get_if<std::string>(&compiled)) {
+      state.SkipWithError((target + ": " + *error).c_str());
+      return;
+    }
+    Compiled c{target, std::move(std::get<std::unique_ptr<perf::CompiledCase>>(compiled)), nullptr, {}};
+    c.executor = std::make_unique<gl::PassExecutor>(c.shader->compiled.scene, scene::builtin_texture);
+    c.executor->run(c.shader->objects, options);  // cold: JIT and first touch, untimed
+    targets.push_back(std::move(c));
+  }
+  for (auto _ : state) {
+    double total = 0;
+    for (Compiled& c : targets) {
+      const double seconds = warm_frame_seconds(*c.executor, c.shader->objects, options);
+      c.seconds.push_back(seconds);
+      total += seconds;
+    }
+    state.SetIterationTime(total);
+  }
+  const double gl12_median = median(targets.front().seconds);
+  for (const Compiled& c : targets) {
+    int passes = 0;
+    for (const pass::ObjectProgram& object : c.shader->objects)
+      passes += static_cast<int>(object.program->passes.size());
+    state.counters[c.target + "_ms"] = median(c.seconds) * 1e3;
+    state.counters[c.target + "_passes"] = passes;
+    if (c.target != targets.front().target && gl12_median > 0)
+      state.counters[c.target + "_vs_" + targets.front().target] = median(c.seconds) / gl12_median;
+  }
+}
+
 void register_set(const char* prefix, const ShaderCase* begin, const ShaderCase* end) {
   for (Precision precision : all_precisions)
     for (const ShaderCase* c = begin; c != end; ++c) {
@@ -110,5 +179,13 @@ void register_set(const char* prefix, const ShaderCase* begin, const ShaderCase*
 int main(int argc, char** argv) {
   register_set("table1", std::begin(table1), std::end(table1));
   register_set("corpus", std::begin(spread), std::end(spread));
+  for (Precision precision : all_precisions)
+    for (const ShaderCase& c : table1) {
+      std::string name = std::string("targets/") + c.name + "/" + std::string(precision_name(precision)) + "/" +
+                         std::to_string(frame_size);
+      benchmark::RegisterBenchmark(name.c_str(), target_frames, std::string(c.test), precision)
+          ->Unit(benchmark::kMillisecond)
+          ->UseManualTime();
+    }
   return mpshade::perf::run_registered_benchmarks(argc, argv);
 }

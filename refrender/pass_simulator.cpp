@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -141,6 +142,101 @@ void write_fragment(Machine& m, const pass::PassState& state, size_t p, Pixel so
 
 Pixel as_pixel(const Colour& c) { return {c[0], c[1], c[2], c[3]}; }
 
+// A fragment program (target glsl) at one pixel, as the executor's generated GLSL computes it: every operation
+// in the GLSL's order, each result rounded to binary32 in emulate mode. Returns the final FB.
+struct FragmentInterpreter {
+  const Machine& m;
+  const pass::FragmentProgram& program;
+  const std::vector<Colour>& hidden_parameters;
+  std::function<Pixel(const pass::FragmentSource&)> source;
+  std::function<double(int table, double in, size_t channel)> table_entry;
+  std::function<Pixel(const std::string& texture, double s, double t)> texture_at;
+  Pixel framebuffer{};
+  std::vector<Pixel> registers;
+
+  Pixel node(int k) {
+    const pass::FragmentNode& n = program.nodes.at(static_cast<size_t>(k));
+    Pixel a{}, b{}, out{};
+    if (n.operands[0] >= 0) a = node(n.operands[0]);
+    if (n.operands[1] >= 0) b = node(n.operands[1]);
+    auto each = [&](auto f) {
+      for (size_t c = 0; c < 4; ++c) out[c] = m.gpu(f(c));
+    };
+    using pass::FragmentOperation;
+    switch (n.operation) {
+      case FragmentOperation::source: return source(n.source);
+      case FragmentOperation::framebuffer: return framebuffer;
+      case FragmentOperation::variable: return registers.at(static_cast<size_t>(n.index));
+      case FragmentOperation::add: each([&](size_t c) { return a[c] + b[c]; }); break;
+      case FragmentOperation::subtract: each([&](size_t c) { return a[c] - b[c]; }); break;
+      case FragmentOperation::multiply: each([&](size_t c) { return a[c] * b[c]; }); break;
+      case FragmentOperation::minimum: each([&](size_t c) { return std::fmin(a[c], b[c]); }); break;
+      case FragmentOperation::maximum: each([&](size_t c) { return std::fmax(a[c], b[c]); }); break;
+      case FragmentOperation::blend: each([&](size_t c) { return m.gpu(a[c] * m.gpu(1 - b[c])) + b[c]; }); break;
+      case FragmentOperation::over:
+        each([&](size_t c) { return m.gpu(b[c] * m.gpu(1 - a[3])) + m.gpu(a[c] * a[3]); });
+        break;
+      case FragmentOperation::under:
+        each([&](size_t c) { return m.gpu(a[c] * m.gpu(1 - b[3])) + m.gpu(b[c] * b[3]); });
+        break;
+      case FragmentOperation::masked: each([&](size_t c) { return (n.mask >> c) & 1 ? b[c] : a[c]; }); break;
+      case FragmentOperation::lookup: each([&](size_t c) { return table_entry(n.index, a[c], c); }); break;
+      case FragmentOperation::transform: {
+        scene::Vec4 v = scene::Vec4{a[0], a[1], a[2], a[3]} * n.matrix;
+        const Pixel product = m.gpu(Pixel{v.x, v.y, v.z, v.w});
+        each([&](size_t c) { return product[c] + n.bias[c]; });
+        break;
+      }
+      case FragmentOperation::scale_bias: each([&](size_t c) { return m.gpu(a[c] * n.colour[c]) + n.bias[c]; }); break;
+      case FragmentOperation::clamp: each([&](size_t c) { return m.clamp_unit(a[c]); }); break;
+      case FragmentOperation::dependent_read: return m.gpu(texture_at(n.texture, a[0], a[1]));
+    }
+    return out;
+  }
+
+  bool holds(const pass::FragmentComparison& c) const {
+    const double value =
+        c.parameter_slot >= 0 ? 0.5 - m.gpu(hidden_parameters.at(static_cast<size_t>(c.parameter_slot))[3]) : c.value;
+    return compare(c.comparison, framebuffer.at(static_cast<size_t>(c.channel)), m.gpu(value));
+  }
+  bool holds(const pass::FragmentRelation& r) const {
+    bool result = holds(r.first);
+    for (const auto& [all_of, more] : r.combined) result = all_of ? (result && holds(more)) : (result || holds(more));
+    return result;
+  }
+
+  void run(const std::vector<pass::FragmentStatement>& block) {
+    for (const pass::FragmentStatement& statement : block) {
+      if (const auto* assign = std::get_if<pass::FragmentAssign>(&statement)) {
+        framebuffer = node(assign->node);
+      } else if (const auto* save = std::get_if<pass::FragmentSave>(&statement)) {
+        registers.at(static_cast<size_t>(save->variable)) = framebuffer;
+      } else if (const auto* branch = std::get_if<pass::FragmentIf>(&statement)) {
+        run(holds(branch->relation) ? branch->then_branch : branch->else_branch);
+      } else if (const auto* loop = std::get_if<pass::FragmentLoop>(&statement)) {
+        for (int i = 0; i < loop->max_iterations && holds(loop->relation); ++i) run(loop->body);
+      }
+    }
+  }
+};
+
+Pixel run_fragment_program(const Machine& m, const pass::FragmentProgram& program, const Pixel& framebuffer,
+                           const std::vector<Colour>& hidden_parameters,
+                           std::function<Pixel(const pass::FragmentSource&)> source,
+                           std::function<double(int, double, size_t)> table_entry,
+                           std::function<Pixel(const std::string&, double, double)> texture_at) {
+  FragmentInterpreter interpreter{m,
+                                  program,
+                                  hidden_parameters,
+                                  std::move(source),
+                                  std::move(table_entry),
+                                  std::move(texture_at),
+                                  framebuffer,
+                                  std::vector<Pixel>(static_cast<size_t>(program.registers), Pixel{0, 0, 0, 0})};
+  interpreter.run(program.body);
+  return interpreter.framebuffer;
+}
+
 }  // namespace
 
 SimulatedImage simulate_passes(const scene::Scene& scene, const std::vector<gl::GBuffer>& object_gbuffers,
@@ -210,12 +306,54 @@ SimulatedImage simulate_passes(const scene::Scene& scene, const std::vector<gl::
         scene::Texel texel;
         for (size_t c = 0; c < 4; ++c) {
           double entry = table.entries[c][static_cast<size_t>(i)];
-          texel[c] = static_cast<float>(m.store(entry));
+          // gl12's tables have the framebuffer's format; glsl's are binary32 (PassProgram::tables_in_binary32).
+          texel[c] = static_cast<float>(program.tables_in_binary32 ? entry : m.store(entry));
         }
         image.texels.push_back(texel);
       }
       tables.push_back(std::move(image));
     }
+
+    // The colour a fragment source gives at pixel p (of pass `index`, for messages).
+    auto source_value = [&](const pass::FragmentSource& from, size_t p, int index) -> Pixel {
+      Pixel source{0, 0, 0, 1};
+      scene::Vec3 position{g.position[p][0], g.position[p][1], g.position[p][2]};
+      scene::Vec3 normal = scene::normalize({g.normal[p][0], g.normal[p][1], g.normal[p][2]});
+      if (const auto* c = std::get_if<pass::ConstantColour>(&from)) {
+        source = as_pixel(c->parameter_slot >= 0 ? object.hidden_parameters.at(static_cast<size_t>(c->parameter_slot))
+                                                 : c->value);
+      } else if (const auto* r = std::get_if<pass::RestoreVariable>(&from)) {
+        source = variables.at(static_cast<size_t>(r->texture_variable))[p];
+      } else if (const auto* t = std::get_if<pass::TextureLookup>(&from)) {
+        scene::Vec4 c = scene::Vec4{g.texcoord[p][0], g.texcoord[p][1], 0, 1} * t->coordinate_matrix;
+        source = as_pixel(sample_texture(texture(t->texture, index), m.gpu(c.x / c.w), m.gpu(c.y / c.w)));
+        for (size_t k = 0; k < 4; ++k) source[k] = m.gpu(source[k]) * t->modulate[k];
+      } else if (const auto* pr = std::get_if<pass::ProjectiveLookup>(&from)) {
+        scene::Vec4 c = scene::Vec4{position.x, position.y, position.z, 1} * pr->projection_matrix;
+        source = as_pixel(sample_texture(texture(pr->texture, index), m.gpu(c.x / c.w), m.gpu(c.y / c.w)));
+      } else if (const auto* e = std::get_if<pass::EnvironmentLookup>(&from)) {
+        // GL's sphere map on the eye-space reflection vector (the executor's program: sphere_map.h).
+        SphereMapCoordinates st = sphere_map_coordinates(scene.camera, world_to_view, position, normal);
+        source = as_pixel(sample_texture(texture(e->texture, index), m.gpu(st.s), m.gpu(st.t)));
+      } else if (const auto* l = std::get_if<pass::Lighting>(&from)) {
+        LightingResult light;
+        const std::vector<scene::Light> lights = pass::selected_lights(l->term, l->selection, scene.lights);
+        switch (l->term) {
+          case pass::LightingTerm::ambient: light = ambient_light(lights); break;
+          case pass::LightingTerm::diffuse: light = diffuse_light(lights, position, normal); break;
+          case pass::LightingTerm::specular:
+            light = specular_light(lights, scene.camera, position, normal, l->specular_exponent);
+            break;
+        }
+        source = {light.r, light.g, light.b, light.a};
+      }
+      return source;
+    };
+    // GL colour-table indexing of channel c of `in` in `table` (the executor's table_entry).
+    auto table_entry = [&](const scene::TextureImage& table, double in, size_t c) {
+      double index_value = m.gpu(m.clamp_unit(in) * (table.width - 1));
+      return sample_texture(table, m.gpu((index_value + 0.5) / table.width), 0.5)[c];
+    };
 
     int loop_start = -1, iterations_left = 0;
     for (int index = 0; index < static_cast<int>(program.passes.size()); ++index) {
@@ -237,38 +375,7 @@ SimulatedImage simulate_passes(const scene::Scene& scene, const std::vector<gl::
           for (int x = 0; x < width; ++x) {
             size_t p = static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x);
             if (rectangle ? !box.contains(x, y) : !visible[p]) continue;
-            Pixel source{0, 0, 0, 1};
-            scene::Vec3 position{g.position[p][0], g.position[p][1], g.position[p][2]};
-            scene::Vec3 normal = scene::normalize({g.normal[p][0], g.normal[p][1], g.normal[p][2]});
-            if (const auto* c = std::get_if<pass::ConstantColour>(&geom->source)) {
-              source =
-                  as_pixel(c->parameter_slot >= 0 ? object.hidden_parameters.at(static_cast<size_t>(c->parameter_slot))
-                                                  : c->value);
-            } else if (const auto* r = std::get_if<pass::RestoreVariable>(&geom->source)) {
-              source = variables.at(static_cast<size_t>(r->texture_variable))[p];
-            } else if (const auto* t = std::get_if<pass::TextureLookup>(&geom->source)) {
-              scene::Vec4 c = scene::Vec4{g.texcoord[p][0], g.texcoord[p][1], 0, 1} * t->coordinate_matrix;
-              source = as_pixel(sample_texture(texture(t->texture, index), m.gpu(c.x / c.w), m.gpu(c.y / c.w)));
-              for (size_t k = 0; k < 4; ++k) source[k] = m.gpu(source[k]) * t->modulate[k];
-            } else if (const auto* pr = std::get_if<pass::ProjectiveLookup>(&geom->source)) {
-              scene::Vec4 c = scene::Vec4{position.x, position.y, position.z, 1} * pr->projection_matrix;
-              source = as_pixel(sample_texture(texture(pr->texture, index), m.gpu(c.x / c.w), m.gpu(c.y / c.w)));
-            } else if (const auto* e = std::get_if<pass::EnvironmentLookup>(&geom->source)) {
-              // GL's sphere map on the eye-space reflection vector (the executor's program: sphere_map.h).
-              SphereMapCoordinates st = sphere_map_coordinates(scene.camera, world_to_view, position, normal);
-              source = as_pixel(sample_texture(texture(e->texture, index), m.gpu(st.s), m.gpu(st.t)));
-            } else if (const auto* l = std::get_if<pass::Lighting>(&geom->source)) {
-              LightingResult light;
-              const std::vector<scene::Light> lights = pass::selected_lights(l->term, l->selection, scene.lights);
-              switch (l->term) {
-                case pass::LightingTerm::ambient: light = ambient_light(lights); break;
-                case pass::LightingTerm::diffuse: light = diffuse_light(lights, position, normal); break;
-                case pass::LightingTerm::specular:
-                  light = specular_light(lights, scene.camera, position, normal, l->specular_exponent);
-                  break;
-              }
-              source = {light.r, light.g, light.b, light.a};
-            }
+            Pixel source = source_value(geom->source, p, index);
             write_fragment(m, geom->state, p, m.gpu(source));
           }
       } else if (const auto* copy = std::get_if<pass::CopyPass>(&current)) {
@@ -287,10 +394,7 @@ SimulatedImage simulate_passes(const scene::Scene& scene, const std::vector<gl::
               out = {v.x + bias[0], v.y + bias[1], v.z + bias[2], v.w + bias[3]};
             } else if (const auto* lk = std::get_if<pass::ChannelLookup>(&copy->operation)) {
               const scene::TextureImage& table = tables.at(static_cast<size_t>(lk->table));
-              for (size_t c = 0; c < 4; ++c) {
-                double index_value = m.gpu(m.clamp_unit(in[c]) * (table.width - 1));
-                out[c] = sample_texture(table, m.gpu((index_value + 0.5) / table.width), 0.5)[c];
-              }
+              for (size_t c = 0; c < 4; ++c) out[c] = table_entry(table, in[c], c);
             } else if (const auto* d = std::get_if<pass::DependentRead>(&copy->operation)) {
               out = as_pixel(sample_texture(texture(d->texture, index), in[0], in[1]));
             } else if (const auto* sb = std::get_if<pass::ScaleBias>(&copy->operation)) {
@@ -339,6 +443,22 @@ SimulatedImage simulate_passes(const scene::Scene& scene, const std::vector<gl::
           for (int x = box.x0; x < box.x1; ++x)
             m.stencil[static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)] &=
                 ~clear->stencil_bits;
+      } else if (const auto* shader = std::get_if<pass::ShaderPass>(&current)) {
+        MPSHADE_ASSERT(shader->state.depth.enabled && shader->state.depth.comparison == pass::Comparison::equal,
+                       "shader pass without depth EQUAL");
+        for (size_t p = 0; p < pixel_count; ++p) {
+          if (!visible[p]) continue;
+          write_fragment(m, shader->state, p,
+                         run_fragment_program(
+                             m, shader->program, m.framebuffer[p], object.hidden_parameters,
+                             [&](const pass::FragmentSource& from) { return m.gpu(source_value(from, p, index)); },
+                             [&](int table, double in, size_t c) {
+                               return table_entry(tables.at(static_cast<size_t>(table)), in, c);
+                             },
+                             [&](const std::string& name, double s, double t) {
+                               return as_pixel(sample_texture(texture(name, index), s, t));
+                             }));
+        }
       }
       if (options.after_pass) options.after_pass(object_number, index, m.framebuffer);
       index = next - 1;

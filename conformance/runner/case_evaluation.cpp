@@ -186,33 +186,141 @@ ChannelErrors table_slopes(const pass::LookupTable& table) {
   return slopes;
 }
 
+// What each operation of a program adds to the error: a pass (for a shader pass, its one store), and a node of a
+// shader pass's fragment program (target glsl), which is one operation as a gl12 pass is.
+struct OwnErrors {
+  std::function<double(const pass::Pass&)> of_pass;
+  std::function<double(const pass::FragmentNode&)> of_node = [](const pass::FragmentNode&) { return 0.0; };
+};
+
+// The gains of one operation on its operand's error, per channel, as propagated_error describes them.
+ChannelErrors through_table(const ChannelErrors& in, const pass::LookupTable& table) {
+  ChannelErrors slopes = table_slopes(table), out{};
+  for (std::size_t c = 0; c < 4; ++c) out[c] = in[c] * slopes[c];
+  return out;
+}
+ChannelErrors through_matrix(const ChannelErrors& in, const scene::Matrix4& matrix) {
+  ChannelErrors out{};
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i)
+      out[static_cast<std::size_t>(j)] += std::fabs(matrix[i][j]) * in[static_cast<std::size_t>(i)];
+  return out;
+}
+ChannelErrors through_scale(const ChannelErrors& in, const pass::Colour& scale) {
+  ChannelErrors out{};
+  for (std::size_t c = 0; c < 4; ++c) out[c] = in[c] * std::fabs(scale[c]);
+  return out;
+}
+ChannelErrors larger(const ChannelErrors& a, const ChannelErrors& b) {
+  ChannelErrors out{};
+  for (std::size_t c = 0; c < 4; ++c) out[c] = std::max(a[c], b[c]);
+  return out;
+}
+
+// The same propagation through a fragment program, node by node: a node's error is its operands' errors
+// through its gain (binary operations add them, with gain 1 as gl12's blends), plus its own; FB and the
+// registers carry theirs between statements; a conditional gives the larger of its branches, a loop's body
+// counts once (as a gl12 loop's passes do).
+struct FragmentErrors {
+  const pass::FragmentProgram& program;
+  const std::vector<pass::LookupTable>& tables;
+  const OwnErrors& own;
+  ChannelErrors framebuffer;
+  std::vector<ChannelErrors> registers;
+
+  ChannelErrors node(int k) {
+    const pass::FragmentNode& n = program.nodes.at(static_cast<std::size_t>(k));
+    ChannelErrors a{}, b{}, out{};
+    if (n.operands[0] >= 0) a = node(n.operands[0]);
+    if (n.operands[1] >= 0) b = node(n.operands[1]);
+    using pass::FragmentOperation;
+    switch (n.operation) {
+      case FragmentOperation::framebuffer: out = framebuffer; break;
+      case FragmentOperation::variable: out = registers.at(static_cast<std::size_t>(n.index)); break;
+      case FragmentOperation::lookup: out = through_table(a, tables.at(static_cast<std::size_t>(n.index))); break;
+      case FragmentOperation::transform: out = through_matrix(a, n.matrix); break;
+      case FragmentOperation::scale_bias: out = through_scale(a, n.colour); break;
+      default:
+        for (std::size_t c = 0; c < 4; ++c) out[c] = a[c] + b[c];
+        break;
+    }
+    const double added = own.of_node(n);
+    for (double& channel : out) channel += added;
+    return out;
+  }
+  void run(const std::vector<pass::FragmentStatement>& block) {
+    for (const pass::FragmentStatement& statement : block) {
+      if (const auto* assign = std::get_if<pass::FragmentAssign>(&statement)) {
+        framebuffer = node(assign->node);
+      } else if (const auto* save = std::get_if<pass::FragmentSave>(&statement)) {
+        registers.at(static_cast<std::size_t>(save->variable)) = framebuffer;
+      } else if (const auto* branch = std::get_if<pass::FragmentIf>(&statement)) {
+        const ChannelErrors before = framebuffer;
+        const std::vector<ChannelErrors> saved = registers;
+        run(branch->then_branch);
+        const ChannelErrors then_framebuffer = framebuffer;
+        std::vector<ChannelErrors> then_registers = registers;
+        framebuffer = before, registers = saved;
+        run(branch->else_branch);
+        framebuffer = larger(framebuffer, then_framebuffer);
+        for (std::size_t r = 0; r < registers.size(); ++r) registers[r] = larger(registers[r], then_registers[r]);
+      } else if (const auto* loop = std::get_if<pass::FragmentLoop>(&statement)) {
+        const ChannelErrors before = framebuffer;
+        run(loop->body);
+        framebuffer = larger(framebuffer, before);
+      }
+    }
+  }
+};
+
+// Every node of a program's fragment programs adds its own error once: the plain (unpropagated) sum.
+double plain_node_errors(const pass::PassProgram& program, const OwnErrors& own) {
+  double sum = 0;
+  for (const pass::Pass& p : program.passes)
+    if (const auto* shader = std::get_if<pass::ShaderPass>(&p))
+      for (const pass::FragmentNode& node : shader->program.nodes) sum += own.of_node(node);
+  return sum;
+}
+
 // First-order propagation of errors through a program's passes: before each pass adds its own error
-// (`injected`, the same in every channel), the error carried so far goes through the pass's gain per channel.
+// (`own.of_pass`, the same in every channel), the error carried so far goes through the pass's gain per channel.
 // A colour matrix (row vector · M, as the executor and the simulator apply it) makes channel j's error
 // Σ_i |M[i][j]|·e_i; a table lookup multiplies channel c's error by the table's slope in c; a scale by
 // |scale_c|. Draws, blends and clamps are counted with gain 1 (a blend adds a fresh value whose error is
-// that pass's own term; a clamp only shrinks). Returns the largest channel's error after the last pass.
-double propagated_error(const pass::PassProgram& program, const std::function<double(const pass::Pass&)>& injected) {
+// that pass's own term; a clamp only shrinks). A shader pass carries FB's error through its fragment program
+// (FragmentErrors). Returns the largest channel's error after the last pass.
+double propagated_error(const pass::PassProgram& program, const OwnErrors& own) {
   ChannelErrors carried{};
   for (const pass::Pass& p : program.passes) {
     if (const auto* copy = std::get_if<pass::CopyPass>(&p)) {
       if (const auto* lookup = std::get_if<pass::ChannelLookup>(&copy->operation)) {
-        ChannelErrors slopes = table_slopes(program.lookup_tables.at(static_cast<std::size_t>(lookup->table)));
-        for (std::size_t c = 0; c < 4; ++c) carried[c] *= slopes[c];
+        carried = through_table(carried, program.lookup_tables.at(static_cast<std::size_t>(lookup->table)));
       } else if (const auto* matrix = std::get_if<pass::ColourMatrix>(&copy->operation)) {
-        ChannelErrors out{};
-        for (int j = 0; j < 4; ++j)
-          for (int i = 0; i < 4; ++i)
-            out[static_cast<std::size_t>(j)] += std::fabs(matrix->matrix[i][j]) * carried[static_cast<std::size_t>(i)];
-        carried = out;
+        carried = through_matrix(carried, matrix->matrix);
       } else if (const auto* scale = std::get_if<pass::ScaleBias>(&copy->operation)) {
-        for (std::size_t c = 0; c < 4; ++c) carried[c] *= std::fabs(scale->scale[c]);
+        carried = through_scale(carried, scale->scale);
       }
+    } else if (const auto* shader = std::get_if<pass::ShaderPass>(&p)) {
+      FragmentErrors errors{shader->program, program.lookup_tables, own, carried,
+                            std::vector<ChannelErrors>(static_cast<std::size_t>(shader->program.registers))};
+      errors.run(shader->program.body);
+      carried = errors.framebuffer;
     }
-    const double own = injected(p);
-    for (double& channel : carried) channel += own;
+    const double added = own.of_pass(p);
+    for (double& channel : carried) channel += added;
   }
   return *std::max_element(carried.begin(), carried.end());
+}
+
+// What reading lookup table `table` adds to the compiler oracle's error: its binary32 storage (up to half an ulp
+// of the largest entry, counted as a whole one) and, for a math table, its interpolation error.
+double table_read_error(const pass::LookupTable& table) {
+  double largest = 0;
+  for (const std::vector<double>& entries : table.entries)
+    for (double entry : entries) largest = std::max(largest, std::fabs(entry));
+  double error = largest * 0x1p-23;
+  if (!table.function.starts_with(pass::user_table_prefix)) error += table_interpolation_bound(table);
+  return error;
 }
 
 }  // namespace
@@ -226,18 +334,17 @@ double compiler_error_bound(const std::vector<const pass::PassProgram*>& program
     // table carry what it injected on, scaled by their gains (propagated_error): published/mp_julia_orbit3
     // reads its table three times, each read followed by J (column sum up to 12) and the next read's slope,
     // and measured 2.2e-6 against the 1.2e-7 of the unpropagated sum.
-    bound += propagated_error(*program, [program](const pass::Pass& p) {
-      const auto* copy = std::get_if<pass::CopyPass>(&p);
-      const auto* lookup = copy ? std::get_if<pass::ChannelLookup>(&copy->operation) : nullptr;
-      if (!lookup) return 0.0;
-      const pass::LookupTable& table = program->lookup_tables.at(static_cast<std::size_t>(lookup->table));
-      double largest = 0;
-      for (const std::vector<double>& entries : table.entries)
-        for (double entry : entries) largest = std::max(largest, std::fabs(entry));
-      double error = largest * 0x1p-23;
-      if (!table.function.starts_with(pass::user_table_prefix)) error += table_interpolation_bound(table);
-      return error;
-    });
+    OwnErrors own{[program](const pass::Pass& p) {
+                    const auto* copy = std::get_if<pass::CopyPass>(&p);
+                    const auto* lookup = copy ? std::get_if<pass::ChannelLookup>(&copy->operation) : nullptr;
+                    if (!lookup) return 0.0;
+                    return table_read_error(program->lookup_tables.at(static_cast<std::size_t>(lookup->table)));
+                  },
+                  [program](const pass::FragmentNode& node) {
+                    if (node.operation != pass::FragmentOperation::lookup) return 0.0;
+                    return table_read_error(program->lookup_tables.at(static_cast<std::size_t>(node.index)));
+                  }};
+    bound += propagated_error(*program, own);
   }
   return bound;
 }
@@ -273,16 +380,27 @@ double texture_coordinate_error(const std::string& name) {
   return std::max(texture->width, texture->height) * step * 0x1p-20;
 }
 
+// The texture a fragment source reads through a computed coordinate, or nullptr.
+const std::string* texture_read_by(const pass::FragmentSource& source) {
+  if (const auto* lookup = std::get_if<pass::TextureLookup>(&source)) return &lookup->texture;
+  if (const auto* lookup = std::get_if<pass::ProjectiveLookup>(&source)) return &lookup->texture;
+  if (const auto* lookup = std::get_if<pass::EnvironmentLookup>(&source)) return &lookup->texture;
+  return nullptr;
+}
+
 // The texture a pass reads through a computed coordinate, or nullptr.
 const std::string* texture_read_by(const pass::Pass& p) {
-  if (const auto* geom = std::get_if<pass::GeomPass>(&p)) {
-    if (const auto* lookup = std::get_if<pass::TextureLookup>(&geom->source)) return &lookup->texture;
-    if (const auto* lookup = std::get_if<pass::ProjectiveLookup>(&geom->source)) return &lookup->texture;
-    if (const auto* lookup = std::get_if<pass::EnvironmentLookup>(&geom->source)) return &lookup->texture;
-  }
+  if (const auto* geom = std::get_if<pass::GeomPass>(&p)) return texture_read_by(geom->source);
   if (const auto* copy = std::get_if<pass::CopyPass>(&p))
     if (const auto* read = std::get_if<pass::DependentRead>(&copy->operation)) return &read->texture;
   return nullptr;
+}
+
+// What raising to specular exponent e adds: a relative rounding error of GLSL's N·H becomes e times larger.
+double specular_units(const pass::FragmentSource& source) {
+  const auto* light = std::get_if<pass::Lighting>(&source);
+  if (!light || light->term != pass::LightingTerm::specular) return 0;
+  return 4 * std::max(0.0, std::fabs(light->specular_exponent) - 1);
 }
 
 }  // namespace
@@ -298,27 +416,39 @@ double executor_error_bound(const std::vector<const pass::PassProgram*>& program
   // What one pass adds, the later passes' gains carry on (propagated_error): the excess of the propagated
   // sum over the plain sum is added too (0 where every later gain is ≤ 1).
   const double unit = format_unit(precision, 1.0);
+  auto table_filter = [&](const pass::PassProgram& program, int table) {
+    ChannelErrors steps = table_steps(program.lookup_tables.at(static_cast<std::size_t>(table)));
+    return *std::max_element(steps.begin(), steps.end()) / 256;
+  };
   auto extra = [&](const pass::PassProgram& program, const pass::Pass& p) {
     double units = 0, absolute = 0;
-    if (const auto* geom = std::get_if<pass::GeomPass>(&p))
-      if (const auto* light = std::get_if<pass::Lighting>(&geom->source);
-          light && light->term == pass::LightingTerm::specular)
-        units += 4 * std::max(0.0, std::fabs(light->specular_exponent) - 1);
+    if (const auto* geom = std::get_if<pass::GeomPass>(&p)) units += specular_units(geom->source);
     if (const std::string* texture = texture_read_by(p)) absolute += texture_coordinate_error(*texture);
     if (const auto* copy = std::get_if<pass::CopyPass>(&p))
-      if (const auto* lookup = std::get_if<pass::ChannelLookup>(&copy->operation)) {
-        ChannelErrors steps = table_steps(program.lookup_tables.at(static_cast<std::size_t>(lookup->table)));
-        absolute += *std::max_element(steps.begin(), steps.end()) / 256;
-      }
+      if (const auto* lookup = std::get_if<pass::ChannelLookup>(&copy->operation))
+        absolute += table_filter(program, lookup->table);
+    return units + absolute / unit;
+  };
+  // A fragment program's node (target glsl) is one operation, as a gl12 pass is: 4 units, and the same extras
+  // for its specular term, texture read or table.
+  auto node_units = [&](const pass::PassProgram& program, const pass::FragmentNode& node) {
+    double units = 4, absolute = 0;
+    if (node.operation == pass::FragmentOperation::source) {
+      units += specular_units(node.source);
+      if (const std::string* texture = texture_read_by(node.source)) absolute += texture_coordinate_error(*texture);
+    }
+    if (node.operation == pass::FragmentOperation::dependent_read) absolute += texture_coordinate_error(node.texture);
+    if (node.operation == pass::FragmentOperation::lookup) absolute += table_filter(program, node.index);
     return units + absolute / unit;
   };
   double extras = 0, growth = 0;
   for (const pass::PassProgram* program : programs) {
-    double plain = 0;
+    OwnErrors own{[&](const pass::Pass& p) { return 4 + extra(*program, p); },
+                  [&](const pass::FragmentNode& node) { return node_units(*program, node); }};
+    double plain = plain_node_errors(*program, own);
     for (const pass::Pass& p : program->passes) plain += 4 + extra(*program, p);
     extras += plain - 4.0 * static_cast<double>(program->passes.size());
-    growth +=
-        std::max(0.0, propagated_error(*program, [&](const pass::Pass& p) { return 4 + extra(*program, p); }) - plain);
+    growth += std::max(0.0, propagated_error(*program, own) - plain);
   }
   return std::max(8.0, 4.0 * pass_count) + extras + growth;
 }

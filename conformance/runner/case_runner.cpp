@@ -46,6 +46,7 @@ std::string reproduce_commands(const std::string& path, const CaseConfiguration&
   if (configuration.lut_size != 0) compiler += " --lut-size " + std::to_string(configuration.lut_size);
   if (configuration.cost_model != select::CostModel::passes)
     compiler += " --cost-model " + std::string(select::cost_model_name(configuration.cost_model));
+  if (configuration.target != select::default_target_name) compiler += " --target " + configuration.target;
   return "mpshade ref " + path + " -o ref.exr && mpshade render " + path + " --precision " + p + compiler + " -o " + p +
          ".exr && mpshade diff ref.exr " + p + ".exr --heatmap flip.png && mpshade triage " + path + " --precision " +
          p + compiler;
@@ -123,8 +124,10 @@ bool case_outcome_is_unexpected(CaseOutcome outcome) {
 std::string configuration_label(const CaseConfiguration& configuration) {
   int lut_size =
       configuration.lut_size != 0 ? configuration.lut_size : select::default_lut_size(configuration.precision);
-  return std::string(precision_name(configuration.precision)) + " lut " + std::to_string(lut_size) + " " +
-         std::string(select::cost_model_name(configuration.cost_model));
+  std::string label = std::string(precision_name(configuration.precision)) + " lut " + std::to_string(lut_size) + " " +
+                      std::string(select::cost_model_name(configuration.cost_model));
+  if (configuration.target != select::default_target_name) label += " " + configuration.target;
+  return label;
 }
 
 scene::TextureResolver builtin_textures_only() {
@@ -161,8 +164,10 @@ CaseResult CaseRunner::run(const testfile::TestFile& test, const std::string& te
   result.precision = precision;
   result.lut_size = configuration.lut_size != 0 ? configuration.lut_size : select::default_lut_size(precision);
   result.cost_model = configuration.cost_model;
+  result.target = configuration.target;
   result.reproduce = reproduce_commands(test.path, configuration);
   render::MultipassSettings settings;
+  settings.target = configuration.target;
   settings.precision = precision;
   settings.lut_size = configuration.lut_size;
   settings.cost_model = configuration.cost_model;

@@ -45,11 +45,13 @@ struct CaseConfiguration {
   Precision precision = Precision::fp32;
   int lut_size = 0;  // entries of isl+ math tables; 0: select::default_lut_size(precision)
   select::CostModel cost_model = select::CostModel::passes;
+  std::string target{select::default_target_name};  // what the shaders compile for (select/target.h)
 
   CaseConfiguration() = default;
   CaseConfiguration(Precision precision_alone) : precision(precision_alone) {}  // NOLINT(google-explicit-constructor)
-  CaseConfiguration(Precision precision_, int lut_size_, select::CostModel cost_model_)
-      : precision(precision_), lut_size(lut_size_), cost_model(cost_model_) {}
+  CaseConfiguration(Precision precision_, int lut_size_, select::CostModel cost_model_,
+                    std::string target_ = std::string(select::default_target_name))
+      : precision(precision_), lut_size(lut_size_), cost_model(cost_model_), target(std::move(target_)) {}
   bool operator==(const CaseConfiguration&) const = default;
 };
 // "fp16 lut 256 passes": the table size as used (the precision's default when lut_size is 0).
@@ -100,7 +102,7 @@ struct CaseResult {
   // rendered again, its figures are that configuration's. Empty for a case that ran.
   std::string folded_into;
 
-  CaseConfiguration configuration() const { return {precision, lut_size, cost_model}; }
+  CaseConfiguration configuration() const { return {precision, lut_size, cost_model, target}; }
 };
 
 struct CaseRunnerOptions {

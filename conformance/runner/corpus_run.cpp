@@ -56,7 +56,7 @@ std::variant<std::vector<CaseResult>, std::string> run_corpus(const CorpusRunOpt
       if (filter && !std::regex_search(name, *filter)) continue;
       for (int lut_size : lut_sizes)
         for (select::CostModel cost_model : cost_models)
-          item.configurations.push_back({precision, lut_size, cost_model});
+          item.configurations.push_back({precision, lut_size, cost_model, options.target});
     }
     if (!item.configurations.empty()) selected.push_back(std::move(item));
   }

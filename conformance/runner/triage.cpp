@@ -62,6 +62,7 @@ std::optional<StatementBlame> first_wrong_statement(const std::map<int, Statemen
 std::variant<TriageReport, std::string> triage(const scene::SceneRequest& request, const TriageSettings& settings) {
   TriageReport report;
   render::MultipassSettings multipass;
+  multipass.target = settings.target;
   multipass.precision = settings.precision;
 
   // The programs: the compiler's, or the given list run on the request's scene.

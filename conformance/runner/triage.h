@@ -20,11 +20,13 @@
 #include "core/pass/pass_text.h"
 #include "core/scene/scene.h"
 #include "core/scene/texture.h"
+#include "core/select/target.h"
 #include "core/testfile/test_file.h"
 
 namespace mpshade::conformance {
 
 struct TriageSettings {
+  std::string target{select::default_target_name};  // what the shaders compile for
   Precision precision = Precision::fp32;
   // Run these programs (a pass-list file) instead of the compiler's for the request's shaders.
   std::optional<std::vector<pass::RunnableProgram>> given_programs;

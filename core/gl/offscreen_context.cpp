@@ -62,6 +62,7 @@ OffscreenContext::OffscreenContext() : state_(std::make_unique<State>()) {
   info_.glsl_version = gl_string(GL_SHADING_LANGUAGE_VERSION);
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &info_.max_texture_size);
   glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &info_.max_renderbuffer_size);
+  glGetIntegerv(GL_MAX_TEXTURE_IMAGE_UNITS, &info_.max_texture_image_units);
   current_info = &info_;
 
   // Values outside [0,1] must reach float framebuffers untouched: clamping is the compiler's decision

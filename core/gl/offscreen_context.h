@@ -17,6 +17,7 @@ struct ContextInfo {
   std::string glsl_version;
   int max_texture_size = 0;
   int max_renderbuffer_size = 0;
+  int max_texture_image_units = 0;  // GL_MAX_TEXTURE_IMAGE_UNITS: samplers one fragment program may read
 };
 
 class OffscreenContext {

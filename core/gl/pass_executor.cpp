@@ -7,6 +7,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "core/gl/fragment_program_glsl.h"
 #include "core/gl/gl_api.h"
 #include "core/gl/gl_entry_points.h"
 #include "core/gl/gl_error.h"
@@ -64,64 +65,26 @@ std::string constant_fragment() {
 
 std::string texture_fragment() {
   return std::string(fragment_header) +
-         "uniform sampler2D image;\nuniform mat4 coordinate_matrix;\nuniform vec4 modulate;\n"
-         "void main() { vec4 c = coordinate_matrix * vec4(v_texcoord, 0.0, 1.0);\n"
-         "  colour = texture(image, c.xy / c.w) * modulate; }\n";
+         "uniform sampler2D image;\nuniform mat4 coordinate_matrix;\nuniform vec4 modulate;\n" +
+         fragment_source_functions_glsl +
+         "void main() { colour = texture_read(image, coordinate_matrix, modulate); }\n";
 }
 
 std::string project_fragment() {
-  return std::string(fragment_header) +
-         "uniform sampler2D image;\nuniform mat4 projection_matrix;\n"
-         "void main() { vec4 c = projection_matrix * vec4(v_position, 1.0); colour = texture(image, c.xy / c.w); }\n";
+  return std::string(fragment_header) + "uniform sampler2D image;\nuniform mat4 projection_matrix;\n" +
+         fragment_source_functions_glsl + "void main() { colour = projective_read(image, projection_matrix); }\n";
 }
 
-// GL's sphere-map formula (OpenGL 4.5 compatibility profile §12.1.1) on the eye-space reflection vector.
 std::string environment_fragment() {
-  return std::string(fragment_header) + R"(uniform sampler2D image;
-uniform mat4 world_to_view;
-uniform bool orthographic;
-void main() {
-  vec3 eye_position = (world_to_view * vec4(v_position, 1.0)).xyz;
-  vec3 u = orthographic ? vec3(0.0, 0.0, -1.0) : normalize(eye_position);
-  vec3 n = normalize(mat3(world_to_view) * normalize(v_normal));
-  vec3 r = u - 2.0 * dot(n, u) * n;
-  float m = 2.0 * sqrt(r.x * r.x + r.y * r.y + (r.z + 1.0) * (r.z + 1.0));
-  colour = texture(image, r.xy / m + 0.5);
-}
-)";
+  return std::string(fragment_header) +
+         "uniform sampler2D image;\nuniform mat4 world_to_view;\nuniform bool orthographic;\n" +
+         fragment_source_functions_glsl +
+         "void main() { colour = environment_read(image, world_to_view, orthographic); }\n";
 }
 
-// The formulas of refrender/lighting.h, specialised to the lights a pass sums (their number and kinds are written
-// into the source, so the loop is unrolled and nothing is tested per fragment that the scene fixes) and to the term.
-// pow(0, e) is spelled out because GLSL leaves pow(0, 0) undefined while the reference (C's pow) gives 1. Each
-// light's operations are those of the general form, in the same order, so the specialisation changes no result.
 std::string lighting_fragment(bool specular, const std::vector<scene::Light>& lights, bool orthographic) {
-  std::string source = fragment_header;
-  const std::string count = std::to_string(lights.size());
-  if (!lights.empty())
-    source += "uniform vec3 light_colour[" + count + "];\nuniform vec4 light_vector[" + count + "];\n";
-  if (specular) {
-    source += orthographic ? "uniform vec3 to_viewer_orthographic;\n" : "uniform vec3 eye;\n";
-    source +=
-        "uniform float exponent;\n"
-        "float power(float x, float e) { return x > 0.0 ? pow(x, e) : (e "
-        "== 0.0 ? 1.0 : 0.0); }\n";
-  }
-  source += "void main() {\n  vec3 n = normalize(v_normal);\n";
-  if (specular)
-    source += orthographic ? "  vec3 v = to_viewer_orthographic;\n" : "  vec3 v = normalize(eye - v_position);\n";
-  source += "  vec3 sum = vec3(0.0);\n";
-  for (std::size_t i = 0; i < lights.size(); ++i) {
-    const std::string k = std::to_string(i);
-    source += "  {\n    vec3 l = normalize(light_vector[" + k + "].xyz" +
-              (lights[i].kind == scene::LightKind::distant ? ");\n" : " - v_position);\n");
-    source += "    float n_dot_l = dot(n, l);\n";
-    source += specular ? "    if (n_dot_l > 0.0) sum += light_colour[" + k +
-                             "] * power(max(0.0, dot(n, normalize(l + v))), exponent);\n"
-                       : "    sum += light_colour[" + k + "] * max(0.0, n_dot_l);\n";
-    source += "  }\n";
-  }
-  return source + "  colour = vec4(sum, 1.0);\n}\n";
+  return std::string(fragment_header) + lighting_function_glsl("lighting", "", specular, lights, orthographic) +
+         "void main() { colour = vec4(lighting(), 1.0); }\n";
 }
 
 std::string restore_fragment() {
@@ -140,20 +103,12 @@ std::string colour_matrix_fragment() {
          "uniform mat4 matrix;\nuniform vec4 bias;\nvoid main() { colour = matrix * pixel() + bias; }\n";
 }
 
-// GL colour-table indexing: index = clamp(c, 0, 1)·(size − 1), interpolated linearly between entries,
-// which a bilinear read at texel coordinate index + ½ of a size × 1 table texture does exactly.
 std::string lookup_fragment() {
-  return std::string(pixel_header) + R"(uniform sampler2D table;
-uniform float table_size;
-float entry(float c, int channel) {
-  float index = clamp(c, 0.0, 1.0) * (table_size - 1.0);
-  return texture(table, vec2((index + 0.5) / table_size, 0.5))[channel];
-}
-void main() {
-  vec4 c = pixel();
-  colour = vec4(entry(c.r, 0), entry(c.g, 1), entry(c.b, 2), entry(c.a, 3));
-}
-)";
+  return std::string(pixel_header) + "uniform sampler2D table;\nuniform float table_size;\n" +
+         table_entry_function_glsl +
+         "void main() {\n  vec4 c = pixel();\n  colour = vec4(table_entry(table, table_size, c.r, 0), "
+         "table_entry(table, table_size, c.g, 1), table_entry(table, table_size, c.b, 2), "
+         "table_entry(table, table_size, c.a, 3));\n}\n";
 }
 
 std::string dependent_read_fragment() {
@@ -275,7 +230,8 @@ const char* pass_kind(const pass::Pass& pass) {
     case 1: return "copy";
     case 2: return "copytex";
     case 3: return "query";
-    default: return "clear";
+    case 4: return "clear";
+    default: return "shader";
   }
 }
 
@@ -432,6 +388,27 @@ struct PassExecutor::State {
   GLuint scratch() const { return frame_textures[0]; }
   GLuint variable(int index) const { return frame_textures[static_cast<std::size_t>(index) + 1]; }
 
+  // The GLSL of each fragment program (target glsl) and its compiled program, kept across frames: the timed
+  // frames run what the first one compiled. Bounded, since a conformance worker runs thousands of programs.
+  struct Generated {
+    pass::FragmentProgram source_program;  // what `text` was written from (a pass may be a new one at an old address)
+    GeneratedFragmentProgram text;
+    std::unique_ptr<InternalProgram> program;
+  };
+  std::map<const pass::ShaderPass*, Generated> generated_programs;
+  const Generated& generated_for(const pass::ShaderPass& shader, const std::vector<pass::LookupTable>& tables) {
+    auto found = generated_programs.find(&shader);
+    if (found != generated_programs.end() && found->second.source_program == shader.program) return found->second;
+    if (generated_programs.size() >= 64) generated_programs.clear();
+    Generated generated{shader.program,
+                        fragment_program_glsl(shader.program, tables, scene.lights, world_to_view,
+                                              scene.camera.projection == scene::Projection::orthographic),
+                        nullptr};
+    generated.program =
+        std::make_unique<InternalProgram>("fragment program", mesh_vertex_source, generated.text.source);
+    return generated_programs.insert_or_assign(&shader, std::move(generated)).first->second;
+  }
+
   void apply(const pass::PassState& state) {
     if (applied_state && *applied_state == state) return;
     apply_state(state);
@@ -482,8 +459,9 @@ struct PassExecutor::State {
     upload_lights(program, term, lights);
   }
 
+  // The uniforms of lighting_function_glsl(…, prefix, …) for `term` summing `lights`.
   void upload_lights(const InternalProgram& program, const pass::Lighting& term,
-                     const std::vector<scene::Light>& lights) const {
+                     const std::vector<scene::Light>& lights, const std::string& prefix = "") const {
     float colours[max_lights * 3] = {};
     float vectors[max_lights * 4] = {};
     int count = 0;
@@ -500,19 +478,19 @@ struct PassExecutor::State {
       ++count;
     }
     if (count > 0) {
-      program.set_vectors("light_colour", 3, count, colours);
-      program.set_vectors("light_vector", 4, count, vectors);
+      program.set_vectors((prefix + "light_colour").c_str(), 3, count, colours);
+      program.set_vectors((prefix + "light_vector").c_str(), 4, count, vectors);
     }
     if (term.term != pass::LightingTerm::specular) return;
     const scene::Camera& camera = scene.camera;
     const float eye[3] = {static_cast<float>(camera.eye.x), static_cast<float>(camera.eye.y),
                           static_cast<float>(camera.eye.z)};
-    program.set_vectors("eye", 3, 1, eye);
+    program.set_vectors((prefix + "eye").c_str(), 3, 1, eye);
     scene::Vec3 to_viewer = scene::normalize(camera.eye - camera.target);
     const float viewer[3] = {static_cast<float>(to_viewer.x), static_cast<float>(to_viewer.y),
                              static_cast<float>(to_viewer.z)};
-    program.set_vectors("to_viewer_orthographic", 3, 1, viewer);
-    program.set_float("exponent", static_cast<float>(term.specular_exponent));
+    program.set_vectors((prefix + "to_viewer_orthographic").c_str(), 3, 1, viewer);
+    program.set_float((prefix + "exponent").c_str(), static_cast<float>(term.specular_exponent));
   }
 
   pass::Colour ambient_sum(const pass::Lighting& term) const {
@@ -614,10 +592,11 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
       std::vector<float> texels;
       for (int i = 0; i < table.size; ++i)
         for (size_t c = 0; c < 4; ++c) texels.push_back(static_cast<float>(table.entries[c][static_cast<size_t>(i)]));
-      GLuint texture = tables_of_frame.keep(new_texture(options.precision, table.size, 1, GL_LINEAR));
+      const Precision table_precision = program.tables_in_binary32 ? Precision::fp32 : options.precision;
+      GLuint texture = tables_of_frame.keep(new_texture(table_precision, table.size, 1, GL_LINEAR));
       glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, table.size, 1, GL_RGBA, GL_FLOAT, texels.data());
       tables.push_back(texture);
-      result.statistics.texture_bytes += texel_bytes * table.size;
+      result.statistics.texture_bytes += (program.tables_in_binary32 ? 16 : texel_bytes) * table.size;
     }
     auto variable = [&](int index) {
       MPSHADE_ASSERT(index >= 0 && index < program.texture_variable_count, "use of an unallocated texture variable");
@@ -644,6 +623,15 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
       s.use_mesh_program(*s.constant);
       mesh.draw();
     }
+
+    // The framebuffer's bounding box into the copy scratch (unit 0): a pass that reads FB reads this copy, since a
+    // framebuffer cannot be sampled while it is drawn into.
+    auto copy_framebuffer_to_scratch = [&] {
+      if (box.width() <= 0) return;
+      glActiveTexture(GL_TEXTURE0);
+      glBindTexture(GL_TEXTURE_2D, scratch);
+      glCopyTexSubImage2D(GL_TEXTURE_2D, 0, box.x0, box.y0, box.x0, box.y0, box.width(), box.height());
+    };
 
     int iterations_left = 0;
     int loop_start = -1;
@@ -715,11 +703,7 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
         }
       } else if (const auto* copy = std::get_if<pass::CopyPass>(&current)) {
         origin = copy->origin;
-        if (box.width() > 0) {
-          glActiveTexture(GL_TEXTURE0);
-          glBindTexture(GL_TEXTURE_2D, scratch);
-          glCopyTexSubImage2D(GL_TEXTURE_2D, 0, box.x0, box.y0, box.x0, box.y0, box.width(), box.height());
-        }
+        copy_framebuffer_to_scratch();
         s.apply(copy->state);
         const InternalProgram* p = nullptr;
         if (const auto* m = std::get_if<pass::ColourMatrix>(&copy->operation)) {
@@ -783,6 +767,49 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
         glClear(GL_STENCIL_BUFFER_BIT);
         glDisable(GL_SCISSOR_TEST);
         s.applied_state.reset();  // the stencil write mask changed behind apply()'s back
+      } else if (const auto* shader = std::get_if<pass::ShaderPass>(&current)) {
+        origin = shader->origin;
+        copy_framebuffer_to_scratch();
+        s.apply(shader->state);
+        const State::Generated& generated = s.generated_for(*shader, program.lookup_tables);
+        // Every texture is made before any is bound: making one binds it (and then 0) on the active unit.
+        for (const std::string& name : generated.text.textures) s.texture_named(name, index);
+        const InternalProgram& p = *generated.program;
+        p.use();
+        s.current_program = nullptr;  // the generated program may be released before the next pass asks
+        upload_matrix(p, "world_to_clip", s.world_to_clip);
+        glActiveTexture(GL_TEXTURE0);
+        glBindTexture(GL_TEXTURE_2D, scratch);
+        p.set_int("framebuffer_copy", 0);
+        int unit = 1;
+        for (std::size_t k = 0; k < generated.text.textures.size(); ++k) {
+          s.texture_named(generated.text.textures[k], index).bind(unit);
+          p.set_int(("image_" + std::to_string(k)).c_str(), unit++);
+        }
+        for (std::size_t k = 0; k < generated.text.tables.size(); ++k) {
+          const int table = generated.text.tables[k];
+          MPSHADE_ASSERT(table >= 0 && static_cast<size_t>(table) < tables.size(), "lookup of an unknown table");
+          glActiveTexture(static_cast<GLenum>(GL_TEXTURE0 + unit));
+          glBindTexture(GL_TEXTURE_2D, tables[static_cast<size_t>(table)]);
+          p.set_int(("table_" + std::to_string(k)).c_str(), unit++);
+        }
+        if (generated.text.hidden_parameters > 0) {
+          std::vector<float> values;
+          for (int slot = 0; slot < generated.text.hidden_parameters; ++slot) {
+            MPSHADE_ASSERT(static_cast<size_t>(slot) < object.hidden_parameters.size(),
+                           "hidden parameter slot without a value");
+            for (double c : object.hidden_parameters[static_cast<size_t>(slot)])
+              values.push_back(static_cast<float>(c));
+          }
+          p.set_vectors("hidden", 4, generated.text.hidden_parameters, values.data());
+        }
+        for (std::size_t k = 0; k < generated.text.lighting.size(); ++k) {
+          const pass::Lighting& term = generated.text.lighting[k];
+          s.upload_lights(p, term, pass::selected_lights(term.term, term.selection, s.scene.lights),
+                          "lighting_" + std::to_string(k) + "_");
+        }
+        mesh.draw();
+        glActiveTexture(GL_TEXTURE0);
       }
 
       if (timer != 0) glEndQuery(GL_TIME_ELAPSED);

@@ -37,7 +37,7 @@ inline constexpr int max_lights_per_pass = 8;
 
 struct PassStatistics {
   int pass_index = 0;
-  std::string kind;  // "geom", "copy", "copytex", "query", "clear", "prepass"
+  std::string kind;  // "geom", "copy", "copytex", "query", "clear", "shader", "prepass"
   pass::SourceOrigin origin;
   long long pixels_touched = 0;  // fragments that passed every test (occlusion query); level frame and up
   double gpu_milliseconds = 0;   // GL_TIME_ELAPSED; level per_pass only

@@ -1,1 +1,1 @@
-mpshade_add_library(mpshade_pass SOURCES light_selection.cpp pass_text.cpp pass_list_reader.cpp DEPENDS mpshade_scene mpshade_support)
+mpshade_add_library(mpshade_pass SOURCES light_selection.cpp fragment_program.cpp pass_text.cpp pass_list_reader.cpp DEPENDS mpshade_scene mpshade_support)

@@ -4,9 +4,9 @@
 // draws the object (or its screen bounding box under its stencil) with a source colour; a CopyPass
 // copies the framebuffer onto itself through exactly one pixel operation; a CopyTexturePass saves the
 // framebuffer into a texture variable; a QueryPass counts pixels to end a varying loop; a ClearPass
-// clears stencil bits. Every pass carries its whole OpenGL state and the source line that produced it,
-// so a pass list is self-describing: the GL executor, the CPU pass simulator and the text dump
-// (pass_text.h) all read the same structure and nothing else.
+// clears stencil bits; a ShaderPass runs a whole fragment program (target glsl). Every pass carries its whole OpenGL
+// state and the source line that produced it, so a pass list is self-describing: the GL executor, the CPU pass
+// simulator and the text dump (pass_text.h) all read the same structure and nothing else.
 #pragma once
 
 #include <array>
@@ -242,7 +242,112 @@ struct ClearPass {
   SourceOrigin origin;
 };
 
-using Pass = std::variant<GeomPass, CopyPass, CopyTexturePass, QueryPass, ClearPass>;
+// ---- A whole shader in one pass (target glsl) ----------------------------------------------------------
+
+// The operations of a fragment program: the IR's (core/ir/ir_nodes.def) after isl+ math became tables, with the
+// leaves a geometry pass can draw as `source`. Each node's value is an RGBA colour.
+enum class FragmentOperation {
+  source,          // `source`: a constant, hidden parameter, texture, projective or environment read, lighting
+  framebuffer,     // FB as the statement begins (at the first, the framebuffer: the previous shader's result)
+  variable,        // register `index`, set by a FragmentSave
+  add,             // a + b
+  subtract,        // a − b
+  multiply,        // a · b per channel
+  minimum,         // min(a, b)
+  maximum,         // max(a, b)
+  blend,           // a·(1 − b) + b
+  over,            // b·(1 − a.alpha) + a·a.alpha
+  under,           // a·(1 − b.alpha) + b·b.alpha
+  masked,          // the channels in `mask` from b, the others from a
+  lookup,          // each channel through lookup table `index` (GL colour-table indexing)
+  transform,       // a · matrix + bias, a as a row vector
+  scale_bias,      // a · colour + bias per channel
+  clamp,           // clamp(a, 0, 1)
+  dependent_read,  // texture `texture` at (a.r, a.g)
+};
+
+struct FragmentNode {
+  FragmentOperation operation = FragmentOperation::source;
+  std::array<int, 2> operands{-1, -1};  // earlier nodes of the program (-1: none)
+  FragmentSource source;
+  Colour colour{1, 1, 1, 1};  // scale_bias's scale
+  Colour bias{0, 0, 0, 0};
+  scene::Matrix4 matrix = scene::Matrix4::identity();
+  std::string texture;
+  unsigned mask = 0xf;  // bit 0 red … bit 3 alpha
+  int index = 0;
+  friend bool operator==(const FragmentNode&, const FragmentNode&) = default;
+};
+
+// FB[channel] op value (value: a constant, or ½ − the alpha of hidden parameter `parameter_slot` ≥ 0, as
+// ir::Relation has it), then the
+// `combined` relations folded in left to right with && (all_of true) or ||, as ir::Relation.
+struct FragmentComparison {
+  int channel = 0;
+  Comparison comparison = Comparison::greater;
+  double value = 0;
+  int parameter_slot = -1;
+  friend bool operator==(const FragmentComparison&, const FragmentComparison&) = default;
+};
+struct FragmentRelation {
+  FragmentComparison first;
+  std::vector<std::pair<bool, FragmentComparison>> combined;  // (all_of, comparison): true &&, false ||
+  friend bool operator==(const FragmentRelation&, const FragmentRelation&) = default;
+};
+
+struct FragmentAssign;
+struct FragmentSave;
+struct FragmentIf;
+struct FragmentLoop;
+using FragmentStatement = std::variant<FragmentAssign, FragmentSave, FragmentIf, FragmentLoop>;
+
+struct FragmentAssign {  // FB = node
+  int node = 0;
+  SourceOrigin origin;
+  friend bool operator==(const FragmentAssign&, const FragmentAssign&) = default;
+};
+struct FragmentSave {  // register `variable` = FB
+  int variable = 0;
+  SourceOrigin origin;
+  friend bool operator==(const FragmentSave&, const FragmentSave&) = default;
+};
+struct FragmentIf {
+  FragmentRelation relation;
+  std::vector<FragmentStatement> then_branch;
+  std::vector<FragmentStatement> else_branch;
+  SourceOrigin origin;
+  friend bool operator==(const FragmentIf&, const FragmentIf&) = default;
+};
+struct FragmentLoop {  // the body runs while the relation holds, at most max_iterations times
+  FragmentRelation relation;
+  std::vector<FragmentStatement> body;
+  int max_iterations = 1000;
+  SourceOrigin origin;
+  friend bool operator==(const FragmentLoop&, const FragmentLoop&) = default;
+};
+
+// One fragment program: FB starts as the framebuffer's value, the statements run in order, and FB is written
+// once, through the pass's state (isl's clamps are explicit `clamp` nodes; the format rounds the one write).
+// Values between statements are binary32 registers: no store rounds or clamps them.
+struct FragmentProgram {
+  std::vector<FragmentNode> nodes;  // a node's operands come before it
+  std::vector<FragmentStatement> body;
+  int registers = 0;  // variables the program saves into
+  friend bool operator==(const FragmentProgram&, const FragmentProgram&) = default;
+};
+
+// Every node of `program` with the origin of the statement that uses it (assignments give their trees' nodes
+// their line), in statement order: where the render driver reports a texture or a light count over a limit.
+std::vector<std::pair<const FragmentNode*, SourceOrigin>> nodes_with_origins(const FragmentProgram& program);
+
+// Draws the object's triangles (depth EQUAL against the pre-pass, as a geometry pass) running `program`.
+struct ShaderPass {
+  FragmentProgram program;
+  PassState state;
+  SourceOrigin origin;
+};
+
+using Pass = std::variant<GeomPass, CopyPass, CopyTexturePass, QueryPass, ClearPass, ShaderPass>;
 
 // ---- A compiled shader ------------------------------------------------------------------------------
 
@@ -263,6 +368,9 @@ struct PassProgram {
   // GL_CLAMP_FRAGMENT_COLOR), before the alpha test and blending; the compiler adds clamp passes after
   // blends that can leave the range. isl+ leaves values unclamped wherever the format allows.
   bool clamp_fragment_colours = false;
+  // Target glsl: lookup tables are binary32 textures whatever the framebuffer's format, as the registers that
+  // index them are (gl12's tables have the framebuffer's format: every value they index was stored in it).
+  bool tables_in_binary32 = false;
 };
 
 // One object's compiled shader with the values its hidden parameters have this frame: what the

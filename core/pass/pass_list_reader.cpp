@@ -393,7 +393,7 @@ Pass pass_body(Cursor& in) {
     p.origin = origin(in);
     return p;
   }
-  in.fail("expected a pass kind (geom, copy, copytex, query, clear)");
+  in.fail("expected a pass kind (geom, copy, copytex, query, clear; target glsl's shader passes are not read)");
 }
 
 // What the header promises, checked against what follows when the program ends.

@@ -149,6 +149,86 @@ struct OperationText {
   }
 };
 
+const char* name(FragmentOperation operation) {
+  switch (operation) {
+    case FragmentOperation::source: return "source";
+    case FragmentOperation::framebuffer: return "framebuffer";
+    case FragmentOperation::variable: return "register";
+    case FragmentOperation::add: return "add";
+    case FragmentOperation::subtract: return "subtract";
+    case FragmentOperation::multiply: return "multiply";
+    case FragmentOperation::minimum: return "min";
+    case FragmentOperation::maximum: return "max";
+    case FragmentOperation::blend: return "blend";
+    case FragmentOperation::over: return "over";
+    case FragmentOperation::under: return "under";
+    case FragmentOperation::masked: return "masked";
+    case FragmentOperation::lookup: return "lookup";
+    case FragmentOperation::transform: return "transform";
+    case FragmentOperation::scale_bias: return "scale_bias";
+    case FragmentOperation::clamp: return "clamp";
+    case FragmentOperation::dependent_read: return "dependent_read";
+  }
+  MPSHADE_UNREACHABLE("FragmentOperation");
+}
+
+std::string node_text(const FragmentNode& node) {
+  std::string text = name(node.operation);
+  switch (node.operation) {
+    case FragmentOperation::source: return std::visit(SourceText{}, node.source);
+    case FragmentOperation::framebuffer: return text;
+    case FragmentOperation::variable: return text + "(" + std::to_string(node.index) + ")";
+    default: break;
+  }
+  text += "(n" + std::to_string(node.operands[0]);
+  if (node.operands[1] >= 0) text += ", n" + std::to_string(node.operands[1]);
+  switch (node.operation) {
+    case FragmentOperation::masked: text += " mask=" + hex(node.mask); break;
+    case FragmentOperation::lookup: text += " table " + std::to_string(node.index); break;
+    case FragmentOperation::transform: text += " " + matrix(node.matrix) + " bias" + colour(node.bias); break;
+    case FragmentOperation::scale_bias: text += " scale" + colour(node.colour) + " bias" + colour(node.bias); break;
+    case FragmentOperation::dependent_read: text += " \"" + node.texture + "\""; break;
+    default: break;
+  }
+  return text + ")";
+}
+
+std::string comparison_text(const FragmentComparison& c) {
+  return std::string("FB[") + "rgba"[c.channel] + "] " + name(c.comparison) + " " +
+         (c.parameter_slot >= 0 ? "parameter " + std::to_string(c.parameter_slot) : number(c.value));
+}
+
+std::string relation_text(const FragmentRelation& relation) {
+  std::string text = comparison_text(relation.first);
+  for (const auto& [all_of, comparison] : relation.combined)
+    text += std::string(all_of ? " && " : " || ") + comparison_text(comparison);
+  return text;
+}
+
+// The program's statements, one a line, blocks indented by two more spaces.
+void statements_text(const std::vector<FragmentStatement>& block, const std::string& indent, std::string& text) {
+  for (const FragmentStatement& statement : block) {
+    if (const auto* assign = std::get_if<FragmentAssign>(&statement)) {
+      text += indent + "FB = n" + std::to_string(assign->node) + origin(assign->origin) + "\n";
+    } else if (const auto* save = std::get_if<FragmentSave>(&statement)) {
+      text += indent + "register(" + std::to_string(save->variable) + ") = FB" + origin(save->origin) + "\n";
+    } else if (const auto* branch = std::get_if<FragmentIf>(&statement)) {
+      text += indent + "if " + relation_text(branch->relation) + " {" + origin(branch->origin) + "\n";
+      statements_text(branch->then_branch, indent + "  ", text);
+      if (!branch->else_branch.empty()) {
+        text += indent + "} else {\n";
+        statements_text(branch->else_branch, indent + "  ", text);
+      }
+      text += indent + "}\n";
+    } else if (const auto* loop = std::get_if<FragmentLoop>(&statement)) {
+      text += indent + "while " + relation_text(loop->relation) +
+              " max_iterations=" + std::to_string(loop->max_iterations) + " {" + origin(loop->origin) + "\n";
+      statements_text(loop->body, indent + "  ", text);
+      text += indent + "}\n";
+    }
+  }
+}
+
 struct PassText {
   std::string operator()(const GeomPass& p) const {
     return std::string("geom    cover=") + (p.coverage == Coverage::object_geometry ? "geometry" : "bbox") +
@@ -167,6 +247,18 @@ struct PassText {
   }
   std::string operator()(const ClearPass& p) const {
     return "clear   stencil=" + hex(p.stencil_bits) + origin(p.origin);
+  }
+  // The program follows on lines of its own, indented: each node `nK = …`, then the statements.
+  std::string operator()(const ShaderPass& p) const {
+    std::string text = "shader  nodes=" + std::to_string(p.program.nodes.size()) +
+                       " registers=" + std::to_string(p.program.registers) + " " + format_pass_state(p.state) +
+                       origin(p.origin);
+    for (std::size_t k = 0; k < p.program.nodes.size(); ++k)
+      text += "\n      n" + std::to_string(k) + " = " + node_text(p.program.nodes[k]);
+    std::string statements;
+    statements_text(p.program.body, "      ", statements);
+    if (!statements.empty()) statements.pop_back();
+    return text + "\n" + statements;
   }
 };
 

@@ -16,17 +16,41 @@ namespace mpshade::render {
 namespace {
 
 // The texture a pass reads, if any ("" is a name too: bump's default, never a known texture).
-std::optional<std::string> texture_read_by(const pass::Pass& pass, pass::SourceOrigin& origin) {
-  if (const auto* geom = std::get_if<pass::GeomPass>(&pass)) {
-    origin = geom->origin;
-    if (const auto* t = std::get_if<pass::TextureLookup>(&geom->source)) return t->texture;
-    if (const auto* t = std::get_if<pass::ProjectiveLookup>(&geom->source)) return t->texture;
-    if (const auto* t = std::get_if<pass::EnvironmentLookup>(&geom->source)) return t->texture;
-  } else if (const auto* copy = std::get_if<pass::CopyPass>(&pass)) {
-    origin = copy->origin;
-    if (const auto* t = std::get_if<pass::DependentRead>(&copy->operation)) return t->texture;
-  }
+std::optional<std::string> texture_read_by(const pass::FragmentSource& source) {
+  if (const auto* t = std::get_if<pass::TextureLookup>(&source)) return t->texture;
+  if (const auto* t = std::get_if<pass::ProjectiveLookup>(&source)) return t->texture;
+  if (const auto* t = std::get_if<pass::EnvironmentLookup>(&source)) return t->texture;
   return std::nullopt;
+}
+
+// Every texture `pass` reads, each with the source line that reads it.
+std::vector<std::pair<std::string, pass::SourceOrigin>> textures_read_by(const pass::Pass& pass) {
+  std::vector<std::pair<std::string, pass::SourceOrigin>> read;
+  if (const auto* geom = std::get_if<pass::GeomPass>(&pass)) {
+    if (std::optional<std::string> name = texture_read_by(geom->source)) read.emplace_back(*name, geom->origin);
+  } else if (const auto* copy = std::get_if<pass::CopyPass>(&pass)) {
+    if (const auto* t = std::get_if<pass::DependentRead>(&copy->operation)) read.emplace_back(t->texture, copy->origin);
+  } else if (const auto* shader = std::get_if<pass::ShaderPass>(&pass)) {
+    for (const auto& [node, origin] : pass::nodes_with_origins(shader->program)) {
+      if (node->operation == pass::FragmentOperation::dependent_read) read.emplace_back(node->texture, origin);
+      if (node->operation != pass::FragmentOperation::source) continue;
+      if (std::optional<std::string> name = texture_read_by(node->source)) read.emplace_back(*name, origin);
+    }
+  }
+  return read;
+}
+
+// Every lighting term `pass` sums, each with the source line that asks for it.
+std::vector<std::pair<const pass::Lighting*, pass::SourceOrigin>> lighting_of(const pass::Pass& pass) {
+  std::vector<std::pair<const pass::Lighting*, pass::SourceOrigin>> terms;
+  if (const auto* geom = std::get_if<pass::GeomPass>(&pass)) {
+    if (const auto* lighting = std::get_if<pass::Lighting>(&geom->source)) terms.emplace_back(lighting, geom->origin);
+  } else if (const auto* shader = std::get_if<pass::ShaderPass>(&pass)) {
+    for (const auto& [node, origin] : pass::nodes_with_origins(shader->program))
+      if (node->operation == pass::FragmentOperation::source)
+        if (const auto* lighting = std::get_if<pass::Lighting>(&node->source)) terms.emplace_back(lighting, origin);
+  }
+  return terms;
 }
 
 std::string located(const pass::SourceOrigin& origin, const std::string& message) {
@@ -70,16 +94,31 @@ std::optional<std::string> check_execution_limits(const scene::Scene& scene,
                            " texels (GL_MAX_TEXTURE_SIZE): give a smaller --lut-size or table");
     }
     for (const pass::Pass& p : program.passes) {
-      const auto* geom = std::get_if<pass::GeomPass>(&p);
-      if (!geom) continue;
-      const auto* lighting = std::get_if<pass::Lighting>(&geom->source);
-      if (!lighting) continue;
-      std::size_t count = pass::selected_lights(lighting->term, lighting->selection, scene.lights).size();
-      if (count > static_cast<std::size_t>(gl::max_lights_per_pass))
-        return located(geom->origin,
-                       "this lighting sums " + std::to_string(count) + " lights, over the executor's limit of " +
-                           std::to_string(gl::max_lights_per_pass) + " lights in one pass: give at most " +
-                           std::to_string(gl::max_lights_per_pass) + " distant, point and light-shader lights");
+      if (const auto* shader = std::get_if<pass::ShaderPass>(&p)) {
+        // The framebuffer copy, each texture and each table is one texture unit of the one program.
+        std::set<std::string> textures;
+        std::set<int> tables;
+        for (const auto& [node, origin] : pass::nodes_with_origins(shader->program))
+          if (node->operation == pass::FragmentOperation::lookup) tables.insert(node->index);
+        for (const auto& [name, origin] : textures_read_by(p)) textures.insert(name);
+        const std::size_t units = 1 + textures.size() + tables.size();
+        const int max_units = gl::current_context_info().max_texture_image_units;
+        if (units > static_cast<std::size_t>(max_units))
+          return located(shader->origin, "the shader reads " + std::to_string(textures.size()) + " textures and " +
+                                             std::to_string(tables.size()) +
+                                             " lookup tables in its one pass, with the framebuffer copy " +
+                                             std::to_string(units) + " texture units, over this OpenGL's " +
+                                             std::to_string(max_units) +
+                                             " (GL_MAX_TEXTURE_IMAGE_UNITS): compile it for target gl12");
+      }
+      for (const auto& [lighting, origin] : lighting_of(p)) {
+        std::size_t count = pass::selected_lights(lighting->term, lighting->selection, scene.lights).size();
+        if (count > static_cast<std::size_t>(gl::max_lights_per_pass))
+          return located(origin,
+                         "this lighting sums " + std::to_string(count) + " lights, over the executor's limit of " +
+                             std::to_string(gl::max_lights_per_pass) + " lights in one pass: give at most " +
+                             std::to_string(gl::max_lights_per_pass) + " distant, point and light-shader lights");
+      }
     }
   }
   // The framebuffer and its copy scratch, the depth-stencil buffer, the texture variables, the float read-back
@@ -105,26 +144,27 @@ std::optional<std::string> check_textures(const std::vector<pass::ObjectProgram>
   std::set<std::string> checked;
   for (const pass::ObjectProgram& object : objects) {
     for (const pass::Pass& p : object.program->passes) {
-      pass::SourceOrigin origin;
-      std::optional<std::string> name = texture_read_by(p, origin);
-      if (!name || !checked.insert(*name).second || (ranges && ranges->count(*name) != 0)) continue;
-      try {
-        std::optional<scene::TextureImage> texture = resolve_texture(*name);
-        if (!texture)
-          return located(origin, "unknown texture \"" + *name +
-                                     "\": neither a built-in texture nor NAME.png, NAME.exr or NAME.tif "
-                                     "in the texture folder" +
-                                     (texture_directory.empty() ? std::string(" (no texture folder given)")
-                                                                : " '" + texture_directory + "'"));
-        const int max_texture_size = gl::current_context_info().max_texture_size;
-        if (texture->width > max_texture_size || texture->height > max_texture_size)
-          return located(origin, "texture \"" + *name + "\" is " + std::to_string(texture->width) + "x" +
-                                     std::to_string(texture->height) + ", over this OpenGL's limit of " +
-                                     std::to_string(max_texture_size) +
-                                     " texels a side (GL_MAX_TEXTURE_SIZE): give a smaller image");
-        if (ranges) (*ranges)[*name] = texture_value_range(*texture);
-      } catch (const UserError& failure) {
-        return located(origin, failure.what());
+      for (const auto& [name_read, origin] : textures_read_by(p)) {
+        const std::string* name = &name_read;
+        if (!checked.insert(*name).second || (ranges && ranges->count(*name) != 0)) continue;
+        try {
+          std::optional<scene::TextureImage> texture = resolve_texture(*name);
+          if (!texture)
+            return located(origin, "unknown texture \"" + *name +
+                                       "\": neither a built-in texture nor NAME.png, NAME.exr or NAME.tif "
+                                       "in the texture folder" +
+                                       (texture_directory.empty() ? std::string(" (no texture folder given)")
+                                                                  : " '" + texture_directory + "'"));
+          const int max_texture_size = gl::current_context_info().max_texture_size;
+          if (texture->width > max_texture_size || texture->height > max_texture_size)
+            return located(origin, "texture \"" + *name + "\" is " + std::to_string(texture->width) + "x" +
+                                       std::to_string(texture->height) + ", over this OpenGL's limit of " +
+                                       std::to_string(max_texture_size) +
+                                       " texels a side (GL_MAX_TEXTURE_SIZE): give a smaller image");
+          if (ranges) (*ranges)[*name] = texture_value_range(*texture);
+        } catch (const UserError& failure) {
+          return located(origin, failure.what());
+        }
       }
     }
   }
@@ -207,6 +247,7 @@ std::variant<CompiledRequest, RenderFailure> compile_request(const scene::SceneR
   scene::Scene& scene = compiled.scene;
   auto settings_for = [&] {
     CompileSettings compile = compile_settings_for(scene, settings.precision);
+    compile.target = settings.target;
     compile.include_directories = settings.include_directories;
     compile.lut_size = settings.lut_size;
     compile.cost_model = settings.cost_model;

@@ -1,4 +1,4 @@
-// A scene rendered by the multipass compiler: every surface shader compiled for gl12 (shader_compilation.h),
+// A scene rendered by the multipass compiler: every surface shader compiled for the target (shader_compilation.h),
 // every texture a pass reads checked before anything runs, then the passes executed on the OSMesa
 // executor (core/gl/pass_executor.h) at one precision. `mpshade render`, `mpshade conform` and the
 // conformance runner render through this one function.
@@ -20,6 +20,7 @@
 namespace mpshade::render {
 
 struct MultipassSettings {
+  std::string target{select::default_target_name};  // what the shaders compile for (--target)
   Precision precision = Precision::fp32;
   int lut_size = 0;  // entries of isl+ math tables; 0 takes select::default_lut_size(precision)
   select::CostModel cost_model = select::CostModel::passes;  // what the cover minimises (--cost-model)

@@ -93,6 +93,13 @@ lang::Value matrix_value(const scene::Matrix4& m) {
   return value;
 }
 
+// The lowering's one-pass question, asked of the target.
+ir::OnePassQuestion one_pass_question(const select::Target& target) {
+  return [&target](const ir::Expressions& expressions, ir::NodeId root) {
+    return target.draws_in_one_pass(expressions, root);
+  };
+}
+
 }  // namespace
 
 std::optional<LoweredLightShader> read_light_shader(const scene::LightShaderSpec& spec, const CompileSettings& settings,
@@ -119,9 +126,15 @@ std::optional<LoweredLightShader> read_light_shader(const scene::LightShaderSpec
 bool lower_light_shader(LoweredLightShader& result, const CompileSettings& settings, std::string& messages) {
   lang::FrontEndResult& front_end = result.front_end;
   const std::string& path = result.light.shader->name;
+  const select::Target* target = select::find_target(settings.target);
+  if (!target) {
+    messages += path + ": error: unknown target '" + settings.target + "' (the targets are " +
+                select::target_names_text() + ")\n";
+    return false;
+  }
   ir::LoweringInputs inputs;
   inputs.uniforms = settings.uniforms;
-  inputs.drawable_in_one_pass = select::gl12_draws_in_one_pass;
+  inputs.drawable_in_one_pass = one_pass_question(*target);
   if (!bind_parameters(front_end, path, settings, false, inputs, messages)) return false;
   // Spec XI: a light shader's shadermatrix is its light's; lightVector starts as its row 2 or 3.
   const scene::Light& light = result.light;
@@ -231,9 +244,15 @@ std::optional<CompiledShader> compile_shader(const scene::ShaderSource& source, 
     return std::nullopt;
   }
 
+  const select::Target* target = select::find_target(settings.target);
+  if (!target) {
+    messages += path + ": error: unknown target '" + settings.target + "' (the targets are " +
+                select::target_names_text() + ")\n";
+    return std::nullopt;
+  }
   ir::LoweringInputs inputs;
   inputs.uniforms = settings.uniforms;
-  inputs.drawable_in_one_pass = select::gl12_draws_in_one_pass;
+  inputs.drawable_in_one_pass = one_pass_question(*target);
   inputs.shaded_lights = settings.shaded_lights;
   if (settings.surface_light_vector) {
     const std::array<double, 4>& vector = *settings.surface_light_vector;
@@ -259,7 +278,7 @@ std::optional<CompiledShader> compile_shader(const scene::ShaderSource& source, 
     // A one-pass variable is redrawn at each use; where the cost model finds a save plus restores cheaper,
     // lower again saving it. The second lowering reads the same AST with the same inputs, so it reports
     // nothing the first did not: its diagnostics are dropped.
-    inputs.saved_one_pass_variables = select::variables_worth_saving(compiled.lowered.shader, selection);
+    inputs.saved_one_pass_variables = target->variables_worth_saving(compiled.lowered.shader, selection);
     if (!inputs.saved_one_pass_variables.empty()) {
       lang::Diagnostics repeated(*front_end.sources);
       std::optional<ir::LoweredShader> relowered =
@@ -267,7 +286,7 @@ std::optional<CompiledShader> compile_shader(const scene::ShaderSource& source, 
       MPSHADE_ASSERT(relowered.has_value(), "a shader that lowered once failed to lower again saving variables");
       compiled.lowered = std::move(*relowered);
     }
-    compiled.selection = select::select_gl12(compiled.lowered.shader, selection);
+    compiled.selection = target->select(compiled.lowered.shader, selection);
     const std::vector<pass::Pass>& passes = compiled.selection.program.passes;
     if (passes.size() > max_passes) {
       pass::SourceOrigin last;

@@ -1,6 +1,6 @@
 // The compile pipeline every tool runs on one surface shader: front end (core/lang) → lowering
-// (core/ir/lower_ast) → the cost model's choice of one-pass variables to save (lowering again if any) → gl12
-// selection (core/select). `mpshade compile`, `mpshade render`, `mpshade conform`
+// (core/ir/lower_ast) → the cost model's choice of one-pass variables to save (lowering again if any) → the
+// target's selection (core/select/target.h). `mpshade compile`, `mpshade render`, `mpshade conform`
 // and the conformance runner all call this one function.
 #pragma once
 
@@ -13,6 +13,7 @@
 #include "core/scene/scene.h"
 #include "core/scene/texture.h"
 #include "core/select/gl12.h"
+#include "core/select/target.h"
 
 namespace mpshade::render {
 
@@ -21,7 +22,8 @@ namespace mpshade::render {
 inline constexpr std::size_t max_passes = 400000;
 
 struct CompileSettings {
-  std::string dialect;  // "", "isl" or "isl+": overrides the source's own when not empty
+  std::string target{select::default_target_name};  // a name of select::all_targets() (--target)
+  std::string dialect;                              // "", "isl" or "isl+": overrides the source's own when not empty
   std::vector<std::string> include_directories;
   Precision precision = Precision::fp32;
   int lut_size = 0;  // entries of isl+ math tables; 0 takes select::default_lut_size(precision)

@@ -18,20 +18,6 @@ RuleTable gl12_rule_table(Precision precision, CostModel cost_model) {
   return gl12::gl12_machine(precision, cost_model).table;
 }
 
-std::string_view cost_model_name(CostModel model) {
-  switch (model) {
-    case CostModel::passes: return "passes";
-    case CostModel::estimated_time: return "time";
-  }
-  MPSHADE_UNREACHABLE("CostModel");
-}
-
-std::optional<CostModel> parse_cost_model(std::string_view name) {
-  for (CostModel model : {CostModel::passes, CostModel::estimated_time})
-    if (cost_model_name(model) == name) return model;
-  return std::nullopt;
-}
-
 namespace {
 
 using gl12::Action;
@@ -545,6 +531,39 @@ bool gl12_draws_in_one_pass(const ir::Expressions& expressions, ir::NodeId root)
   SubjectTree tree;
   tree.root = flatten_subject(expressions, root, tree);
   return label_tree(one_pass_geom_rules(), tree).cost.at(static_cast<size_t>(tree.root)).at(gl12::geom) < no_cover;
+}
+
+}  // namespace mpshade::select
+
+namespace mpshade::select {
+
+namespace {
+
+// gl12 as a Target: the functions above behind the interface every tool uses.
+class Gl12Target final : public Target {
+ public:
+  std::string_view name() const override { return "gl12"; }
+  std::string_view summary() const override {
+    return "OpenGL 1.2 with the imaging subset: one operation a pass (blend, copy, colour matrix, lookup "
+           "table), varying control flow in the stencil bits";
+  }
+  TargetCapabilities capabilities() const override { return {gl12_max_varying_nesting, false}; }
+  bool draws_in_one_pass(const ir::Expressions& expressions, ir::NodeId root) const override {
+    return gl12_draws_in_one_pass(expressions, root);
+  }
+  std::set<int> variables_worth_saving(const ir::Shader& shader, const SelectionOptions& options) const override {
+    return select::variables_worth_saving(shader, options);
+  }
+  SelectionResult select(const ir::Shader& shader, const SelectionOptions& options) const override {
+    return select_gl12(shader, options);
+  }
+};
+
+}  // namespace
+
+const Target& gl12_target() {
+  static const Gl12Target target;
+  return target;
 }
 
 }  // namespace mpshade::select

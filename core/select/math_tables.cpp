@@ -11,8 +11,6 @@
 
 namespace mpshade::select {
 
-int default_lut_size(Precision precision) { return precision == Precision::rgba8 ? 256 : 1024; }
-
 namespace {
 
 using ir::ChannelIntervals;

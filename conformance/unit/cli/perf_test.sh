@@ -152,7 +152,7 @@ case "$case_name" in
     record "$work/counts.json" "$work/conform.json" "$work/sweep/precision_sweep.json"
     [[ $status -eq 0 ]] || fail "record exited $status"
     grep -q 'counts.json (passcount): .* pass counts' "$out" || fail "pass counts not reported"
-    [[ $(sqlite3 "$db" 'SELECT count(*) FROM pass_counts') -eq $(grep -c ' gl12 ' "$work/base.txt") ]] ||
+    [[ $(sqlite3 "$db" 'SELECT count(*) FROM pass_counts') -eq $(grep -vc '^#' "$work/base.txt") ]] ||
       fail "not every pass count was stored"
     [[ $(sqlite3 "$db" "SELECT CAST(value AS INTEGER) FROM samples WHERE benchmark = 'conform/(all)/fp32' AND metric = 'pass'") -eq 2 ]] ||
       fail "the conform summary does not count the 2 smoke tests as passed"
@@ -180,7 +180,7 @@ case "$case_name" in
     # The real gate: the checked-in baseline with one count lowered by one (the first count line).
     line=$(grep -v '^#' perf/baselines/passcounts.txt | head -n 1)
     read -r test target precision passes <<<"$line"
-    awk -v t="$test" -v p="$precision" '$1 == t && $3 == p { $4 = $4 - 1 } { print }' \
+    awk -v t="$test" -v g="$target" -v p="$precision" '$1 == t && $2 == g && $3 == p { $4 = $4 - 1 } { print }' \
       perf/baselines/passcounts.txt >"$work/lowered.txt"
     run perf passcount --baseline "$work/lowered.txt"
     [[ $status -eq 1 ]] || fail "a lowered baseline line: passcount exited $status, expected 1"

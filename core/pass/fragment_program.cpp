@@ -1,0 +1,38 @@
+// Walks of a fragment program (pass.h, target glsl).
+#include "core/pass/pass.h"
+
+namespace mpshade::pass {
+
+namespace {
+
+void collect_tree(const FragmentProgram& program, int node, const SourceOrigin& origin,
+                  std::vector<std::pair<const FragmentNode*, SourceOrigin>>& out) {
+  const FragmentNode& current = program.nodes.at(static_cast<std::size_t>(node));
+  for (int operand : current.operands)
+    if (operand >= 0) collect_tree(program, operand, origin, out);
+  out.emplace_back(&current, origin);
+}
+
+void collect_block(const FragmentProgram& program, const std::vector<FragmentStatement>& block,
+                   std::vector<std::pair<const FragmentNode*, SourceOrigin>>& out) {
+  for (const FragmentStatement& statement : block) {
+    if (const auto* assign = std::get_if<FragmentAssign>(&statement)) {
+      collect_tree(program, assign->node, assign->origin, out);
+    } else if (const auto* branch = std::get_if<FragmentIf>(&statement)) {
+      collect_block(program, branch->then_branch, out);
+      collect_block(program, branch->else_branch, out);
+    } else if (const auto* loop = std::get_if<FragmentLoop>(&statement)) {
+      collect_block(program, loop->body, out);
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<std::pair<const FragmentNode*, SourceOrigin>> nodes_with_origins(const FragmentProgram& program) {
+  std::vector<std::pair<const FragmentNode*, SourceOrigin>> out;
+  collect_block(program, program.body, out);
+  return out;
+}
+
+}  // namespace mpshade::pass

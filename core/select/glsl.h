@@ -1,0 +1,22 @@
+// Target glsl: a surface shader as one pass, a generated GLSL fragment program (the single-pass baseline a
+// user would pick today). The IR's trees and control flow become a pass::FragmentProgram; the executor
+// writes it as GLSL (core/gl/fragment_program_glsl.h) and the pass simulator interprets it.
+#pragma once
+
+#include "core/select/target.h"
+
+namespace mpshade::select {
+
+// The glsl target (target.h). Selection never splits a shader: every surface shader is one ShaderPass. isl+
+// math goes through the same lookup tables as gl12 (math_tables.h), built for binary32 registers.
+const Target& glsl_target();
+
+// The one-pass program of `shader` (what glsl_target().select returns). Throws SelectionError as
+// lower_math_through_tables does (a math argument without a bound, a divisor whose range holds 0).
+SelectionResult select_glsl(const ir::Shader& shader, const SelectionOptions& options);
+
+// Varying conditionals and loops nest at most this deep in one fragment program (a limit of ours, far below
+// what GLSL compilers take, so that a generated program cannot exhaust one).
+inline constexpr int glsl_max_varying_nesting = 64;
+
+}  // namespace mpshade::select
