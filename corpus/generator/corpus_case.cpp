@@ -375,13 +375,16 @@ ErrorBudget TrackedShader::budget() const {
 std::string TrackedShader::vary_if_constant() {
   // An isl+ value outside [0,1] read by one more statement would be clamped by rgba8 first (see ErrorBudget).
   if (fb_varies_ || fb_low_ < 0 || fb_high_ > 1) return "";
-  Operand ramp = drawn(embedded::texture("ramp"));
   if (fb_low_ == 0 && fb_high_ == 0) {
-    combine(AssignOp::add, ramp);
+    combine(AssignOp::add, drawn(embedded::texture("ramp")));
     return "; then FB += texture(\"ramp\"), so that the image varies";
   }
-  combine(AssignOp::multiply, ramp);
-  return "; then FB *= texture(\"ramp\"), so that the image varies";
+  // FB's interval need not be exact (isl's clamp of a folded value can make it 0 or 1 where the interval says
+  // [0,1]), so the mix must vary for every constant c in [0,1]: c/2 + s/2 has slope 1/2 in s whatever c is, and
+  // stays in [0,1] in the colour channels (the ramp's A of 1 makes A = c.a/2 + 1: isl clamps it to 1).
+  combine(AssignOp::multiply, leaf(Expression(0.5), 0.5, 0.5));
+  combine(AssignOp::add, drawn(embedded::texture("ramp", embedded::call("scale", {0.5, 1, 1}))));
+  return "; then FB *= 0.5 and FB += texture(\"ramp\", scale(0.5, 1, 1)) (s/2), so that the image varies";
 }
 
 // -------------------------------------------------------------------------------------------- Cases
@@ -395,6 +398,13 @@ Case make_case(std::string slug, std::string purpose, TrackedShader& shader, boo
   test.slug = std::move(slug);
   test.file.purpose = std::move(purpose);
   test.file.dialect = isl_plus ? "isl+" : "isl";
+  // texture("bricks") on a 16×16 quad is one colour: its samples fall at texel 16i + 7.5 of 256, always inside a
+  // brick (mortar is texels 0 and 1 of each 32-wide brick and 16-high course). At 24×24 they fall at
+  // 10.67i + 4.83, which reaches the mortar's edge (texel 31.5 of a shifted course, row 15.5), so the image shows
+  // both. Tests with a varying if keep 16×16: their thresholds k/16 sit between the 16×16 ramp's pixel centres.
+  if (geometry == "quad" && size == "16x16" && shader.source().find("\"bricks\"") != std::string::npos &&
+      shader.source().find("if (") == std::string::npos)
+    size = "24x24";
   test.file.geometry = std::move(geometry);
   test.file.size = std::move(size);
   test.file.surfaces.push_back(testfile::ShaderSection{shader.source(), 0, std::nullopt});

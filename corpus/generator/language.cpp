@@ -244,10 +244,11 @@ void uniform_math(Category& category) {
         std::vector<Expression> call_arguments(arguments.begin(), arguments.end());
         Expression value = embedded::call(function.name, call_arguments);
         Expression u = shader.builder().declare(DataClass::uniform, BaseType::float_, "u", value);
-        // The channels are (v, v/2, v/4, 1) for the function's value v, clamped in isl.
+        // The channels are (v, v/2, v/4, 0.5) for the function's value v, clamped in isl (A = 0.5: neither the
+        // background nor opaque black).
         double v = spec_math(function.name, arguments);
         double low = std::fmin(v, 0.0), high = std::fmax(v, 1.0);
-        shader.assign(leaf(constant_colour(0, 0, 0, 1) + u * constant_colour(1, 0.5, 0.25, 0), isl_plus ? low : 0,
+        shader.assign(leaf(constant_colour(0, 0, 0, 0.5) + u * constant_colour(1, 0.5, 0.25, 0), isl_plus ? low : 0,
                            isl_plus ? high : 1));
         std::string argument_slug;
         for (double argument : arguments) argument_slug += "_" + number_slug(argument);
@@ -292,8 +293,9 @@ void uniform_arithmetic(Category& category) {
       {"matrix_row", "a matrix row m[i] as a colour", Expression(m[Expression(1)])},
       {"matrix_element", "a matrix element m[i][j] is element floor(4i + j)",
        Expression(m[Expression(0)][Expression(0)])},
-      {"matrix_element_fraction", "m[0.5][0] is element floor(2) = m[0][2] = 0 (spec V.A)",
-       Expression(m[Expression(0.5)][Expression(0)])},
+      {"matrix_element_fraction",
+       "m[1.25][0] is element floor(4 * 1.25 + 0) = m[1][1] = 0.25, not m[1][0] = 0 (spec V.A)",
+       Expression(m[Expression(1.25)][Expression(0)])},
       {"matrix_product_row", "a row of a matrix product", Expression((m * m)[Expression(0)])},
       {"matrix_sum_row", "a row of a matrix sum", Expression((m + m)[Expression(1)] * 0.5)},
       {"matrix_difference_row", "a row of a matrix difference", Expression((m - m * 0.5)[Expression(2)] * 0.5)},
@@ -378,7 +380,9 @@ void varying_relations(Category& category) {
                                : which == 2 ? fb < threshold
                                             : fb <= threshold;
         shader.begin_if(condition);
-        shader.assign(leaf(constant_colour(1, 0.5, 0, 1)));
+        // Both paths scale the ramp (by colours that differ in R and B), so the image varies even at k = 0 and
+        // k = 16, where every pixel takes one path.
+        shader.combine(AssignOp::multiply, leaf(constant_colour(1, 0.5, 0, 1)));
         shader.begin_else();
         shader.combine(AssignOp::multiply, leaf(constant_colour(0.5, 0.5, 1, 1)));
         shader.end_if();
@@ -508,6 +512,9 @@ void transforms(Category& category) {
   const std::array<double, 16> grey = {0.25, 0.25, 0.25, 0, 0.5, 0.5, 0.5, 0, 0.25, 0.25, 0.25, 0, 0, 0, 0, 1};
   const std::array<double, 16> swap = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1};
   const std::array<double, 16> alpha = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1};
+  // (r, g, b, a) → (r, a − g, b/2 + a/4, b/2 + a/2): the ramp's (s, s, s, 1) becomes (s, 1 − s, s/2 + 1/4, s/2 + 1/2),
+  // every channel in [0,1] and different.
+  const std::array<double, 16> spread = {1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 0.5, 0.5, 0, 1, 0.25, 0.5};
   const double c = std::cos(0.5), s = std::sin(0.5);
   const std::vector<ColourMatrix> matrices = {
       {"identity",
@@ -544,9 +551,13 @@ void transforms(Category& category) {
       for (const char* start : {"ramp", "bricks"}) {
         TrackedShader shader("transform", isl_plus);
         shader.assign(drawn(embedded::texture(start)));
+        // The textures have R = G = B (ramp) or A = 1 (both): spread them first so that every channel differs and
+        // A varies, or a channel swap, alpha_to_rgb or negation (A kept) would draw one colour.
+        shader.transform(m(spread), spread);
         shader.transform(matrix.matrix, matrix.rows);
         category.add(make_case(std::string("transform_") + matrix.slug + "_" + start + "_" + dialect_slug(isl_plus),
-                               std::string("FB = transform(FB, ") + matrix.meaning + ") on texture(\"" + start + "\")" +
+                               std::string("FB = transform(FB, ") + matrix.meaning + ") on texture(\"" + start +
+                                   "\") spread over the channels by a first transform" +
                                    (isl_plus ? " (isl+: unclamped)" : " (isl: clamped)"),
                                shader, isl_plus));
       }

@@ -20,6 +20,7 @@
 
 #include "core/support/internal_error.h"
 #include "corpus/generator/corpus_case.h"
+#include "corpus/generator/force_check.h"
 
 namespace mpshade::corpus {
 
@@ -286,13 +287,16 @@ Program random_program(int i, std::uint64_t seed) {
 void generate_random_programs(Category& category) {
   // Per construct: its uses in the first draw of every program, and how many of them are live there.
   std::map<std::string, std::pair<int, int>> first_draws;
-  int redrawn = 0, draws = 0;
+  int dead_redraws = 0, weak_redraws = 0, draws = 0;
+  std::map<std::string, int> weak_by_rule;
+  ForceCheck force;
   for (int i = 0; i < program_count; ++i) {
-    // Only programs whose every statement is live are kept (corpus/README.md, "Programs that matter"): a
-    // program with a dead statement is drawn again from the next seed of its own sequence
+    // Only programs whose every statement is live (corpus/README.md, "Programs that matter") and that the
+    // corpus lint finds nothing in (their argued bounds below the image's signal, no blank or trivial image)
+    // are kept: any other program is drawn again from the next seed of its own sequence
     // seed_base + i + k·2³², so each program still depends on its own seeds alone.
     for (std::uint64_t attempt = 0;; ++attempt) {
-      MPSHADE_ASSERT(attempt < 1000, "no live random program in 1000 draws");
+      MPSHADE_ASSERT(attempt < 1000, "no live random program with force in 1000 draws");
       ++draws;
       Program program = random_program(i, seed_base + static_cast<std::uint64_t>(i) + (attempt << 32));
       if (attempt == 0) {
@@ -302,15 +306,23 @@ void generate_random_programs(Category& category) {
         }
       }
       if (program.shader->dead_statements() > 0) {
-        redrawn += attempt == 0 ? 1 : 0;
+        ++dead_redraws;
+        continue;
+      }
+      auto findings = force.findings(program.test);
+      if (!findings.empty()) {
+        ++weak_redraws;
+        ++weak_by_rule[findings.front().rule];
         continue;
       }
       category.add(std::move(program.test));
       break;
     }
   }
-  std::printf("generated: %d programs kept from %d draws (%d first draws had a dead statement)\n", program_count, draws,
-              redrawn);
+  std::printf("generated: %d programs kept from %d draws (%d redrawn for a dead statement, %d for a lint finding:",
+              program_count, draws, dead_redraws, weak_redraws);
+  for (const auto& [rule, count] : weak_by_rule) std::printf(" %s %d", rule.c_str(), count);
+  std::printf(")\n");
   std::printf("  live share per construct in the first draws (uses that can change the image):\n");
   for (const auto& [construct, counts] : first_draws)
     std::printf("    %-16s %5d of %5d (%.0f%%)\n", construct.c_str(), counts.second, counts.first,
