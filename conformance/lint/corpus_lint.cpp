@@ -141,14 +141,21 @@ std::vector<Finding> lint_test(const testfile::TestFile& test, const std::string
     }
 
     const image::Image stored = stored_reference(reference, precision);
-    const double stored_range = describe_reference(stored).largest_range;
+    const ReferenceShape stored_shape = describe_reference(stored);
     for (const testfile::Bound& bound : expectation.bounds) {
       // A reference with no finite value has no signal to bound: its non-finite rule is the check.
       if (!bounds_a_value(bound.metric) || !shape.has_finite) continue;
-      double signal = bound.metric == testfile::Metric::stored_max_abs ? stored_range : shape.largest_range;
+      double signal =
+          bound.metric == testfile::Metric::stored_max_abs ? stored_shape.largest_range : shape.largest_range;
       const char* signal_name = bound.metric == testfile::Metric::stored_max_abs
                                     ? "the stored reference's largest channel range"
                                     : "the reference's largest channel range";
+      // A format that saturates a varying reference to one value (isl+ values all above 1 at rgba8) leaves one
+      // colour to check, as a constant test does: its signal is that colour's magnitude.
+      if (bound.metric == testfile::Metric::stored_max_abs && stored_shape.trivial && !shape.trivial) {
+        signal = stored_shape.largest_magnitude;
+        signal_name = "the stored reference's largest magnitude (the format stores one colour)";
+      }
       if (test.constant) {
         signal = shape.largest_magnitude;
         signal_name = "the constant reference's largest magnitude";

@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "core/support/internal_error.h"
+#include "corpus/generator/force_check.h"
 
 namespace mpshade::corpus {
 
@@ -82,9 +83,15 @@ std::array<std::optional<testfile::Expectation>, 3> argued_expectations(const Er
     // Only the result leaves [0,1], from operands and earlier values inside it: rgba8 computes the result
     // within the usual budget and clamps it once; clamping is 1-Lipschitz, so against store(reference) (the
     // reference clamped, then rounded: one more half level) the same budget holds.
-    result[static_cast<size_t>(Precision::rgba8)] =
-        expectation({bound(Metric::stored_max_abs, rgba8 + rgba8_unit)}, testfile::NonFiniteRule::forbid,
-                    "isl+ results outside [0,1] are clamped by the rgba8 store, the reference keeps them");
+    // A constant operand outside [0,1] in the last statement adds what clamping it first can change
+    // (ErrorBudget::operand_clamp_loss).
+    result[static_cast<size_t>(Precision::rgba8)] = expectation(
+        {bound(Metric::stored_max_abs, rgba8 + rgba8_unit + budget.operand_clamp_loss)},
+        testfile::NonFiniteRule::forbid,
+        budget.operand_clamp_loss > 0
+            ? "isl+ operand outside [0,1]: rgba8 may clamp it before the operation and clamps the result, the "
+              "reference keeps both"
+            : "isl+ results outside [0,1] are clamped by the rgba8 store, the reference keeps them");
   } else {
     result[static_cast<size_t>(Precision::rgba8)] =
         expectation({}, testfile::NonFiniteRule::forbid,
@@ -114,11 +121,54 @@ Expression TrackedShader::declare_table(BaseType base, const std::string& name,
   return builder_.declare_array(DataClass::uniform, base, name, entries);
 }
 
-void TrackedShader::note_operand(const Operand& operand) {
-  if (operand.low < 0 || operand.high > 1) clamped_before_result_ = true;
+namespace {
+// rgba8 stores clamp(FB op x); with the constant operand x clamped first it would store clamp(FB op clamp(x)).
+// For FB in [low, high] both are piecewise linear in FB with breaks where FB op x or FB op clamp(x) reaches 0
+// or 1, so the largest difference is at an end of the interval or at one of those breaks.
+double clamp_loss(AssignOp op, double x, double low, double high) {
+  const double clamped = std::clamp(x, 0.0, 1.0);
+  auto apply = [op](double v, double operand) {
+    double value = op == AssignOp::add ? v + operand : op == AssignOp::subtract ? v - operand : v * operand;
+    return std::clamp(value, 0.0, 1.0);
+  };
+  std::vector<double> candidates = {low, high};
+  for (double operand : {x, clamped}) {
+    for (double edge : {0.0, 1.0}) {
+      if (op == AssignOp::add) candidates.push_back(edge - operand);
+      if (op == AssignOp::subtract) candidates.push_back(edge + operand);
+      if (op == AssignOp::multiply && operand != 0) candidates.push_back(edge / operand);
+    }
+  }
+  double loss = 0;
+  for (double v : candidates) {
+    if (v < low || v > high) continue;
+    loss = std::max(loss, std::fabs(apply(v, x) - apply(v, clamped)));
+  }
+  return loss;
+}
+}  // namespace
+
+void TrackedShader::note_operand(const Operand& operand, AssignOp op) {
+  if (operand.low >= 0 && operand.high <= 1) return;
+  std::vector<double> values = operand.constant_channels;
+  if (values.empty() && operand.low == operand.high) values = {operand.low};
+  const bool derivable = !values.empty() && !operand.drawn && operand.units == 0 &&
+                         (op == AssignOp::add || op == AssignOp::subtract || op == AssignOp::multiply) &&
+                         fb_low_ >= 0 && fb_high_ <= 1 && !clamped_before_result_;
+  if (!derivable) {
+    clamped_before_result_ = true;
+    return;
+  }
+  operand_clamp_loss_ = 0;
+  for (double value : values)
+    operand_clamp_loss_ = std::max(operand_clamp_loss_, clamp_loss(op, value, fb_low_, fb_high_));
+  leaves_unit_range_ = true;      // the operand does, whether or not the result does
+  loss_statement_ = statements_;  // the statement about to be counted
 }
 
 void TrackedShader::set_framebuffer(double units, double low, double high) {
+  // A later statement reads a result whose operand rgba8 may have clamped: the difference travels.
+  if (operand_clamp_loss_ > 0 && loss_statement_ != statements_) clamped_before_result_ = true;
   ++statements_;
   // The FB this statement replaced or read was stored: outside [0,1], rgba8 clamped it.
   if (fb_low_ < 0 || fb_high_ > 1) clamped_before_result_ = true;
@@ -194,7 +244,9 @@ void TrackedShader::assign(const Operand& operand, const std::string& mask) {
 void TrackedShader::combine(AssignOp op, const Operand& operand, const std::string& mask) {
   MPSHADE_ASSERT(mask.empty() || !operand.drawn, "isl combines a geometry-pass built-in into all of FB only");
   if (emitting_) builder_.assign(target_of(builder_, mask), op, operand.value);
-  if (op != AssignOp::divide) note_operand(operand);  // divide: the operand interval is the reciprocal's
+  // FB /= d is FB × 1/d (the lowering's own rule): the operand's interval is the reciprocal's, and it is the
+  // reciprocal that rgba8 may clamp.
+  note_operand(operand, op == AssignOp::divide ? AssignOp::multiply : op);
   fb_varies_ = fb_varies_ || operand.varies;
   depend(
       mask, operand.dependencies,
@@ -369,7 +421,8 @@ void TrackedShader::repeat(int count, const std::function<void()>& body) {
 }
 
 ErrorBudget TrackedShader::budget() const {
-  return ErrorBudget{std::max(fb_units_, 1.0), std::max(magnitude_, 1.0), leaves_unit_range_, clamped_before_result_};
+  return ErrorBudget{std::max(fb_units_, 1.0), std::max(magnitude_, 1.0), leaves_unit_range_, clamped_before_result_,
+                     clamped_before_result_ ? 0 : operand_clamp_loss_};
 }
 
 std::string TrackedShader::vary_if_constant() {
@@ -388,6 +441,15 @@ std::string TrackedShader::vary_if_constant() {
 }
 
 // -------------------------------------------------------------------------------------------- Cases
+
+namespace {
+bool within_unit_range(const image::Image& image) {
+  const float* value = image.channel_data();
+  for (size_t i = 0; i < image.pixel_count() * 4; ++i)
+    if (!(value[i] >= 0 && value[i] <= 1)) return false;  // NaN too
+  return true;
+}
+}  // namespace
 
 Case make_case(std::string slug, std::string purpose, TrackedShader& shader, bool isl_plus, std::string geometry,
                std::string size) {
@@ -408,12 +470,24 @@ Case make_case(std::string slug, std::string purpose, TrackedShader& shader, boo
   test.file.geometry = std::move(geometry);
   test.file.size = std::move(size);
   test.file.surfaces.push_back(testfile::ShaderSection{shader.source(), 0, std::nullopt});
-  test.file.expectations = argued_expectations(shader.budget());
+  const ErrorBudget budget = shader.budget();
+  test.file.expectations = argued_expectations(budget);
+  if (budget.leaves_unit_range && !budget.clamped_before_result && budget.operand_clamp_loss == 0) {
+    ErrorBudget inside = budget;
+    inside.leaves_unit_range = false;
+    test.rgba8_if_inside = argued_expectations(inside)[static_cast<size_t>(Precision::rgba8)];
+  }
   return test;
 }
 
 void Category::add(Case test) {
   MPSHADE_ASSERT(!test.file.purpose.empty(), "every generated test says why it exists");
+  // The interval said an isl+ result may leave [0,1] (and nothing before it did); if the rendered reference (of
+  // the finished test: its lights and parameters are set by now) stays inside it, rgba8's clamp changes
+  // nothing and its ordinary bound holds: no divergence to declare.
+  if (test.rgba8_if_inside && within_unit_range(force_check().reference(test)))
+    test.file.expectations[static_cast<size_t>(Precision::rgba8)] = *test.rgba8_if_inside;
+  test.rgba8_if_inside.reset();
   // Every tenth case, counted from the first: fixed by the order the category adds them in.
   test.file.quick = cases_.size() % 10 == 0;
   cases_.push_back(std::move(test));

@@ -77,6 +77,10 @@ struct ErrorBudget {
   // where the reference does not, and the difference can travel anywhere; when false, only the result leaves
   // [0,1], and clamp(result) is 1-Lipschitz, so rgba8 is within the usual budget of store(reference).
   bool clamped_before_result = false;
+  // isl+: the last statement combined FB with a constant outside [0,1], which rgba8 may clamp before the
+  // operation (a blend constant is clamped) or not: the largest difference the two can make to the clamped
+  // result (TrackedShader::combine derives it), added to rgba8's stored-max-abs. 0 when nothing was clamped.
+  double operand_clamp_loss = 0;
 };
 
 // The per-precision expectations the error model gives (formulas in corpus_case.cpp and README.md).
@@ -97,6 +101,9 @@ struct Operand {
   bool drawn = false;         // a geometry-pass built-in (texture, lighting): isl assigns it to all of FB only
   bool varies = false;        // may differ between pixels: drawn built-ins, variables saved from a varying FB
   Dependencies dependencies;  // a variable: the statements its value depends on (its save among them)
+  // A constant colour whose channels are known (R, G, B, A); empty otherwise. With it, rgba8's clamp of an
+  // operand outside [0,1] is bounded channel by channel (ErrorBudget::operand_clamp_loss).
+  std::vector<double> constant_channels = {};
 };
 // An operand computed in the pass, with values in [low, high]: a constant or a variable's value.
 Operand leaf(const Expression& value, double low = 0, double high = 1);
@@ -167,8 +174,10 @@ class TrackedShader {
  private:
   // The FB value after a statement: its error and interval (isl clamps it to [0,1]).
   void set_framebuffer(double units, double low, double high);
-  // An operand read by a statement: outside [0,1] rgba8 may clamp it before it is used.
-  void note_operand(const Operand& operand);
+  // An operand read by a statement: outside [0,1] rgba8 may clamp it before it is used. For a constant operand
+  // of + − * the loss that clamp can make to the clamped result is derived (ErrorBudget::operand_clamp_loss);
+  // otherwise, or once a later statement reads the result, no bound is argued (clamped_before_result).
+  void note_operand(const Operand& operand, AssignOp op = AssignOp::assign);
   // The id of the statement being written (a repeat's replays give its body's statements their first ids).
   int statement_id(const std::string& construct);
   Dependencies all_channels() const;
@@ -184,6 +193,8 @@ class TrackedShader {
   double magnitude_ = 1;
   bool leaves_unit_range_ = false;
   bool clamped_before_result_ = false;
+  double operand_clamp_loss_ = 0;  // ErrorBudget::operand_clamp_loss, of statement number loss_statement_
+  int loss_statement_ = -1;
   bool fb_varies_ = false;               // FB starts as the background, the same at every pixel
   std::vector<std::string> constructs_;  // by statement id
   int replay_cursor_ = 0;                // the next id while a repeat body is replayed
@@ -208,6 +219,9 @@ class TrackedShader {
 struct Case {
   std::string slug;  // file name stem, [a-z0-9_]
   testfile::TestFile file;
+  // For an isl+ result that may leave [0,1] (nothing before it did): rgba8's ordinary expectation, used instead
+  // of the divergence when the finished test's reference stays inside [0,1] (Category::add).
+  std::optional<testfile::Expectation> rgba8_if_inside = std::nullopt;
 };
 
 // A test with the usual shape: one tracked surface shader, expectations from its budget. A shader whose result

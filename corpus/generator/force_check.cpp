@@ -16,19 +16,33 @@ struct ForceCheck::State {
 ForceCheck::ForceCheck() : state_(std::make_unique<State>()) {}
 ForceCheck::~ForceCheck() = default;
 
-std::vector<conformance::lint::Finding> ForceCheck::findings(const Case& test) {
-  const std::string text = testfile::format_test_file(test.file);
-  auto parsed = testfile::parse_test_file(test.slug + ".shader_test", text);
+namespace {
+testfile::TestFile read_back(const Case& test) {
+  auto parsed = testfile::parse_test_file(test.slug + ".shader_test", testfile::format_test_file(test.file));
   if (const auto* failure = std::get_if<testfile::ReadFailure>(&parsed))
     MPSHADE_UNREACHABLE("the generator wrote a test file its reader refuses:\n" + failure->render());
-  const testfile::TestFile& file = std::get<testfile::TestFile>(parsed);
+  return std::get<testfile::TestFile>(std::move(parsed));
+}
+image::Image render(const testfile::TestFile& file, const std::string& slug) {
   auto rendered = reference::render_reference(testfile::scene_request(file), {}, conformance::builtin_textures_only());
   if (const auto* failure = std::get_if<reference::ReferenceFailure>(&rendered))
-    MPSHADE_UNREACHABLE("the reference cannot render a generated test (" + test.slug + "):\n" + failure->messages);
-  image::Image reference = std::get<reference::ReferenceRendering>(rendered).rendering.to_image();
+    MPSHADE_UNREACHABLE("the reference cannot render a generated test (" + slug + "):\n" + failure->messages);
+  return std::get<reference::ReferenceRendering>(rendered).rendering.to_image();
+}
+}  // namespace
+
+image::Image ForceCheck::reference(const Case& test) { return render(read_back(test), test.slug); }
+
+std::vector<conformance::lint::Finding> ForceCheck::findings(const Case& test) {
+  const testfile::TestFile file = read_back(test);
   conformance::lint::Options options;
   options.strict = true;
-  return conformance::lint::lint_test(file, test.slug, reference, options, state_->flip);
+  return conformance::lint::lint_test(file, test.slug, render(file, test.slug), options, state_->flip);
+}
+
+ForceCheck& force_check() {
+  static ForceCheck check;
+  return check;
 }
 
 }  // namespace mpshade::corpus

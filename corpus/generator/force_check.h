@@ -12,6 +12,7 @@
 
 namespace mpshade::corpus {
 
+// One for the whole run (an OSMesa context is made once): force_check() below.
 class ForceCheck {
  public:
   ForceCheck();
@@ -19,6 +20,8 @@ class ForceCheck {
   ForceCheck(const ForceCheck&) = delete;
   ForceCheck& operator=(const ForceCheck&) = delete;
 
+  // The test's fp64 reference, rendered from the text the category will write.
+  image::Image reference(const Case& test);
   // The lint's findings (strict: a divergence that does not diverge counts) on `test`, read back from the text
   // the category will write, so line numbers and spellings are the file's own.
   std::vector<conformance::lint::Finding> findings(const Case& test);
@@ -27,5 +30,7 @@ class ForceCheck {
   struct State;
   std::unique_ptr<State> state_;
 };
+
+ForceCheck& force_check();
 
 }  // namespace mpshade::corpus

@@ -74,7 +74,8 @@ void operators(Category& category) {
     Operand value;
   };
   const std::vector<Start> starts = {{"ramp", ramp()},
-                                     {"zero", leaf(constant_colour(0, 0, 0, 0), 0, 0)},
+                                     // R, G, B zero; A 1/2, so that no result is the background itself
+                                     {"zero", leaf(constant_colour(0, 0, 0, 0.5), 0, 0.5)},
                                      {"one", leaf(constant_colour(1, 1, 1, 1), 1, 1)},
                                      {"checker", drawn(embedded::texture("checker"))}};
   const std::vector<std::pair<AssignOp, const char*>> ops = {{AssignOp::add, "add"},
@@ -167,7 +168,7 @@ void conversions(Category& category) {
         Expression p = shader.parameter(BaseType::float_, "p", Expression(0.5));
         double shown = converted(value, isl_plus);
         shader.assign(ramp());
-        shader.combine(AssignOp::multiply, leaf(p, std::fmin(shown, 0.0), std::fmax(shown, 0.0)));
+        shader.combine(AssignOp::multiply, leaf(p, shown, shown));  // the scene sets p (below)
         Case test = make_case("convert_parameter_float_" + number_slug(value) + "_" + dialect_slug(isl_plus),
                               "FB *= a parameter float set by the scene: parameter to varying conversion" +
                                   std::string(isl_plus ? " (isl+)" : " with isl's clamp"),
@@ -183,7 +184,9 @@ void conversions(Category& category) {
         Expression p = shader.parameter(BaseType::color, "c", constant_colour(value, value / 2, value / 4, 1));
         double shown = converted(value, isl_plus);
         shader.assign(leaf(constant_colour(0.125, 0.125, 0.125, 0.125), 0.125, 0.125));
-        shader.combine(AssignOp::add, leaf(p, std::fmin(shown / 4, 0.0), std::fmax(std::fmax(shown, 1.0), 0.0)));
+        Operand colour = leaf(p, std::fmin(shown / 4, 0.0), std::fmax(std::fmax(shown, 1.0), 0.0));
+        colour.constant_channels = {shown, converted(value / 2, isl_plus), converted(value / 4, isl_plus), 1};
+        shader.combine(AssignOp::add, colour);
         category.add(make_case("convert_parameter_colour_" + number_slug(value) + "_" + dialect_slug(isl_plus),
                                "FB += a parameter colour (its default): per-channel conversion" +
                                    std::string(isl_plus ? " (isl+)" : ", each channel clamped (isl)"),
@@ -512,9 +515,9 @@ void transforms(Category& category) {
   const std::array<double, 16> grey = {0.25, 0.25, 0.25, 0, 0.5, 0.5, 0.5, 0, 0.25, 0.25, 0.25, 0, 0, 0, 0, 1};
   const std::array<double, 16> swap = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1};
   const std::array<double, 16> alpha = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1};
-  // (r, g, b, a) → (r, a − g, b/2 + a/4, b/2 + a/2): the ramp's (s, s, s, 1) becomes (s, 1 − s, s/2 + 1/4, s/2 + 1/2),
-  // every channel in [0,1] and different.
-  const std::array<double, 16> spread = {1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 0.5, 0.5, 0, 1, 0.25, 0.5};
+  // (r, g, b, a) → (r, g/2 + a/2, b/4, b/2 + a/4): the ramp's (s, s, s, 1) becomes (s, s/2 + 1/2, s/4, s/2 + 1/4),
+  // every channel in [0,1] and different; no negative entry, so the tracked interval stays [0,1] (gain 1).
+  const std::array<double, 16> spread = {1, 0, 0, 0, 0, 0.5, 0, 0, 0, 0, 0.25, 0.5, 0, 0.5, 0, 0.25};
   const double c = std::cos(0.5), s = std::sin(0.5);
   const std::vector<ColourMatrix> matrices = {
       {"identity",

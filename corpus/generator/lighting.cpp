@@ -26,7 +26,7 @@ Operand ambient_term() {
 }
 
 // A deterministic light of a kind, its colour summing with the others to at most `share` per channel.
-std::string light_setting(const std::string& kind, Random& random, double share) {
+std::string light_setting(const std::string& kind, Random& random, double share, bool above_plane = false) {
   char text[128];
   double r = share * random.dyadic(0.25, 1), g = share * random.dyadic(0.25, 1), b = share * random.dyadic(0.25, 1);
   if (kind == "ambient") {
@@ -34,9 +34,25 @@ std::string light_setting(const std::string& kind, Random& random, double share)
   } else {
     // Directions and positions in front of the objects (the camera is at +z), never behind them all.
     double x = random.dyadic(-2, 2), y = random.dyadic(-2, 2), z = random.dyadic(0.5, 3);
+    // The plane (y = 0, facing +y) is lit only from above: a light below it would leave it black.
+    if (above_plane) y = std::fabs(y) + 0.5;
     std::snprintf(text, sizeof text, "%s:%g,%g,%g:%g,%g,%g", kind.c_str(), x, y, z, r, g, b);
   }
   return text;
+}
+
+// The surface colour a lighting test multiplies by. Distant and ambient light is the same at every pixel of a
+// flat face (the quad, the plane, the cube's face toward the camera), so there a constant colour would draw one
+// colour: the ramp seen through scale(0.5)·translate(0.5) instead, a colour from 1/2 to 1 across the face, so
+// the image varies and a wrong light sum still shows at every pixel.
+bool is_flat(const std::string& geometry) { return geometry == "quad" || geometry == "plane" || geometry == "cube"; }
+Operand surface_colour(const std::string& geometry, Expression constant) {
+  if (!is_flat(geometry)) return leaf(constant);
+  return drawn(
+      embedded::texture("ramp", embedded::call("scale", {0.5, 1, 1}) * embedded::call("translate", {0.5, 0, 0})));
+}
+std::string surface_colour_words(const std::string& geometry) {
+  return is_flat(geometry) ? ", times a half ramp (the face is flat)" : "";
 }
 
 void light_kinds_and_counts(Category& category) {
@@ -58,16 +74,18 @@ void light_kinds_and_counts(Category& category) {
         std::vector<std::string> lights;
         lights.reserve(static_cast<size_t>(count));
         for (int i = 0; i < count; ++i) {
-          lights.push_back(light_setting(mix.kinds[static_cast<size_t>(i) % mix.kinds.size()], random, 1.5 / count));
+          lights.push_back(light_setting(mix.kinds[static_cast<size_t>(i) % mix.kinds.size()], random, 1.5 / count,
+                                         geometry == "plane"));
         }
         TrackedShader shader("lit", false);
         shader.assign(drawn(embedded::diffuse()));
         shader.combine(AssignOp::add, ambient_term());
-        shader.combine(AssignOp::multiply, leaf(constant_colour(0.9, 0.8, 0.7, 1)));
-        Case test = make_case("lights_" + std::to_string(count) + "_" + mix.slug + "_on_" + geometry,
-                              "diffuse() + ambient() with " + std::to_string(count) + " " + mix.slug +
-                                  " light(s) on the " + geometry + ": each kind summed, isl clamps the sum",
-                              shader, false, geometry, lighting_size);
+        shader.combine(AssignOp::multiply, surface_colour(geometry, constant_colour(0.9, 0.8, 0.7, 1)));
+        Case test =
+            make_case("lights_" + std::to_string(count) + "_" + mix.slug + "_on_" + geometry,
+                      "diffuse() + ambient() with " + std::to_string(count) + " " + mix.slug + " light(s) on the " +
+                          geometry + ": each kind summed, isl clamps the sum" + surface_colour_words(geometry),
+                      shader, false, geometry, lighting_size);
         test.file.lights = lights;
         category.add(std::move(test));
       }
@@ -84,17 +102,19 @@ void lighting_terms(Category& category) {
         TrackedShader shader("specular", false);
         if (with_diffuse) {
           shader.assign(drawn(embedded::diffuse()));
-          shader.combine(AssignOp::multiply, leaf(constant_colour(0.5, 0.4, 0.3, 1)));
+          shader.combine(AssignOp::multiply, surface_colour(geometry, constant_colour(0.5, 0.4, 0.3, 1)));
           shader.combine(AssignOp::add, drawn(embedded::specular(exponent)));
         } else {
           shader.assign(drawn(embedded::specular(exponent)));
+          if (is_flat(geometry)) shader.combine(AssignOp::multiply, surface_colour(geometry, Expression(1)));
         }
         Case test =
             make_case("specular_" + number_slug(exponent) + (with_diffuse ? "_plus_diffuse" : "") + "_on_" + geometry,
                       "specular(" + number_slug(exponent) + ")" + (with_diffuse ? " over a diffuse base" : "") +
-                          " on the " + geometry + ": Blinn-Phong highlight, 0^0 = 1",
+                          " on the " + geometry + ": Blinn-Phong highlight, 0^0 = 1" + surface_colour_words(geometry),
                       shader, false, geometry, lighting_size);
-        test.file.lights = {light_setting("distant", random, 0.8), light_setting("point", random, 0.5)};
+        test.file.lights = {light_setting("distant", random, 0.8, geometry == "plane"),
+                            light_setting("point", random, 0.5, geometry == "plane")};
         category.add(std::move(test));
       }
     }
@@ -111,14 +131,18 @@ void lighting_terms(Category& category) {
     }
     // Coloured diffuse: a light colour times a surface colour, and a light behind the object.
     for (int variant = 0; variant < 3; ++variant) {
+      // A flat face is lit or unlit as a whole: the light from behind draws nothing on the quad or the plane.
+      if (variant == 2 && (geometry == "quad" || geometry == "plane")) continue;
       TrackedShader shader("coloured", false);
       shader.assign(drawn(embedded::diffuse()));
-      shader.combine(AssignOp::multiply, leaf(constant_colour(0.25 * (variant + 1), 0.9, 0.5, 1)));
-      Case test = make_case("diffuse_coloured_" + std::to_string(variant) + "_on_" + geometry,
-                            "diffuse() from a coloured light times a surface colour on the " + geometry, shader, false,
-                            geometry, lighting_size);
+      shader.combine(AssignOp::multiply, surface_colour(geometry, constant_colour(0.25 * (variant + 1), 0.9, 0.5, 1)));
+      Case test = make_case(
+          "diffuse_coloured_" + std::to_string(variant) + "_on_" + geometry,
+          "diffuse() from a coloured light times a surface colour on the " + geometry + surface_colour_words(geometry),
+          shader, false, geometry, lighting_size);
       // Variant 2: from behind and to the side, so the image has both the lit rim and the unlit rest.
-      test.file.lights = {variant == 2 ? std::string("distant:2,0,-1:1,1,1") : light_setting("distant", random, 1)};
+      test.file.lights = {variant == 2 ? std::string("distant:2,0,-1:1,1,1")
+                                       : light_setting("distant", random, 1, geometry == "plane")};
       if (variant == 2)
         test.file.purpose =
             "diffuse() from a light behind and beside the " + geometry + ": max(0, N·L) is 0 where it faces away";
@@ -151,7 +175,7 @@ void texture_mapping(Category& category) {
       Case test = make_case(joined({"texture_", texture, "_", xforms[i].slug, "_lit_on_", geometry}),
                             joined({"texture(\"", texture, "\", ", xforms[i].slug, ") * diffuse() on the ", geometry}),
                             shader, false, geometry, lighting_size);
-      test.file.lights = {light_setting("distant", random, 1)};
+      test.file.lights = {light_setting("distant", random, 1, geometry == "plane")};
       category.add(std::move(test));
     }
     // project(name, xform): parallel projection of the world position down z.
@@ -177,11 +201,15 @@ void texture_mapping(Category& category) {
         TrackedShader shader("environment", isl_plus);
         double high = std::string(texture) == "sky" && isl_plus ? 3 : 1;
         shader.assign(drawn(embedded::call("environment", {embedded::string_literal(texture)}), 0, high));
-        category.add(
-            make_case(std::string("environment_") + texture + "_on_" + geometry + (isl_plus ? "_islp" : "_isl"),
-                      std::string("environment(\"") + texture + "\") on the " + geometry +
-                          (high > 1 ? ": the sun's 3 kept by isl+" : ": sphere-map coordinates per pixel"),
-                      shader, isl_plus, geometry, lighting_size));
+        Case test = make_case(std::string("environment_") + texture + "_on_" + geometry + (isl_plus ? "_islp" : "_isl"),
+                              std::string("environment(\"") + texture + "\") on the " + geometry +
+                                  (high > 1 ? ": the sun's 3 kept by isl+" : ": sphere-map coordinates per pixel"),
+                              shader, isl_plus, geometry, lighting_size);
+        if (geometry == "quad")
+          test.file.constant =
+              "the quad is flat and seen orthographically: the reflected view vector, so the environment lookup, is "
+              "the same at every pixel; the test is that one texel";
+        category.add(std::move(test));
       }
     }
     // A lit, textured, highlighted material: the paper's typical shader.
@@ -204,7 +232,7 @@ void texture_mapping(Category& category) {
 
 // Lighting sums above 1 used as a factor: FB *= diffuse() where the lights add up to more than 1. isl
 // limits every varying result to [0,1] ("results outside this range are clamped", spec I.B), so the
-// lighting term is 1 and the product 0.5; a side that multiplies by the unclamped 1.5 gets 0.75 and fails.
+// lighting term is 1 and the product the ramp's s; a side that multiplies by the unclamped 1.5 gets 1.5·s and fails.
 // (The interval tracked for the term stays [0, 1.5]: a conservative gain for the bound.)
 void sums_above_one(Category& category) {
   struct Term {
@@ -217,12 +245,12 @@ void sums_above_one(Category& category) {
   for (const Term& term : terms) {
     for (const std::string& geometry : {std::string("quad"), std::string("sphere")}) {
       TrackedShader shader("sum_factor", false);
-      shader.assign(leaf(Expression(0.5), 0.5, 0.5));
+      shader.assign(drawn(embedded::texture("ramp")));
       shader.combine(AssignOp::multiply, term.value);
       Case test = make_case(std::string("factor_") + term.slug + "_sum_1p5_on_" + geometry,
-                            std::string("FB = 0.5; FB *= ") + term.slug +
+                            std::string("FB = texture(\"ramp\"); FB *= ") + term.slug +
                                 "() with lights summing to 1.5: isl clamps the lighting term to 1 (spec I.B), so "
-                                "the product is 0.5, not 0.75",
+                                "the product is the ramp's s, not 1.5·s",
                             shader, false, geometry, lighting_size);
       test.file.lights = {"distant:0,0,1:1,1,1", "distant:0,0,1:0.5,0.5,0.5", "ambient:1,1,1", "ambient:0.5,0.5,0.5"};
       category.add(std::move(test));

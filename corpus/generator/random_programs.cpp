@@ -289,7 +289,6 @@ void generate_random_programs(Category& category) {
   std::map<std::string, std::pair<int, int>> first_draws;
   int dead_redraws = 0, weak_redraws = 0, draws = 0;
   std::map<std::string, int> weak_by_rule;
-  ForceCheck force;
   for (int i = 0; i < program_count; ++i) {
     // Only programs whose every statement is live (corpus/README.md, "Programs that matter") and that the
     // corpus lint finds nothing in (their argued bounds below the image's signal, no blank or trivial image)
@@ -309,7 +308,7 @@ void generate_random_programs(Category& category) {
         ++dead_redraws;
         continue;
       }
-      auto findings = force.findings(program.test);
+      auto findings = force_check().findings(program.test);
       if (!findings.empty()) {
         ++weak_redraws;
         ++weak_by_rule[findings.front().rule];
