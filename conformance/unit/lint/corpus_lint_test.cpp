@@ -88,6 +88,24 @@ TEST_F(CorpusLintTest, FailsABoundAboveTheSignal) {
   EXPECT_TRUE(findings.empty());
 }
 
+TEST_F(CorpusLintTest, AFormatThatStoresOneColourIsJudgedByItsMagnitude) {
+  // isl+ values 1 + s/8 on the 8 × 8 ramp (all above 1): rgba8 stores (1, 1, 1, 1) everywhere, a stored range of
+  // 0, so the signal of stored-max-abs at rgba8 is that colour's magnitude, 1. A bound of 0.5 is below it (and the
+  // background and black miss the stored white by 1); 1.2 is not (and black, 1 away, meets it). fp16 and fp32 keep the
+  // ramp: max-abs 0.01 there.
+  image::Image above_one = ramp();
+  for (image::Rgba& pixel : above_one.pixels()) pixel.r = pixel.g = pixel.b = 1 + pixel.r / 8;
+  for (double limit : {0.5, 1.2}) {
+    testfile::TestFile test = with_expectation(bounded(Metric::max_abs, 0.01));
+    testfile::Expectation stored = bounded(Metric::stored_max_abs, limit);
+    stored.divergence = "isl+ values above 1 saturate at rgba8";
+    test.expectations[static_cast<size_t>(Precision::rgba8)] = stored;
+    auto rules = rules_of(lint_test(test, "t", above_one, options, flip));
+    EXPECT_EQ(std::count(rules.begin(), rules.end(), "bound-above-signal"), limit < 1 ? 0 : 1) << limit;
+    EXPECT_EQ(std::count(rules.begin(), rules.end(), "null-passes"), limit < 1 ? 0 : 1) << limit;  // black: 1 away
+  }
+}
+
 TEST_F(CorpusLintTest, FailsADivergenceWithoutANumericBound) {
   testfile::Expectation finite_only;
   finite_only.non_finite = testfile::NonFiniteRule::forbid;
