@@ -166,12 +166,15 @@ void TrackedShader::note_operand(const Operand& operand, AssignOp op) {
   loss_statement_ = statements_;  // the statement about to be counted
 }
 
-void TrackedShader::set_framebuffer(double units, double low, double high) {
-  // A later statement reads a result whose operand rgba8 may have clamped: the difference travels.
-  if (operand_clamp_loss_ > 0 && loss_statement_ != statements_) clamped_before_result_ = true;
+void TrackedShader::set_framebuffer(double units, double low, double high, bool reads_fb) {
+  // A statement that reads FB (every one but FB = x and FB.mask = x, which keep the other channels unchanged)
+  // reads what rgba8 stored: outside [0,1], or computed from an operand rgba8 may have clamped, the difference
+  // travels. An assignment only passes channels through or replaces them, and clamping commutes with both.
+  if (reads_fb) {
+    if (operand_clamp_loss_ > 0 && loss_statement_ != statements_) clamped_before_result_ = true;
+    if (fb_low_ < 0 || fb_high_ > 1) clamped_before_result_ = true;
+  }
   ++statements_;
-  // The FB this statement replaced or read was stored: outside [0,1], rgba8 clamped it.
-  if (fb_low_ < 0 || fb_high_ > 1) clamped_before_result_ = true;
   if (!isl_plus_) low = std::clamp(low, 0.0, 1.0), high = std::clamp(high, 0.0, 1.0);
   for (const OpenBranch& open : branches_) {
     if (open.while_iterations > 0) high = std::min(high, open.while_high), low = std::max(low, open.while_low);
@@ -234,10 +237,10 @@ void TrackedShader::assign(const Operand& operand, const std::string& mask) {
   depend(mask, operand.dependencies, statement_id(mask.empty() ? "FB = x" : "FB.mask = x"), true);
   // A mask keeps the other channels: the interval and error of both.
   if (mask.empty()) {
-    set_framebuffer(operand.units, operand.low, operand.high);
+    set_framebuffer(operand.units, operand.low, operand.high, false);
   } else {
     set_framebuffer(std::max(operand.units, fb_units_), std::min(operand.low, fb_low_),
-                    std::max(operand.high, fb_high_));
+                    std::max(operand.high, fb_high_), false);
   }
 }
 
@@ -427,7 +430,8 @@ ErrorBudget TrackedShader::budget() const {
 
 std::string TrackedShader::vary_if_constant() {
   // An isl+ value outside [0,1] read by one more statement would be clamped by rgba8 first (see ErrorBudget).
-  if (fb_varies_ || fb_low_ < 0 || fb_high_ > 1) return "";
+  // So would a value computed from an operand rgba8 may have clamped (ErrorBudget::operand_clamp_loss).
+  if (fb_varies_ || fb_low_ < 0 || fb_high_ > 1 || operand_clamp_loss_ > 0) return "";
   if (fb_low_ == 0 && fb_high_ == 0) {
     combine(AssignOp::add, drawn(embedded::texture("ramp")));
     return "; then FB += texture(\"ramp\"), so that the image varies";
@@ -454,9 +458,20 @@ bool within_unit_range(const image::Image& image) {
 Case make_case(std::string slug, std::string purpose, TrackedShader& shader, bool isl_plus, std::string geometry,
                std::string size) {
   purpose += shader.vary_if_constant();
+  // An isl+ result at or below 0 everywhere is stored by rgba8 as the background itself, which no bound can tell
+  // from an executor that draws nothing: a constant alpha makes the rgba8 image differ from it (the colour
+  // channels are untouched, so what they show at fp16 and fp32 is unchanged).
+  if (isl_plus && shader.fb_high() <= 0) {
+    shader.assign(leaf(Expression(0.5), 0.5, 0.5), "a");
+    purpose +=
+        "; then FB.a = 0.5, so that rgba8 (which stores the negative values as 0) draws more than the "
+        "background";
+  }
   Case test;
   if (!shader.varies())
-    test.file.constant = "an isl+ constant outside [0,1]: the test is how each format stores it (rgba8 clamps it)";
+    test.file.constant =
+        "an isl+ constant outside [0,1] (in the result or an operand): the test is how each format stores and "
+        "combines it (rgba8 clamps it)";
   test.slug = std::move(slug);
   test.file.purpose = std::move(purpose);
   test.file.dialect = isl_plus ? "isl+" : "isl";
@@ -464,7 +479,11 @@ Case make_case(std::string slug, std::string purpose, TrackedShader& shader, boo
   // brick (mortar is texels 0 and 1 of each 32-wide brick and 16-high course). At 24×24 they fall at
   // 10.67i + 4.83, which reaches the mortar's edge (texel 31.5 of a shifted course, row 15.5), so the image shows
   // both. Tests with a varying if keep 16×16: their thresholds k/16 sit between the 16×16 ramp's pixel centres.
-  if (geometry == "quad" && size == "16x16" && shader.source().find("\"bricks\"") != std::string::npos &&
+  // texture("grid") likewise: 16×16 samples fall at texel 4i + 1.5 of 64, never on a line (texels 8k); 24×24
+  // ones at 2.67i + 0.83 reach them (8.83 at i = 3).
+  const bool reads_bricks_or_grid =
+      shader.source().find("\"bricks\"") != std::string::npos || shader.source().find("\"grid\"") != std::string::npos;
+  if (geometry == "quad" && size == "16x16" && reads_bricks_or_grid &&
       shader.source().find("if (") == std::string::npos)
     size = "24x24";
   test.file.geometry = std::move(geometry);

@@ -173,7 +173,7 @@ class TrackedShader {
 
  private:
   // The FB value after a statement: its error and interval (isl clamps it to [0,1]).
-  void set_framebuffer(double units, double low, double high);
+  void set_framebuffer(double units, double low, double high, bool reads_fb = true);
   // An operand read by a statement: outside [0,1] rgba8 may clamp it before it is used. For a constant operand
   // of + − * the loss that clamp can make to the clamped result is derived (ErrorBudget::operand_clamp_loss);
   // otherwise, or once a later statement reads the result, no bound is argued (clamped_before_result).

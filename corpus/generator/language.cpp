@@ -1,6 +1,7 @@
 // corpus/language/: one construct of the language per test — every FB operator, statement, data-class
 // conversion, channel mask, built-in and relation — each in several value regimes (inside [0,1], exactly
 // 0 and 1, beyond 1 for isl+) and on several geometries.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -28,8 +29,34 @@ const char* dialect_slug(bool isl_plus) { return isl_plus ? "islp" : "isl"; }
 // A constant as isl sees it after the conversion to a varying colour: clamped to [0,1].
 double converted(double value, bool isl_plus) { return isl_plus ? value : std::fmin(std::fmax(value, 0.0), 1.0); }
 
+// A colour matrix (row vectors, core/scene/README.md) spelled as matrix(...).
+Expression matrix_of(const std::array<double, 16>& rows) {
+  return embedded::call("matrix", std::vector<Expression>(rows.begin(), rows.end()));
+}
+// Copies R into A (and keeps R, G, B): a texture's constant A of 1 becomes a channel that varies.
+const std::array<double, 16> red_to_alpha = {1, 0, 0, 1, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0};
+
 // The start of most tests: FB = texture("ramp") — on the quad R = G = B = s, A = 1.
 Operand ramp() { return drawn(embedded::texture("ramp")); }
+
+// FB = c for a uniform colour c whose channels are `channels`. An isl+ constant with a channel outside [0,1]
+// would draw one colour, and reading it again would spread rgba8's clamp; there the ramp is scaled by it instead
+// (FB = texture("ramp"); FB *= c): the value still reaches FB, at s → 1 whole, the image varies, and rgba8's
+// clamp of the operand is bounded (TrackedShader::note_operand). Returns the words the purpose gains.
+std::string assign_constant(TrackedShader& shader, const Expression& constant, const std::vector<double>& channels,
+                            bool isl_plus, double low, double high) {
+  const bool outside = std::any_of(channels.begin(), channels.end(), [](double v) { return v < 0 || v > 1; });
+  if (!isl_plus || !outside) {
+    shader.assign(leaf(constant, low, high));
+    return "";
+  }
+  shader.assign(drawn(embedded::texture("ramp")));
+  Operand factor = leaf(constant, *std::min_element(channels.begin(), channels.end()),
+                        *std::max_element(channels.begin(), channels.end()));
+  factor.constant_channels = channels;
+  shader.combine(AssignOp::multiply, factor);
+  return " (as a factor of texture(\"ramp\"), so that the isl+ value varies over the image)";
+}
 
 void constants(Category& category) {
   for (bool isl_plus : {false, true}) {
@@ -40,11 +67,14 @@ void constants(Category& category) {
         bool replicated = std::string(form) == "float";
         Expression written = replicated ? Expression(value) : constant_colour(value, value / 2, 0, 1);
         // The colour form's alpha is 1 whatever the value.
-        shader.assign(leaf(written, 0, replicated ? shown : std::fmax(shown, 1.0)));
+        std::string how = assign_constant(
+            shader, written,
+            replicated ? std::vector<double>{shown, shown, shown, shown} : std::vector<double>{shown, shown / 2, 0, 1},
+            isl_plus, 0, replicated ? shown : std::fmax(shown, 1.0));
         std::string purpose =
             std::string("FB = ") + (replicated ? "a float" : "a colour") + " constant " +
             std::to_string(value).substr(0, 4) +
-            (isl_plus ? ": isl+ keeps it unclamped" : ": isl converts it to a varying colour, clamped to [0,1]");
+            (isl_plus ? ": isl+ keeps it unclamped" : ": isl converts it to a varying colour, clamped to [0,1]") + how;
         category.add(
             make_case(std::string("constant_") + form + "_" + number_slug(value) + "_" + dialect_slug(isl_plus),
                       purpose, shader, isl_plus));
@@ -57,12 +87,13 @@ void constants(Category& category) {
     for (double value : value_regimes) {
       bool isl_plus = value > 1;
       TrackedShader shader("constant_on", isl_plus);
-      shader.assign(
-          leaf(constant_colour(value, 0.5, 1 - std::fmin(value, 1.0), 1), 0, std::fmax(value, 1.0)));  // G 0.5, A 1
+      std::string how = assign_constant(shader, constant_colour(value, 0.5, 1 - std::fmin(value, 1.0), 1),
+                                        {value, 0.5, 1 - std::fmin(value, 1.0), 1}, isl_plus, 0,
+                                        std::fmax(value, 1.0));  // G 0.5, A 1
       category.add(
           make_case("constant_" + number_slug(value) + "_on_" + geometry + "_" + dialect_slug(isl_plus),
-                    "FB = a constant colour on the " + geometry + ": written where the object covers the pixel", shader,
-                    isl_plus, geometry));
+                    "FB = a constant colour on the " + geometry + ": written where the object covers the pixel" + how,
+                    shader, isl_plus, geometry));
     }
   }
 }
@@ -93,7 +124,9 @@ void operators(Category& category) {
           double shown = converted(operand, isl_plus);
           // /= d is × 1/d (the lowering's own rule); isl converts d first, so d = 2 is clamped to 1.
           double factor = op == AssignOp::divide ? 1 / (isl_plus ? operand : shown) : shown;
-          shader.combine(op, leaf(Expression(operand), std::fmin(factor, shown), std::fmax(factor, shown)));
+          Operand constant = leaf(Expression(operand), std::fmin(factor, shown), std::fmax(factor, shown));
+          constant.constant_channels = {factor};  // what multiplies FB (rgba8 may clamp it)
+          shader.combine(op, constant);
           std::string purpose = std::string("FB ") + lang::ast::assign_op_spelling(op) + " " +
                                 std::to_string(operand).substr(0, 4) + " from FB = " + start.slug +
                                 (isl_plus ? " (isl+: no clamp)" : " (isl: operand and result clamped to [0,1])");
@@ -132,6 +165,9 @@ void channel_masks(Category& category) {
       for (const char* start : {"ramp", "checker"}) {
         TrackedShader shader("mask", false);
         shader.assign(drawn(embedded::texture(start)));
+        // FB.rgb = c over a texture whose A is 1 would leave one colour: copy R into A first, so the kept channel
+        // varies.
+        if (mask == "rgb" && op == AssignOp::assign) shader.transform(matrix_of(red_to_alpha), red_to_alpha);
         Operand value = leaf(constant_colour(0.75, 0.5, 0.25, 0.125), 0.125, 0.75);
         if (op == AssignOp::assign) {
           shader.assign(value, mask);
@@ -156,10 +192,10 @@ void conversions(Category& category) {
         TrackedShader shader("uniform_to_varying", isl_plus);
         Expression u = shader.builder().declare(DataClass::uniform, BaseType::float_, "u", Expression(value));
         double shown = converted(value, isl_plus);
-        shader.assign(leaf(u, shown, shown));
+        std::string how = assign_constant(shader, u, {shown, shown, shown, shown}, isl_plus, shown, shown);
         category.add(make_case("convert_uniform_float_" + number_slug(value) + "_" + dialect_slug(isl_plus),
                                "a uniform float variable assigned to FB: replicated to four channels" +
-                                   std::string(isl_plus ? ", unclamped (isl+)" : ", clamped to [0,1] (isl)"),
+                                   std::string(isl_plus ? ", unclamped (isl+)" : ", clamped to [0,1] (isl)") + how,
                                shader, isl_plus));
       }
       // parameter float set from the scene → varying colour, multiplied into a texture
@@ -198,10 +234,11 @@ void conversions(Category& category) {
         Expression c = shader.builder().declare(DataClass::uniform, BaseType::color, "c",
                                                 constant_colour(0.25, 0.5, 0.75, 1) * Expression(value));
         double shown = converted(value, isl_plus);
-        shader.assign(leaf(c, std::fmin(shown * 0.25, 0.0), std::fmax(shown, 0.0)));
+        std::string how = assign_constant(shader, c, {0.25 * shown, 0.5 * shown, 0.75 * shown, shown}, isl_plus,
+                                          std::fmin(shown * 0.25, 0.0), std::fmax(shown, 0.0));
         category.add(make_case("convert_float_times_colour_" + number_slug(value) + "_" + dialect_slug(isl_plus),
-                               "a uniform colour times a float (float → colour, replicated) assigned to FB", shader,
-                               isl_plus));
+                               "a uniform colour times a float (float → colour, replicated) assigned to FB" + how,
+                               shader, isl_plus));
       }
     }
   }
@@ -251,8 +288,10 @@ void uniform_math(Category& category) {
         // background nor opaque black).
         double v = spec_math(function.name, arguments);
         double low = std::fmin(v, 0.0), high = std::fmax(v, 1.0);
-        shader.assign(leaf(constant_colour(0, 0, 0, 0.5) + u * constant_colour(1, 0.5, 0.25, 0), isl_plus ? low : 0,
-                           isl_plus ? high : 1));
+        std::string how =
+            assign_constant(shader, constant_colour(0, 0, 0, 0.5) + u * constant_colour(1, 0.5, 0.25, 0),
+                            {converted(v, isl_plus), converted(v / 2, isl_plus), converted(v / 4, isl_plus), 0.5},
+                            isl_plus, isl_plus ? low : 0, isl_plus ? high : 1);
         std::string argument_slug;
         for (double argument : arguments) argument_slug += "_" + number_slug(argument);
         category.add(make_case(std::string("math_") + function.name + std::to_string(function.arity) + argument_slug +
@@ -261,7 +300,8 @@ void uniform_math(Category& category) {
                                    "() on uniform arguments (folded at compile time) as a colour" +
                                    (regime_index == 0  ? ", arguments inside [0,1]"
                                     : regime_index < 3 ? ", arguments at the ends of [0,1]"
-                                                       : ", arguments beyond [0,1]"),
+                                                       : ", arguments beyond [0,1]") +
+                                   how,
                                shader, isl_plus));
       }
       ++regime_index;
@@ -401,9 +441,7 @@ void varying_relations(Category& category) {
   for (int k : {2, 7, 9, 14}) {
     TrackedShader shader("alpha_relation", false);
     shader.assign(ramp());
-    const std::array<double, 16> red_to_alpha = {1, 0, 0, 1, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0};
-    shader.transform(embedded::call("matrix", std::vector<Expression>(red_to_alpha.begin(), red_to_alpha.end())),
-                     red_to_alpha);
+    shader.transform(matrix_of(red_to_alpha), red_to_alpha);
     shader.begin_if(fb_channel(3) > k / 16.0);
     shader.assign(leaf(constant_colour(0, 0, 1, 1)), "rgb");
     shader.end_if();
@@ -430,11 +468,22 @@ void textures(Category& category) {
       for (bool isl_plus : {false, true}) {
         if (isl_plus && texture.high <= 1) continue;  // only sky differs between the dialects
         TrackedShader shader("texture", isl_plus);
-        shader.assign(drawn(embedded::texture(texture.name), 0, isl_plus ? texture.high : 1));
+        const std::string name = texture.name;
+        std::string how;
+        if (name == "white" || name == "black") {
+          // One texel everywhere: read into the ramp (× white, + black), so that the image varies and a wrong
+          // texel (or texture) changes it.
+          shader.assign(ramp());
+          shader.combine(name == "white" ? AssignOp::multiply : AssignOp::add, drawn(embedded::texture(name)));
+          how = name == "white" ? ": FB = texture(\"ramp\"); FB *= it (1)"
+                                : ": FB = texture(\"ramp\"); FB += it (0, A 1)";
+        } else {
+          shader.assign(drawn(embedded::texture(texture.name), 0, isl_plus ? texture.high : 1));
+        }
         category.add(make_case(
             std::string("texture_") + texture.name + "_on_" + geometry + "_" + dialect_slug(isl_plus),
-            std::string("FB = texture(\"") + texture.name + "\") with the " + geometry + "'s texture coordinates" +
-                (texture.high > 1 ? (isl_plus ? ", sun above 1 kept (isl+)" : ", sun clamped to 1 (isl)") : ""),
+            std::string("texture(\"") + texture.name + "\") with the " + geometry + "'s texture coordinates" +
+                (texture.high > 1 ? (isl_plus ? ", sun above 1 kept (isl+)" : ", sun clamped to 1 (isl)") : "") + how,
             shader, isl_plus, geometry));
       }
     }
@@ -492,10 +541,16 @@ void compositing(Category& category) {
           shader.assign(drawn(embedded::texture(start)));
         }
         shader.fb_function(function, operand);
-        category.add(make_case(std::string(function) + "_" + given.slug + "_over_" + start,
-                               std::string("FB = ") + function + "(FB, " + given.slug + " colour) from " + start +
-                                   ": the compositing built-in's formula",
-                               shader, false));
+        Case test = make_case(std::string(function) + "_" + given.slug + "_over_" + start,
+                              std::string("FB = ") + function + "(FB, " + given.slug + " colour) from " + start +
+                                  ": the compositing built-in's formula",
+                              shader, false);
+        // (From the constant start "half" the ramp is mixed in afterwards, so that one varies.)
+        if (std::string(function) == "under" && std::string(given.slug) == "opaque" && std::string(start) != "half")
+          test.file.constant =
+              "under() of an opaque colour is that colour (FB·(1 − 1) + v·1): the test is that FB "
+              "contributes nothing";
+        category.add(std::move(test));
       }
     }
   }
@@ -509,9 +564,7 @@ void transforms(Category& category) {
     Expression matrix;
     std::array<double, 16> rows;  // its value (core/scene/README.md: row vectors, translation in the last row)
   };
-  auto m = [](const std::array<double, 16>& rows) {
-    return embedded::call("matrix", std::vector<Expression>(rows.begin(), rows.end()));
-  };
+  auto m = matrix_of;
   const std::array<double, 16> grey = {0.25, 0.25, 0.25, 0, 0.5, 0.5, 0.5, 0, 0.25, 0.25, 0.25, 0, 0, 0, 0, 1};
   const std::array<double, 16> swap = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1};
   const std::array<double, 16> alpha = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1};
