@@ -98,8 +98,9 @@ ReferenceShape describe_reference(const image::Image& reference) {
 std::vector<Finding> lint_test(const testfile::TestFile& test, const std::string& test_id,
                                const image::Image& reference, const Options& options, metrics::FlipEvaluator& flip) {
   std::vector<Finding> findings;
+  std::optional<Precision> current;  // the precision being judged, once the loop below runs
   auto report = [&](bool is_error, std::string rule, std::string message) {
-    findings.push_back(Finding{test_id, is_error, std::move(rule), std::move(message)});
+    findings.push_back(Finding{test_id, is_error, std::move(rule), std::move(message), current});
   };
   const ReferenceShape shape = describe_reference(reference);
 
@@ -128,6 +129,7 @@ std::vector<Finding> lint_test(const testfile::TestFile& test, const std::string
   } null_results[] = {{&background, "the background alone (0,0,0,0)"}, {&opaque_black, "an opaque black image"}};
 
   for (Precision precision : all_precisions) {
+    current = precision;
     const testfile::Expectation& expectation = test.expectation(precision);
     const std::string where = "[expect " + std::string(precision_name(precision)) + "]";
     for (const auto& null : null_results) {

@@ -13,6 +13,7 @@
 //     values (an error under `strict`: its loss, if any, is in intermediate values and should be argued).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,7 @@ struct Finding {
   std::string rule;      // "trivial", "stale-constant", "null-passes", "bound-above-signal", "divergence-no-bound",
                          // "divergence-does-not-diverge"
   std::string message;
+  std::optional<Precision> precision = std::nullopt;  // the expectation a per-precision finding is about
 };
 
 // What the lint measures of a reference image.

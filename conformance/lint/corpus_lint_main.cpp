@@ -3,6 +3,7 @@
 // "PATH: error|notice: [rule] message", then the counts the corpus is judged by (tests that fill no pixel,
 // trivial references with their share); exits 0 when there is no error, 1 when there is, 2 on a usage error.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -20,6 +21,40 @@ namespace {
 
 using namespace mpshade;
 
+// The lint judges a null result by oracle (c) alone (corpus_lint.h); the runner's verdict also holds every case,
+// declared divergences included, to oracle (b): the GL image against the pass simulator emulating the precision,
+// within the executor's argued bound (case_evaluation.h). Where (c) cannot tell an executor that draws nothing
+// from a correct one (null-passes), or a divergence bounds no value (divergence-no-bound), the case is run with an
+// executor that draws nothing: when the runner fails it, (b) is the numeric bound with force, and the finding is
+// settled. Returns how many findings it removed.
+int settle_by_emulation(conformance::CaseRunner& blank_executor, const testfile::TestFile& test,
+                        const std::string& test_id, std::vector<conformance::lint::Finding>& findings) {
+  std::map<Precision, bool> fails_blank;  // by precision, run once
+  int settled = 0;
+  for (auto it = findings.begin(); it != findings.end();) {
+    const bool settleable = it->precision && (it->rule == "null-passes" || it->rule == "divergence-no-bound");
+    if (!settleable) {
+      ++it;
+      continue;
+    }
+    auto known = fails_blank.find(*it->precision);
+    if (known == fails_blank.end()) {
+      conformance::CaseResult result = blank_executor.run(test, test_id, *it->precision);
+      const bool by_b = result.status == conformance::CaseStatus::fail && result.evaluation &&
+                        std::find(result.evaluation->disagreeing.begin(), result.evaluation->disagreeing.end(),
+                                  conformance::Oracle::executor) != result.evaluation->disagreeing.end();
+      known = fails_blank.emplace(*it->precision, by_b).first;
+    }
+    if (known->second) {
+      it = findings.erase(it);
+      ++settled;
+    } else {
+      ++it;
+    }
+  }
+  return settled;
+}
+
 int lint_corpus(const std::string& root, const std::string& filter, bool strict) {
   conformance::CorpusListing listing = conformance::list_corpus(root);
   for (const std::string& error : listing.errors) std::cerr << error << "\n";
@@ -33,11 +68,16 @@ int lint_corpus(const std::string& root, const std::string& filter, bool strict)
     return 2;
   }
 
-  gl::OffscreenContext context;
+  // The runner owns the process's OSMesa context (current from here on: the references render on it too). It
+  // runs the executor with no passes, an executor that draws nothing, for the findings oracle (b) can settle.
+  conformance::CaseRunner blank_executor;
+  conformance::FaultInjection draws_nothing;
+  draws_nothing.executor_only = [](pass::PassProgram& program) { program.passes.clear(); };
+  blank_executor.inject_faults(draws_nothing);
   metrics::FlipEvaluator flip;
   conformance::lint::Options options;
   options.strict = strict;
-  int tests = 0, errors = 0, notices = 0, unrendered = 0, fill_nothing = 0, trivial = 0;
+  int tests = 0, errors = 0, notices = 0, unrendered = 0, fill_nothing = 0, trivial = 0, settled_by_b = 0;
   std::map<std::string, int> by_rule;
   auto start = std::chrono::steady_clock::now();
   for (const conformance::CorpusEntry& entry : listing.entries) {
@@ -61,8 +101,10 @@ int lint_corpus(const std::string& root, const std::string& filter, bool strict)
     conformance::lint::ReferenceShape shape = conformance::lint::describe_reference(reference);
     if (shape.covered == 0) ++fill_nothing;
     if (shape.trivial) ++trivial;
-    for (const conformance::lint::Finding& finding :
-         conformance::lint::lint_test(test, entry.id, reference, options, flip)) {
+    std::vector<conformance::lint::Finding> findings =
+        conformance::lint::lint_test(test, entry.id, reference, options, flip);
+    settled_by_b += settle_by_emulation(blank_executor, test, entry.id, findings);
+    for (const conformance::lint::Finding& finding : findings) {
       std::cout << entry.path << ": " << (finding.is_error ? "error" : "notice") << ": [" << finding.rule << "] "
                 << finding.message << "\n";
       (finding.is_error ? errors : notices) += 1;
@@ -79,6 +121,8 @@ int lint_corpus(const std::string& root, const std::string& filter, bool strict)
   std::printf("references that fill no pixel: %d\n", fill_nothing);
   std::printf("trivial references (one colour, or one colour on the background): %d of %d (%.1f%%)\n", trivial, tests,
               100.0 * trivial / tests);
+  std::printf("findings settled by oracle (b), the emulating simulator (an executor that draws nothing fails): %d\n",
+              settled_by_b);
   if (unrendered > 0) std::printf("tests whose reference did not render: %d\n", unrendered);
   return errors > 0 ? 1 : 0;
 }

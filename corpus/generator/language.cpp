@@ -645,6 +645,9 @@ void lookups(Category& category) {
         }
         Expression table = shader.declare_table(BaseType::float_, "lut", entries);
         shader.assign(drawn(embedded::texture(start)));
+        // The checker's A of 1 would go through a table that ends at 0 (invert) to the background's 0 wherever
+        // its R is 1 too: A = 1/2 first keeps those pixels drawn.
+        if (std::string(start) == "checker") shader.assign(leaf(Expression(0.5), 0.5, 0.5), "a");
         shader.lookup(table, slope, 1);
         category.add(make_case(std::string("lookup_") + shape.slug + "_" + std::to_string(size) + "_" + start,
                                std::string("FB = lookup(FB, a ") + std::to_string(size) + "-entry " + shape.slug +
