@@ -13,3 +13,9 @@ target_link_libraries(mpshade_corpus_lint PRIVATE mpshade_corpus_lint_rules mpsh
 # (corpus/README.md, "The corpus lint"; docs/ARCHITECTURE.md, "Known problems").
 add_test(NAME corpus.lint COMMAND mpshade_corpus_lint ${PROJECT_SOURCE_DIR}/corpus)
 set_tests_properties(corpus.lint PROPERTIES LABELS "corpus;lint;nightly")
+
+# Oracle (b)'s settlement of null-result and bound-less divergence findings, on two hand-made tests (about 1 s).
+add_test(NAME corpus_lint.settle-by-oracle-b
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/settle_by_oracle_b_test.sh $<TARGET_FILE:mpshade_corpus_lint>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/testdata)
+set_tests_properties(corpus_lint.settle-by-oracle-b PROPERTIES LABELS "unit;lint")
