@@ -271,11 +271,14 @@ void cancellation(Category& category) {
                                           ": a + s − a keeps s only to that resolution")
                         : expectation({bound(Metric::max_abs, fp16)}, NonFiniteRule::forbid);
       }
-      at(e, Precision::rgba8) = expectation({bound(Metric::max_abs, 1 + rgba8_read_back)}, NonFiniteRule::forbid,
-                                            "rgba8 clamps a + s to 1, so a + s − a is 0");
+      // Whether rgba8 clamps the constant a to 1 or not, a + s stores 1 and 1 − a stores 0: the whole signal is
+      // lost, so no bound against the reference can fail on a wrong image; oracle (b) (the simulator emulating
+      // rgba8 also gives 0, with A = 0.5 below) is the check.
+      at(e, Precision::rgba8) = expectation({}, NonFiniteRule::forbid, "rgba8 clamps a + s to 1, so a + s − a is 0");
+      constant_alpha(shader);
       category.add(case_with("cancel_" + number_slug(a) + "_scaled_" + number_slug(k),
                              "catastrophic cancellation: ((s·" + spelled(k) + " + " + spelled(a) + ") − " + spelled(a) +
-                                 ") / " + spelled(k) + " on the ramp",
+                                 ") / " + spelled(k) + " on the ramp, A = 0.5",
                              shader.source(), true, e, "16x16"));
     }
   }
@@ -326,18 +329,23 @@ void accumulation(Category& category) {
     } else {
       double rgba8 = n * rgba8_unit + rgba8_read_back;
       // A divergence only where the addend is below half a level: then every addition is lost.
+      // A budget of a whole level range or more argues nothing (the lint calls it a bound above the signal):
+      // the divergence is then checked by oracle (b) alone, the GL image against the simulator emulating rgba8.
+      std::vector<testfile::Bound> rgba8_bounds;
+      if (rgba8 < 1) rgba8_bounds.push_back(bound(Metric::max_abs, rgba8));
       at(e, Precision::rgba8) =
           chain.addend < rgba8_unit
-              ? expectation({bound(Metric::max_abs, std::fmin(rgba8, 1 + rgba8_read_back))}, NonFiniteRule::forbid,
+              ? expectation(rgba8_bounds, NonFiniteRule::forbid,
                             "rgba8 rounds each of the " + std::to_string(chain.count) +
                                 " sums to the nearest k/255: an addend below half a level is lost")
               : expectation({bound(Metric::max_abs, rgba8)}, NonFiniteRule::forbid);
     }
+    constant_alpha(shader);  // a sum rgba8 loses entirely is 0 there: A keeps the image from the background
     category.add(with_constant(
         case_with("accumulate_" + std::to_string(chain.count) + "x_" + number_slug(chain.addend) + "_from_" +
                       number_slug(chain.start),
                   "repeat (" + std::to_string(chain.count) + ") FB += " + spelled(chain.addend) + " from " +
-                      spelled(chain.start) + ": rounding accumulated over a long chain of stores",
+                      spelled(chain.start) + ": rounding accumulated over a long chain of stores, A = 0.5",
                   shader.source(), isl_plus, e, "4x4"),
         std::optional<std::string>(
             "one constant added n times at every pixel: what each format loses over the chain is the test")));
@@ -445,12 +453,14 @@ void subnormal_chains(Category& category) {
       at(e, Precision::rgba8) =
           expectation({bound(Metric::max_abs, v + rgba8_unit + rgba8_read_back)}, NonFiniteRule::forbid);
     }
-    category.add(with_constant(case_with(slug,
-                                         "powers of two multiplied down to 2^" + std::to_string(lowest) + " and to 2^" +
-                                             std::to_string(exponent) + ": subnormals in binary16 and binary32",
-                                         shader.source(), chain.isl_plus, e, "4x4"),
-                               std::optional<std::string>("a product of folded powers of two at every pixel: how each "
-                                                          "format keeps the intermediate values is the test")));
+    constant_alpha(shader);  // rgba8's right answer for a tiny value is 0: A keeps the image from the background
+    category.add(
+        with_constant(case_with(slug,
+                                "powers of two multiplied down to 2^" + std::to_string(lowest) + " and to 2^" +
+                                    std::to_string(exponent) + ": subnormals in binary16 and binary32, A = 0.5",
+                                shader.source(), chain.isl_plus, e, "4x4"),
+                      std::optional<std::string>("a product of folded powers of two at every pixel: how each "
+                                                 "format keeps the intermediate values is the test")));
   }
 }
 
