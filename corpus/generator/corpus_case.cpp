@@ -75,9 +75,21 @@ std::array<std::optional<testfile::Expectation>, 3> argued_expectations(const Er
   // rgba8: each unit ≤ 0.5/255, the read-back ≤ 1/255, plus the fp32 part.
   const double rgba8 = budget.units * rgba8_unit + rgba8_read_back + fp32;
   std::array<std::optional<testfile::Expectation>, 3> result;
+  // A budget as large as every value the test can hold argues nothing (no wrong image of the same range could
+  // fail it): the precision declares the loss as a divergence instead, and oracle (b) — the GL image against
+  // the pass simulator emulating the precision — is its numeric check.
+  auto covering = [](double error) {
+    return expectation({}, testfile::NonFiniteRule::reference,
+                       "the argued error (" + std::to_string(error).substr(0, 5) +
+                           ") covers every value the test holds: oracle (b), the simulator emulating the format, is "
+                           "the check");
+  };
   result[static_cast<size_t>(Precision::fp32)] = expectation({bound(Metric::max_abs, fp32)});
-  result[static_cast<size_t>(Precision::fp16)] = expectation({bound(Metric::max_abs, fp16)});
-  if (!budget.leaves_unit_range) {
+  result[static_cast<size_t>(Precision::fp16)] =
+      fp16 >= magnitude ? covering(fp16) : expectation({bound(Metric::max_abs, fp16)});
+  if (!budget.leaves_unit_range && rgba8 >= 1) {
+    result[static_cast<size_t>(Precision::rgba8)] = covering(rgba8);
+  } else if (!budget.leaves_unit_range) {
     result[static_cast<size_t>(Precision::rgba8)] = expectation({bound(Metric::max_abs, rgba8)});
   } else if (!budget.clamped_before_result) {
     // Only the result leaves [0,1], from operands and earlier values inside it: rgba8 computes the result
@@ -507,6 +519,14 @@ void Category::add(Case test) {
   if (test.rgba8_if_inside && within_unit_range(force_check().reference(test)))
     test.file.expectations[static_cast<size_t>(Precision::rgba8)] = *test.rgba8_if_inside;
   test.rgba8_if_inside.reset();
+  // A divergence's bound that is not below the image's signal (the lint's bound-above-signal: an operand clamp
+  // loss near the whole range, on an image that spans less) asserts nothing: it is dropped, and oracle (b) is the
+  // divergence's numeric check (the corpus lint verifies that it fails an executor that draws nothing).
+  testfile::Expectation& rgba8 = *test.file.expectations[static_cast<size_t>(Precision::rgba8)];
+  if (rgba8.divergence && !rgba8.bounds.empty()) {
+    for (const conformance::lint::Finding& finding : force_check().findings(test))
+      if (finding.rule == "bound-above-signal" && finding.precision == Precision::rgba8) rgba8.bounds.clear();
+  }
   // Every tenth case, counted from the first: fixed by the order the category adds them in.
   test.file.quick = cases_.size() % 10 == 0;
   cases_.push_back(std::move(test));
