@@ -10,7 +10,7 @@ target_link_libraries(mpshade_corpus_lint PRIVATE mpshade_corpus_lint_rules mpsh
 
 # The whole corpus: every reference rendered once (fp64, on the GL G-buffer) and judged, and the findings oracle
 # (b) may settle run once more with an executor that draws nothing. About 50 s on this machine (2155 tests).
-# Nightly until the corpus passes it: it still reports 64 errors in 24 tests (corpus/README.md, "The corpus lint";
+# Nightly until the corpus passes it: it still reports 60 errors in 23 tests (corpus/README.md, "The corpus lint";
 # docs/ARCHITECTURE.md, "Known problems").
 add_test(NAME corpus.lint COMMAND mpshade_corpus_lint ${PROJECT_SOURCE_DIR}/corpus)
 set_tests_properties(corpus.lint PROPERTIES LABELS "corpus;lint;nightly")

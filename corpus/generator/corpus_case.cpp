@@ -488,16 +488,16 @@ Case make_case(std::string slug, std::string purpose, TrackedShader& shader, boo
   test.file.purpose = std::move(purpose);
   test.file.dialect = isl_plus ? "isl+" : "isl";
   // texture("bricks") on a 16×16 quad is one colour: its samples fall at texel 16i + 7.5 of 256, always inside a
-  // brick (mortar is texels 0 and 1 of each 32-wide brick and 16-high course). At 24×24 they fall at
-  // 10.67i + 4.83, which reaches the mortar's edge (texel 31.5 of a shifted course, row 15.5), so the image shows
-  // both. Tests with a varying if keep 16×16: their thresholds k/16 sit between the 16×16 ramp's pixel centres.
-  // texture("grid") likewise: 16×16 samples fall at texel 4i + 1.5 of 64, never on a line (texels 8k); 24×24
-  // ones at 2.67i + 0.83 reach them (8.83 at i = 3).
+  // brick (mortar is texels 0 and 1 of each 32-wide brick and 16-high course). At 20×20 they fall at 12.8i + 5.9,
+  // which reaches the mortar's edge (texel 31.5 at i = 2, a row at 15.5), and so do those of scale(0.5) (6.4i + 2.7:
+  // row 15.5) and scale(2) (25.6i + 12.3: texel 31.5); texture("grid") likewise (16×16: texel 4i + 1.5 of 64, never
+  // on a line at 8k; 20×20: 3.2i + 1.1, 7.5 at i = 2). Tests with a varying if keep 16×16: their thresholds k/16
+  // sit between the 16×16 ramp's pixel centres.
   const bool reads_bricks_or_grid =
       shader.source().find("\"bricks\"") != std::string::npos || shader.source().find("\"grid\"") != std::string::npos;
   if (geometry == "quad" && size == "16x16" && reads_bricks_or_grid &&
       shader.source().find("if (") == std::string::npos)
-    size = "24x24";
+    size = "20x20";
   test.file.geometry = std::move(geometry);
   test.file.size = std::move(size);
   test.file.surfaces.push_back(testfile::ShaderSection{shader.source(), 0, std::nullopt});
