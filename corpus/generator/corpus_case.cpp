@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "core/support/internal_error.h"
+#include "corpus/generator/force_check.h"
 
 namespace mpshade::corpus {
 
@@ -74,17 +75,35 @@ std::array<std::optional<testfile::Expectation>, 3> argued_expectations(const Er
   // rgba8: each unit ≤ 0.5/255, the read-back ≤ 1/255, plus the fp32 part.
   const double rgba8 = budget.units * rgba8_unit + rgba8_read_back + fp32;
   std::array<std::optional<testfile::Expectation>, 3> result;
+  // A budget as large as every value the test can hold argues nothing (no wrong image of the same range could
+  // fail it): the precision declares the loss as a divergence instead, and oracle (b) — the GL image against
+  // the pass simulator emulating the precision — is its numeric check.
+  auto covering = [](double error) {
+    return expectation({}, testfile::NonFiniteRule::reference,
+                       "the argued error (" + std::to_string(error).substr(0, 5) +
+                           ") covers every value the test holds: oracle (b), the simulator emulating the format, is "
+                           "the check");
+  };
   result[static_cast<size_t>(Precision::fp32)] = expectation({bound(Metric::max_abs, fp32)});
-  result[static_cast<size_t>(Precision::fp16)] = expectation({bound(Metric::max_abs, fp16)});
-  if (!budget.leaves_unit_range) {
+  result[static_cast<size_t>(Precision::fp16)] =
+      fp16 >= magnitude ? covering(fp16) : expectation({bound(Metric::max_abs, fp16)});
+  if (!budget.leaves_unit_range && rgba8 >= 1) {
+    result[static_cast<size_t>(Precision::rgba8)] = covering(rgba8);
+  } else if (!budget.leaves_unit_range) {
     result[static_cast<size_t>(Precision::rgba8)] = expectation({bound(Metric::max_abs, rgba8)});
   } else if (!budget.clamped_before_result) {
     // Only the result leaves [0,1], from operands and earlier values inside it: rgba8 computes the result
     // within the usual budget and clamps it once; clamping is 1-Lipschitz, so against store(reference) (the
     // reference clamped, then rounded: one more half level) the same budget holds.
-    result[static_cast<size_t>(Precision::rgba8)] =
-        expectation({bound(Metric::stored_max_abs, rgba8 + rgba8_unit)}, testfile::NonFiniteRule::forbid,
-                    "isl+ results outside [0,1] are clamped by the rgba8 store, the reference keeps them");
+    // A constant operand outside [0,1] in the last statement adds what clamping it first can change
+    // (ErrorBudget::operand_clamp_loss).
+    result[static_cast<size_t>(Precision::rgba8)] = expectation(
+        {bound(Metric::stored_max_abs, rgba8 + rgba8_unit + budget.operand_clamp_loss)},
+        testfile::NonFiniteRule::forbid,
+        budget.operand_clamp_loss > 0
+            ? "isl+ operand outside [0,1]: rgba8 may clamp it before the operation and clamps the result, the "
+              "reference keeps both"
+            : "isl+ results outside [0,1] are clamped by the rgba8 store, the reference keeps them");
   } else {
     result[static_cast<size_t>(Precision::rgba8)] =
         expectation({}, testfile::NonFiniteRule::forbid,
@@ -114,14 +133,60 @@ Expression TrackedShader::declare_table(BaseType base, const std::string& name,
   return builder_.declare_array(DataClass::uniform, base, name, entries);
 }
 
-void TrackedShader::note_operand(const Operand& operand) {
-  if (operand.low < 0 || operand.high > 1) clamped_before_result_ = true;
+namespace {
+// rgba8 stores clamp(FB op x); with the constant operand x clamped first it would store clamp(FB op clamp(x)).
+// For FB in [low, high] both are piecewise linear in FB with breaks where FB op x or FB op clamp(x) reaches 0
+// or 1, so the largest difference is at an end of the interval or at one of those breaks.
+double clamp_loss(AssignOp op, double x, double low, double high) {
+  const double clamped = std::clamp(x, 0.0, 1.0);
+  auto apply = [op](double v, double operand) {
+    double value = op == AssignOp::add ? v + operand : op == AssignOp::subtract ? v - operand : v * operand;
+    return std::clamp(value, 0.0, 1.0);
+  };
+  std::vector<double> candidates = {low, high};
+  for (double operand : {x, clamped}) {
+    for (double edge : {0.0, 1.0}) {
+      if (op == AssignOp::add) candidates.push_back(edge - operand);
+      if (op == AssignOp::subtract) candidates.push_back(edge + operand);
+      if (op == AssignOp::multiply && operand != 0) candidates.push_back(edge / operand);
+    }
+  }
+  double loss = 0;
+  for (double v : candidates) {
+    if (v < low || v > high) continue;
+    loss = std::max(loss, std::fabs(apply(v, x) - apply(v, clamped)));
+  }
+  return loss;
+}
+}  // namespace
+
+void TrackedShader::note_operand(const Operand& operand, AssignOp op) {
+  if (operand.low >= 0 && operand.high <= 1) return;
+  std::vector<double> values = operand.constant_channels;
+  if (values.empty() && operand.low == operand.high) values = {operand.low};
+  const bool derivable = !values.empty() && !operand.drawn && operand.units == 0 &&
+                         (op == AssignOp::add || op == AssignOp::subtract || op == AssignOp::multiply) &&
+                         fb_low_ >= 0 && fb_high_ <= 1 && !clamped_before_result_;
+  if (!derivable) {
+    clamped_before_result_ = true;
+    return;
+  }
+  operand_clamp_loss_ = 0;
+  for (double value : values)
+    operand_clamp_loss_ = std::max(operand_clamp_loss_, clamp_loss(op, value, fb_low_, fb_high_));
+  leaves_unit_range_ = true;      // the operand does, whether or not the result does
+  loss_statement_ = statements_;  // the statement about to be counted
 }
 
-void TrackedShader::set_framebuffer(double units, double low, double high) {
+void TrackedShader::set_framebuffer(double units, double low, double high, bool reads_fb) {
+  // A statement that reads FB (every one but FB = x and FB.mask = x, which keep the other channels unchanged)
+  // reads what rgba8 stored: outside [0,1], or computed from an operand rgba8 may have clamped, the difference
+  // travels. An assignment only passes channels through or replaces them, and clamping commutes with both.
+  if (reads_fb) {
+    if (operand_clamp_loss_ > 0 && loss_statement_ != statements_) clamped_before_result_ = true;
+    if (fb_low_ < 0 || fb_high_ > 1) clamped_before_result_ = true;
+  }
   ++statements_;
-  // The FB this statement replaced or read was stored: outside [0,1], rgba8 clamped it.
-  if (fb_low_ < 0 || fb_high_ > 1) clamped_before_result_ = true;
   if (!isl_plus_) low = std::clamp(low, 0.0, 1.0), high = std::clamp(high, 0.0, 1.0);
   for (const OpenBranch& open : branches_) {
     if (open.while_iterations > 0) high = std::min(high, open.while_high), low = std::max(low, open.while_low);
@@ -184,17 +249,19 @@ void TrackedShader::assign(const Operand& operand, const std::string& mask) {
   depend(mask, operand.dependencies, statement_id(mask.empty() ? "FB = x" : "FB.mask = x"), true);
   // A mask keeps the other channels: the interval and error of both.
   if (mask.empty()) {
-    set_framebuffer(operand.units, operand.low, operand.high);
+    set_framebuffer(operand.units, operand.low, operand.high, false);
   } else {
     set_framebuffer(std::max(operand.units, fb_units_), std::min(operand.low, fb_low_),
-                    std::max(operand.high, fb_high_));
+                    std::max(operand.high, fb_high_), false);
   }
 }
 
 void TrackedShader::combine(AssignOp op, const Operand& operand, const std::string& mask) {
   MPSHADE_ASSERT(mask.empty() || !operand.drawn, "isl combines a geometry-pass built-in into all of FB only");
   if (emitting_) builder_.assign(target_of(builder_, mask), op, operand.value);
-  if (op != AssignOp::divide) note_operand(operand);  // divide: the operand interval is the reciprocal's
+  // FB /= d is FB × 1/d (the lowering's own rule): the operand's interval is the reciprocal's, and it is the
+  // reciprocal that rgba8 may clamp.
+  note_operand(operand, op == AssignOp::divide ? AssignOp::multiply : op);
   fb_varies_ = fb_varies_ || operand.varies;
   depend(
       mask, operand.dependencies,
@@ -369,41 +436,97 @@ void TrackedShader::repeat(int count, const std::function<void()>& body) {
 }
 
 ErrorBudget TrackedShader::budget() const {
-  return ErrorBudget{std::max(fb_units_, 1.0), std::max(magnitude_, 1.0), leaves_unit_range_, clamped_before_result_};
+  return ErrorBudget{std::max(fb_units_, 1.0), std::max(magnitude_, 1.0), leaves_unit_range_, clamped_before_result_,
+                     clamped_before_result_ ? 0 : operand_clamp_loss_};
 }
 
 std::string TrackedShader::vary_if_constant() {
   // An isl+ value outside [0,1] read by one more statement would be clamped by rgba8 first (see ErrorBudget).
-  if (fb_varies_ || fb_low_ < 0 || fb_high_ > 1) return "";
-  Operand ramp = drawn(embedded::texture("ramp"));
+  // So would a value computed from an operand rgba8 may have clamped (ErrorBudget::operand_clamp_loss).
+  if (fb_varies_ || fb_low_ < 0 || fb_high_ > 1 || operand_clamp_loss_ > 0) return "";
   if (fb_low_ == 0 && fb_high_ == 0) {
-    combine(AssignOp::add, ramp);
+    combine(AssignOp::add, drawn(embedded::texture("ramp")));
     return "; then FB += texture(\"ramp\"), so that the image varies";
   }
-  combine(AssignOp::multiply, ramp);
-  return "; then FB *= texture(\"ramp\"), so that the image varies";
+  // FB's interval need not be exact (isl's clamp of a folded value can make it 0 or 1 where the interval says
+  // [0,1]), so the mix must vary for every constant c in [0,1]: c/2 + s/2 has slope 1/2 in s whatever c is, and
+  // stays in [0,1] in the colour channels (the ramp's A of 1 makes A = c.a/2 + 1: isl clamps it to 1).
+  combine(AssignOp::multiply, leaf(Expression(0.5), 0.5, 0.5));
+  combine(AssignOp::add, drawn(embedded::texture("ramp", embedded::call("scale", {0.5, 1, 1}))));
+  return "; then FB *= 0.5 and FB += texture(\"ramp\", scale(0.5, 1, 1)) (s/2), so that the image varies";
 }
 
 // -------------------------------------------------------------------------------------------- Cases
 
+namespace {
+bool within_unit_range(const image::Image& image) {
+  const float* value = image.channel_data();
+  for (size_t i = 0; i < image.pixel_count() * 4; ++i)
+    if (!(value[i] >= 0 && value[i] <= 1)) return false;  // NaN too
+  return true;
+}
+}  // namespace
+
 Case make_case(std::string slug, std::string purpose, TrackedShader& shader, bool isl_plus, std::string geometry,
                std::string size) {
   purpose += shader.vary_if_constant();
+  // An isl+ result at or below 0 everywhere is stored by rgba8 as the background itself, which no bound can tell
+  // from an executor that draws nothing: a constant alpha makes the rgba8 image differ from it (the colour
+  // channels are untouched, so what they show at fp16 and fp32 is unchanged).
+  if (isl_plus && shader.fb_high() <= 0) {
+    shader.assign(leaf(Expression(0.5), 0.5, 0.5), "a");
+    purpose +=
+        "; then FB.a = 0.5, so that rgba8 (which stores the negative values as 0) draws more than the "
+        "background";
+  }
   Case test;
   if (!shader.varies())
-    test.file.constant = "an isl+ constant outside [0,1]: the test is how each format stores it (rgba8 clamps it)";
+    test.file.constant =
+        "an isl+ constant outside [0,1] (in the result or an operand): the test is how each format stores and "
+        "combines it (rgba8 clamps it)";
   test.slug = std::move(slug);
   test.file.purpose = std::move(purpose);
   test.file.dialect = isl_plus ? "isl+" : "isl";
+  // texture("bricks") on a 16×16 quad is one colour: its samples fall at texel 16i + 7.5 of 256, always inside a
+  // brick (mortar is texels 0 and 1 of each 32-wide brick and 16-high course). At 20×20 they fall at 12.8i + 5.9,
+  // which reaches the mortar's edge (texel 31.5 at i = 2, a row at 15.5), and so do those of scale(0.5) (6.4i + 2.7:
+  // row 15.5) and scale(2) (25.6i + 12.3: texel 31.5); texture("grid") likewise (16×16: texel 4i + 1.5 of 64, never
+  // on a line at 8k; 20×20: 3.2i + 1.1, 7.5 at i = 2). Tests with a varying if keep 16×16: their thresholds k/16
+  // sit between the 16×16 ramp's pixel centres.
+  const bool reads_bricks_or_grid =
+      shader.source().find("\"bricks\"") != std::string::npos || shader.source().find("\"grid\"") != std::string::npos;
+  if (geometry == "quad" && size == "16x16" && reads_bricks_or_grid &&
+      shader.source().find("if (") == std::string::npos)
+    size = "20x20";
   test.file.geometry = std::move(geometry);
   test.file.size = std::move(size);
   test.file.surfaces.push_back(testfile::ShaderSection{shader.source(), 0, std::nullopt});
-  test.file.expectations = argued_expectations(shader.budget());
+  const ErrorBudget budget = shader.budget();
+  test.file.expectations = argued_expectations(budget);
+  if (budget.leaves_unit_range && !budget.clamped_before_result && budget.operand_clamp_loss == 0) {
+    ErrorBudget inside = budget;
+    inside.leaves_unit_range = false;
+    test.rgba8_if_inside = argued_expectations(inside)[static_cast<size_t>(Precision::rgba8)];
+  }
   return test;
 }
 
 void Category::add(Case test) {
   MPSHADE_ASSERT(!test.file.purpose.empty(), "every generated test says why it exists");
+  // The interval said an isl+ result may leave [0,1] (and nothing before it did); if the rendered reference (of
+  // the finished test: its lights and parameters are set by now) stays inside it, rgba8's clamp changes
+  // nothing and its ordinary bound holds: no divergence to declare.
+  if (test.rgba8_if_inside && within_unit_range(force_check().reference(test)))
+    test.file.expectations[static_cast<size_t>(Precision::rgba8)] = *test.rgba8_if_inside;
+  test.rgba8_if_inside.reset();
+  // A divergence's bound that is not below the image's signal (the lint's bound-above-signal: an operand clamp
+  // loss near the whole range, on an image that spans less) asserts nothing: it is dropped, and oracle (b) is the
+  // divergence's numeric check (the corpus lint verifies that it fails an executor that draws nothing).
+  testfile::Expectation& rgba8 = *test.file.expectations[static_cast<size_t>(Precision::rgba8)];
+  if (rgba8.divergence && !rgba8.bounds.empty()) {
+    for (const conformance::lint::Finding& finding : force_check().findings(test))
+      if (finding.rule == "bound-above-signal" && finding.precision == Precision::rgba8) rgba8.bounds.clear();
+  }
   // Every tenth case, counted from the first: fixed by the order the category adds them in.
   test.file.quick = cases_.size() % 10 == 0;
   cases_.push_back(std::move(test));
