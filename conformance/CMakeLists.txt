@@ -5,6 +5,7 @@ add_subdirectory(metrics)
 add_subdirectory(unit)
 add_subdirectory(runner)
 add_subdirectory(lint)  # the corpus lint (issue 16), ctest corpus.lint
+add_subdirectory(mutation)  # the mutation score (issue 16), labels mutation and nightly
 add_subdirectory(hostile)  # adversarial command lines (issue 17), label hostile
 add_subdirectory(povray)  # the reference against POV-Ray (issue 8), label refrender.povray
 if(MPSHADE_FUZZ)

@@ -245,6 +245,7 @@ CaseResult CaseRunner::run_unfolded(const testfile::TestFile& test, const render
     return result;
   }
   const render::MultipassRendering& rendering = std::get<render::MultipassRendering>(rendered);
+  if (faults_.observe_gl_image) faults_.observe_gl_image(rendering.image);
   result.pass_count = rendering.pass_count;
   result.pixels_filled = rendering.statistics.pixels_touched;
   result.gpu_milliseconds = rendering.statistics.gpu_milliseconds;

@@ -123,6 +123,9 @@ struct FaultInjection {
   std::function<void(pass::PassProgram&)> executor_only;
   // Judge (c) with this precision's expectation: the precision the test asks for changed under the case.
   std::optional<Precision> expectation_precision;
+  // Sees the GL image of every case rendered (the mutation-score harness, conformance/mutation, compares it with
+  // the unmutated run's to tell an equivalent mutant from one that changes the output).
+  std::function<void(const image::Image& gl_image)> observe_gl_image;
 };
 
 // What render::compile_request gives: the compiled request or the failure to report.
@@ -138,7 +141,7 @@ class CaseRunner {
 
   CaseResult run(const testfile::TestFile& test, const std::string& test_id, const CaseConfiguration& configuration);
 
-  // Tests only: every later run() applies these faults.
+  // Tests (and the mutation harness) only: every later run() applies these faults.
   void inject_faults(FaultInjection faults) { faults_ = std::move(faults); }
 
  private:

@@ -391,9 +391,10 @@ std::variant<std::vector<CaseResult>, std::string> run_supervised(const std::vec
   return outcome;
 }
 
-CaseFunctionFactory case_runner_factory(CaseRunnerOptions runner_options) {
-  return [runner_options]() -> CaseFunction {
+CaseFunctionFactory case_runner_factory(CaseRunnerOptions runner_options, FaultInjection faults) {
+  return [runner_options, faults]() -> CaseFunction {
     auto runner = std::make_shared<CaseRunner>(runner_options);
+    runner->inject_faults(faults);
     // The file of the item being run, read once for all its configurations.
     auto current = std::make_shared<std::pair<std::string, std::variant<testfile::TestFile, testfile::ReadFailure>>>();
     return [runner, current](const WorkItem& item, const CaseConfiguration& configuration) {

@@ -50,7 +50,8 @@ std::variant<std::vector<CaseResult>, std::string> run_supervised(const std::vec
                                                                   const CaseFunctionFactory& make_case_function,
                                                                   const SupervisorOptions& options);
 
-// The product's case function: a CaseRunner with these options that reads each test file once per item.
-CaseFunctionFactory case_runner_factory(CaseRunnerOptions runner_options);
+// The product's case function: a CaseRunner with these options that reads each test file once per item. `faults`
+// (tests and the mutation harness only) are injected into the runner (CaseRunner::inject_faults).
+CaseFunctionFactory case_runner_factory(CaseRunnerOptions runner_options, FaultInjection faults = {});
 
 }  // namespace mpshade::conformance

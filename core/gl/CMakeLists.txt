@@ -1,4 +1,5 @@
 mpshade_add_library(mpshade_gl
   SOURCES gl_error.cpp offscreen_context.cpp render_target.cpp format_probe.cpp internal_program.cpp
           mesh_buffer.cpp gbuffer.cpp texture_object.cpp pass_executor.cpp gl_entry_points.cpp
+          state_mutation.cpp
   DEPENDS mpshade_support mpshade_scene mpshade_pass PkgConfig::OSMESA)

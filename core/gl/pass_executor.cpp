@@ -12,6 +12,7 @@
 #include "core/gl/gl_error.h"
 #include "core/gl/internal_program.h"
 #include "core/gl/mesh_buffer.h"
+#include "core/gl/state_mutation.h"
 #include "core/gl/texture_object.h"
 #include "core/pass/pass_text.h"
 #include "core/scene/screen_bounds.h"
@@ -220,7 +221,9 @@ GLenum gl_blend_factor(pass::BlendFactor factor) {
   MPSHADE_UNREACHABLE("BlendFactor");
 }
 
-void apply_state(const pass::PassState& state) {
+void apply_state(const pass::PassState& requested) {
+  pass::PassState rewritten;
+  const pass::PassState& state = state_sent_to_gl(requested, rewritten);  // state_mutation.h
   if (state.blend.enabled) {
     glEnable(GL_BLEND);
     glBlendEquation(gl_blend_equation(state.blend.equation));
@@ -604,7 +607,8 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
     MPSHADE_ASSERT(object.object_index >= 0 && static_cast<size_t>(object.object_index) < s.meshes.size(),
                    "object index out of range");
     const pass::PassProgram& program = *object.program;
-    glClampColor(GL_CLAMP_FRAGMENT_COLOR, program.clamp_fragment_colours ? GL_TRUE : GL_FALSE);
+    glClampColor(GL_CLAMP_FRAGMENT_COLOR,
+                 fragment_clamp_sent_to_gl(program.clamp_fragment_colours) ? GL_TRUE : GL_FALSE);
     const MeshBuffer& mesh = *s.meshes[static_cast<size_t>(object.object_index)];
     const scene::ScreenRectangle& box = s.rectangles[static_cast<size_t>(object.object_index)];
 

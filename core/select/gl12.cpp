@@ -10,6 +10,7 @@
 #include "core/ir/ir.h"
 #include "core/select/gl12_rules.h"
 #include "core/select/math_tables.h"
+#include "core/select/rule_mutation.h"
 #include "core/support/internal_error.h"
 
 namespace mpshade::select {
@@ -175,6 +176,7 @@ class Emitter {
   // ---- statements ----
   void emit_block(const std::vector<ir::Statement>& block, const Condition& condition) {
     for (const ir::Statement& statement : block) {
+      const RuleEmission emission(control_flow_emission, passes());  // rule_mutation.h
       int position = position_++;
       if (const auto* write = std::get_if<ir::FramebufferWrite>(&statement)) {
         emit_region(*write, condition);
@@ -400,6 +402,7 @@ class Emitter {
 
   // An fb cover → passes that leave its value in the framebuffer.
   void emit_fb(const Cover& cover) {
+    const RuleEmission emission(machine_.table.rules[static_cast<size_t>(cover.rule)].name, passes());
     const gl12::RuleAction& action = machine_.actions[static_cast<size_t>(cover.rule)];
     const ir::Node& n = node(cover);
     const pass::SourceOrigin& origin = origin_of(n);

@@ -5,6 +5,7 @@
 #include "core/select/gl12_rules.h"
 
 #include "core/ir/ir.h"
+#include "core/select/rule_mutation.h"
 #include "core/support/internal_error.h"
 
 namespace mpshade::select::gl12 {
@@ -147,6 +148,7 @@ Gl12Machine gl12_machine(Precision precision, CostModel cost_model) {
       machine.actions.push_back(entry.action);  // every action finds its operands by kind, not by position
     }
   }
+  mutate_rule_table(machine.table);  // the mutation-score harness only (rule_mutation.h)
   return machine;
 }
 

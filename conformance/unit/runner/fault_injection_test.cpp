@@ -56,7 +56,7 @@ TEST(FaultInjection, WithoutFaultsEveryOracleAgrees) {
 
 TEST(FaultInjection, AWrongRuleLandsInTheCompilerBucket) {
   CaseRunner runner;
-  runner.inject_faults({break_the_multiply_blend, {}, std::nullopt});
+  runner.inject_faults({break_the_multiply_blend, {}, std::nullopt, {}});
   CaseResult result = runner.run(read_smoke_test(), "smoke/diffuse_sphere", Precision::fp32);
   ASSERT_TRUE(result.evaluation) << result.message;
   EXPECT_EQ(result.status, CaseStatus::fail);
@@ -68,7 +68,7 @@ TEST(FaultInjection, AWrongRuleLandsInTheCompilerBucket) {
 
 TEST(FaultInjection, AWrongExecutorBlendStateLandsInTheExecutorBucket) {
   CaseRunner runner;
-  runner.inject_faults({{}, break_the_multiply_blend, std::nullopt});
+  runner.inject_faults({{}, break_the_multiply_blend, std::nullopt, {}});
   CaseResult result = runner.run(read_smoke_test(), "smoke/diffuse_sphere", Precision::fp16);
   ASSERT_TRUE(result.evaluation) << result.message;
   EXPECT_EQ(result.status, CaseStatus::fail);
@@ -81,7 +81,7 @@ TEST(FaultInjection, AWrongExecutorBlendStateLandsInTheExecutorBucket) {
 
 TEST(FaultInjection, APrecisionChangeLandsInThePrecisionBucketAlone) {
   CaseRunner runner;
-  runner.inject_faults({{}, {}, Precision::fp32});
+  runner.inject_faults({{}, {}, Precision::fp32, {}});
   CaseResult result = runner.run(read_smoke_test(), "smoke/diffuse_sphere", Precision::rgba8);
   ASSERT_TRUE(result.evaluation) << result.message;
   EXPECT_EQ(result.status, CaseStatus::fail);

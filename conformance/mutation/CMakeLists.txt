@@ -1,0 +1,15 @@
+# conformance/mutation: the mutation score of the corpus (issue 16): single mutants of the gl12 rule table and of
+# the executor's GL state, run through the conformance runner; the kill table per precision and category.
+mpshade_add_library(mpshade_mutation_harness
+  SOURCES mutation.cpp mutation_run.cpp
+  DEPENDS mpshade_conformance_runner mpshade_select mpshade_gl nlohmann_json::nlohmann_json)
+
+add_executable(mpshade_mutation mutation_main.cpp)
+mpshade_target_defaults(mpshade_mutation)
+target_link_libraries(mpshade_mutation PRIVATE mpshade_mutation_harness CLI11::CLI11)
+
+# The whole corpus's mutation score (nightly: about TIME on this machine, corpus/README.md "Mutation score").
+add_test(NAME mutation.score
+         COMMAND mpshade_mutation --corpus ${PROJECT_SOURCE_DIR}/corpus -j2
+                 --markdown ${CMAKE_BINARY_DIR}/mutation_kill_table.md --json ${CMAKE_BINARY_DIR}/mutation_kill_table.json)
+set_tests_properties(mutation.score PROPERTIES LABELS "mutation;nightly" TIMEOUT 14400)
