@@ -8,8 +8,9 @@ add_executable(mpshade_mutation mutation_main.cpp)
 mpshade_target_defaults(mpshade_mutation)
 target_link_libraries(mpshade_mutation PRIVATE mpshade_mutation_harness CLI11::CLI11)
 
-# The whole corpus's mutation score (nightly: about TIME on this machine, corpus/README.md "Mutation score").
+# The whole corpus's mutation score, required to be at least 95 % at every precision (issue 16). Nightly: 10 min 26 s
+# on this shared 2-core machine at load ≈ 5 (corpus/README.md, "Mutation score").
 add_test(NAME mutation.score
          COMMAND mpshade_mutation --corpus ${PROJECT_SOURCE_DIR}/corpus -j2
-                 --markdown ${CMAKE_BINARY_DIR}/mutation_kill_table.md --json ${CMAKE_BINARY_DIR}/mutation_kill_table.json)
+                 --markdown ${CMAKE_BINARY_DIR}/mutation_kill_table.md --json ${CMAKE_BINARY_DIR}/mutation_kill_table.json --require-score 0.95)
 set_tests_properties(mutation.score PROPERTIES LABELS "mutation;nightly" TIMEOUT 14400)

@@ -5,6 +5,8 @@
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
+#include <regex>
+#include <utility>
 
 #include "conformance/mutation/mutation_run.h"
 #include "core/support/internal_error.h"
@@ -43,6 +45,16 @@ int run(int argc, char** argv) {
     const int status = app.exit(error);
     if (status != 0) std::cerr << "hint: mpshade_mutation --help\n";
     return status == 0 ? 0 : 2;
+  }
+  for (const auto& [option, pattern] : {std::pair{"--filter", options.filter}, {"--mutants", options.mutant_filter}}) {
+    try {
+      std::regex checked(pattern, std::regex::ECMAScript);
+    } catch (const std::regex_error& error) {
+      std::cerr << "mpshade_mutation: error: " << option << " '" << pattern
+                << "' is not an ECMAScript regular expression (" << error.what()
+                << ")\nhint: e.g. --filter '^smoke/' or --mutants 'glBlendFunc'\n";
+      return 2;
+    }
   }
   std::vector<PlannedOutput> outputs;
   if (!markdown.empty()) outputs.push_back({"--markdown", markdown});

@@ -522,8 +522,8 @@ std::string kill_table_markdown(const MutationReport& report) {
         if (where.first != precision || !cell.survivor) continue;
         const CaseOutcomeRecord& shown = *cell.survivor;
         text += " " + shown.test_id +
-                (shown.unmutated_status == CaseStatus::expected_divergence ? " (a declared divergence:" : " (") +
-                " max-abs " + fixed(shown.unmutated_max_abs) + " → " + fixed(shown.max_abs) + ", (a) " +
+                (shown.unmutated_status == CaseStatus::expected_divergence ? " (a declared divergence: " : " (") +
+                "max-abs " + fixed(shown.unmutated_max_abs) + " → " + fixed(shown.max_abs) + ", (a) " +
                 fixed(shown.compiler_ratio) + " and (b) " + fixed(shown.executor_ratio) + " of their bounds);";
       }
       text += "\n";
