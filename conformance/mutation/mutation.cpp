@@ -317,6 +317,7 @@ std::vector<Point> rule_table_points(const select::RuleTable& table) {
 }
 
 void Hooks::record(std::set<std::string>* exercised) {
+  clear();  // the table index is built from the unmutated table
   const TableIndex& index = table_index();
   select::RuleMutationHooks rules;
   // A swapped pattern can only match where its root operator occurs: every case reducing a rule of that operator.
