@@ -8,8 +8,8 @@ add_executable(mpshade_mutation mutation_main.cpp)
 mpshade_target_defaults(mpshade_mutation)
 target_link_libraries(mpshade_mutation PRIVATE mpshade_mutation_harness CLI11::CLI11)
 
-# The whole corpus's mutation score, required to be at least 95 % at every precision (issue 16). Nightly: 9–11 minutes
-# on this shared 2-core machine (10 min 26 s by hand, 9 min 32 s under ctest; corpus/README.md, "Mutation score").
+# The whole corpus's mutation score, required to be at least 95 % at every precision (issue 16). Nightly: about 15 minutes
+# on this shared 2-core machine (15 min 2 s at load 4.5; corpus/README.md, "Mutation score").
 add_test(NAME mutation.score
          COMMAND mpshade_mutation --corpus ${PROJECT_SOURCE_DIR}/corpus -j2
                  --markdown ${CMAKE_BINARY_DIR}/mutation_kill_table.md --json ${CMAKE_BINARY_DIR}/mutation_kill_table.json --require-score 0.95)

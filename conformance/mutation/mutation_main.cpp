@@ -33,6 +33,10 @@ int run(int argc, char** argv) {
                  "Cases a mutant runs at most per precision and category (spread over those that exercise it)")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
+  app.add_option("--equivalence-cases", options.equivalence_cases,
+                 "Cases per precision and category a mutant that changed no image runs before it counts as equivalent")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
   app.add_option("--timeout", options.timeout_seconds, "Seconds one case may take (0: none)")->capture_default_str();
   app.add_option("--markdown", markdown, "Write the kill table (markdown) to this file");
   app.add_option("--json", json, "Write the kill table and every mutant's cells (JSON) to this file");

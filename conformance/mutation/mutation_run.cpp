@@ -203,6 +203,7 @@ std::variant<MutationReport, std::string> run_mutation(const MutationRunOptions&
   MutationReport report;
   report.corpus = options.corpus;
   report.cases_per_cell = options.cases_per_cell;
+  report.equivalence_cases = std::max(options.cases_per_cell, options.equivalence_cases);
 
   // ---- the unmutated run: images and coverage ----
   std::map<std::string, std::string> path_of;
@@ -266,19 +267,24 @@ std::variant<MutationReport, std::string> run_mutation(const MutationRunOptions&
     }
   say(std::to_string(mutants->size()) + " mutants from " + std::to_string(points.size()) + " points");
 
-  // Each mutant's cells, and the cases it will run in each: at most cases_per_cell, spread over the cell.
-  std::vector<std::map<std::pair<Precision, std::string>, std::vector<std::size_t>>> planned(mutants->size());
+  // Each mutant's cells with the cases that exercise it there, and the cases it will run in each: at most
+  // cases_per_cell, spread over the cell.
+  using CellCases = std::map<std::pair<Precision, std::string>, std::vector<std::size_t>>;
+  std::vector<CellCases> exercising(mutants->size()), planned(mutants->size());
+  const auto spread = [](const std::vector<std::size_t>& list, int wanted) {
+    const std::size_t take = std::min(list.size(), static_cast<std::size_t>(std::max(1, wanted)));
+    std::vector<std::size_t> chosen;
+    for (std::size_t i = 0; i < take; ++i) chosen.push_back(list[i * list.size() / take]);
+    return chosen;
+  };
   for (std::size_t m = 0; m < mutants->size(); ++m) {
     MutantResult result{(*mutants)[m], {}};
     auto found = cases_of_point.find(result.mutant.point.key());
-    std::map<std::pair<Precision, std::string>, std::vector<std::size_t>> exercising;
     if (found != cases_of_point.end())
-      for (std::size_t c : found->second) exercising[{cases[c].precision, cases[c].category}].push_back(c);
-    for (const auto& [where, list] : exercising) {
+      for (std::size_t c : found->second) exercising[m][{cases[c].precision, cases[c].category}].push_back(c);
+    for (const auto& [where, list] : exercising[m]) {
       result.cells[where].exercising = static_cast<int>(list.size());
-      std::vector<std::size_t>& chosen = planned[m][where];
-      const std::size_t take = std::min(list.size(), static_cast<std::size_t>(std::max(1, options.cases_per_cell)));
-      for (std::size_t i = 0; i < take; ++i) chosen.push_back(list[i * list.size() / take]);
+      planned[m][where] = spread(list, options.cases_per_cell);
     }
     report.mutants.push_back(std::move(result));
   }
@@ -344,6 +350,22 @@ std::variant<MutationReport, std::string> run_mutation(const MutationRunOptions&
           batch.emplace_back(m, chosen[static_cast<std::size_t>(round)]);
     if (batch.empty()) break;
     if (auto failure = run_batch(batch, "round " + std::to_string(round + 1))) return *failure;
+  }
+
+  // ---- widening: a mutant that changed nothing runs up to equivalence_cases per cell before it is equivalent ----
+  {
+    std::vector<std::pair<std::size_t, std::size_t>> batch;
+    for (std::size_t m = 0; m < mutants->size(); ++m) {
+      bool seen = false;
+      for (const auto& [where, cell] : report.mutants[m].cells) seen = seen || cell.changed || cell.killed;
+      if (seen) continue;
+      for (const auto& [where, list] : exercising[m])
+        for (std::size_t c : spread(list, options.equivalence_cases))
+          if (!ran_cases[m].count(c)) batch.emplace_back(m, c);
+    }
+    report.widening_cases = static_cast<int>(batch.size());
+    if (!batch.empty())
+      if (auto failure = run_batch(batch, "widening the equivalent")) return *failure;
   }
 
   // ---- confirmation: a survivor at P runs every other case of P that exercises it, until one kills it ----
@@ -451,12 +473,15 @@ std::string kill_table_markdown(const MutationReport& report) {
           "); exercised by some case: " + std::to_string(exercised) +
           "; output-changing at some precision: " + std::to_string(changed_somewhere) +
           "; equivalent (no image changed, nothing failed): " + std::to_string(equivalent) + ".\n";
-  text += "Unmutated run: " + std::to_string(report.unmutated_cases) + " cases (" +
-          std::to_string(report.unmutated_bad) + " not passing, not used) in " +
-          fixed(report.unmutated_seconds, "%.0f") + " s; mutants: " + std::to_string(report.mutant_cases) +
-          " cases in " + fixed(report.mutant_seconds, "%.0f") + " s, at most " + std::to_string(report.cases_per_cell) +
-          " per mutant, precision and category, then " + std::to_string(report.confirmation_cases) +
-          " more confirming survivors (every case of the precision that exercises them).\n\n";
+  text +=
+      "Unmutated run: " + std::to_string(report.unmutated_cases) + " cases (" + std::to_string(report.unmutated_bad) +
+      " not passing, not used) in " + fixed(report.unmutated_seconds, "%.0f") +
+      " s; mutants: " + std::to_string(report.mutant_cases) + " cases in " + fixed(report.mutant_seconds, "%.0f") +
+      " s, at most " + std::to_string(report.cases_per_cell) + " per mutant, precision and category, then " +
+      std::to_string(report.confirmation_cases) +
+      " more confirming survivors (every case of the precision that exercises them); an unchanged mutant ran up to " +
+      std::to_string(report.equivalence_cases) + " per cell (" + std::to_string(report.widening_cases) +
+      " cases) before it counts as equivalent.\n\n";
 
   text +=
       "| precision | exercised | output-changing | killed | score | equivalent | survived | killed, image unchanged "
@@ -598,6 +623,8 @@ nlohmann::json kill_table_json(const MutationReport& report) {
           {"unmutated_not_passing", report.unmutated_bad},
           {"mutant_cases", report.mutant_cases},
           {"confirmation_cases", report.confirmation_cases},
+          {"equivalence_cases", report.equivalence_cases},
+          {"widening_cases", report.widening_cases},
           {"unmutated_seconds", report.unmutated_seconds},
           {"mutant_seconds", report.mutant_seconds},
           {"precisions", precisions},

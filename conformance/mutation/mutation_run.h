@@ -1,8 +1,9 @@
 // The mutation-score run: one unmutated run of the corpus that records, per case, its GL image and the mutation
 // points it exercises (mutation.h); the mutants generated from those points and from the rule table; then each
 // mutant on the cases that exercise its point, a few per (precision, category) cell and stopping a cell at its
-// first kill; then each survivor at a precision on every other case of that precision that exercises it, until
-// one kills it; and the kill table per precision and category. Cases run in the conformance runner's supervised
+// first kill; a mutant that changed nothing then on more of its cases (up to equivalence_cases per cell); then each
+// survivor at a precision on every other case of that precision that exercises it, until one kills it; and the
+// kill table per precision and category. Cases run in the conformance runner's supervised
 // workers (conformance/runner/supervised_run.h) through its CaseRunner, judged by the three oracles.
 //
 // A mutant is killed at precision P when some case at P fails (any oracle, or an error or crash). It changes the
@@ -30,6 +31,7 @@ struct MutationRunOptions {
   std::string filter;                // ECMAScript regex over "ID/PRECISION" (as mpshade conform); empty: every case
   std::string mutant_filter;         // ECMAScript regex over mutant names; empty: every mutant
   int cases_per_cell = 4;            // cases a mutant runs per (precision, category) at most, spread over the corpus
+  int equivalence_cases = 16;        // cases per cell a mutant that changed nothing runs before it counts as equivalent
   int jobs = 1;                      // worker processes
   double timeout_seconds = 120;      // per case
   long long memory_limit_bytes = 0;  // per worker (0: none)
@@ -71,6 +73,8 @@ struct MutationReport {
   int unmutated_cases = 0;     // cases of the unmutated run
   int unmutated_bad = 0;       // of them, not passing: no mutant runs them (they cannot be killed)
   int mutant_cases = 0;        // cases the mutants ran
+  int equivalence_cases = 0;   // MutationRunOptions::equivalence_cases
+  int widening_cases = 0;      // of the mutant cases, run to widen the apparently equivalent
   int confirmation_cases = 0;  // of them, run to confirm survivors (every exercising case of the precision)
   double unmutated_seconds = 0, mutant_seconds = 0;
   std::vector<std::string> categories;
