@@ -226,9 +226,11 @@ int run_sweep(const SweepOptions& options) {
     if (const auto* problem = std::get_if<std::string>(&parsed)) return usage("--cost-models: " + *problem);
     cost_models = std::get<std::vector<select::CostModel>>(parsed);
   }
+  std::vector<std::string> targets;
   if (!options.target_list.empty()) {
     auto parsed = reports::parse_target_list(options.target_list);
     if (const auto* problem = std::get_if<std::string>(&parsed)) return usage("--targets: " + *problem);
+    targets = std::get<std::vector<std::string>>(parsed);
   }
   reports::AdvisorSettings advisor;
   advisor.time_tolerance = options.time_tolerance;
@@ -269,6 +271,7 @@ int run_sweep(const SweepOptions& options) {
     run.test_ids = std::get<std::vector<std::string>>(ids);
     run.lut_sizes = lut_sizes;
     run.cost_models = cost_models;
+    run.targets = targets;
     run.warm_frames = options.repetitions;
     run.fold_identical_programs = true;
     ProgressLine progress;  // failures are part of the report, not news: only the count is shown
@@ -392,7 +395,8 @@ Command add_sweep_command(CLI::App& parent) {
   app->add_option("--cost-models", options->cost_model_list,
                   "Comma-separated cost models: passes, time (default passes)")
       ->type_name("LIST");
-  app->add_option("--targets", options->target_list, "Comma-separated target machines (gl12, the one there is)")
+  app->add_option("--targets", options->target_list,
+                  "Comma-separated targets (" + select::target_names_text() + "); every configuration runs on each")
       ->type_name("LIST");
   app->add_option("--budget", options->budget,
                   "What is adequate: METRIC=VALUE,... over max-abs, mean-abs, rmse, flip-mean, stored-max-abs "

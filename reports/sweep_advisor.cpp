@@ -28,7 +28,7 @@ std::vector<std::string> split_commas(const std::string& text) {
 // Each value once, none empty; `parse_one` gives the value or nullopt.
 template <typename Value, typename Parse>
 std::variant<std::vector<Value>, std::string> parse_list(const std::string& text, const char* what,
-                                                         const char* expected, Parse parse_one) {
+                                                         const std::string& expected, Parse parse_one) {
   std::vector<Value> values;
   std::set<std::string> seen;
   if (text.empty()) return std::string("empty list: give ") + expected;
@@ -109,9 +109,9 @@ std::variant<std::vector<select::CostModel>, std::string> parse_cost_model_list(
 }
 
 std::variant<std::vector<std::string>, std::string> parse_target_list(const std::string& text) {
-  return parse_list<std::string>(text, "target", "gl12 (the one target mpshade has)",
+  return parse_list<std::string>(text, "target", select::target_names_text() + ", comma-separated",
                                  [](const std::string& part) -> std::optional<std::string> {
-                                   if (part == "gl12") return part;
+                                   if (select::find_target(part)) return part;
                                    return std::nullopt;
                                  });
 }

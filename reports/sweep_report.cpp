@@ -49,6 +49,7 @@ nlohmann::json point_json(const ConfigurationPoint& point) {
           {"precision", std::string(precision_name(point.configuration.precision))},
           {"lut_size", point.configuration.lut_size},
           {"cost_model", std::string(select::cost_model_name(point.configuration.cost_model))},
+          {"target", point.configuration.target},
           {"folded_into", point.folded_into},
           {"status", std::string(conformance::case_status_name(point.status))},
           {"rendered", point.rendered},
@@ -199,7 +200,8 @@ nlohmann::json sweep_report_json(const SweepReport& report) {
 
 std::string sweep_csv(const SweepReport& report) {
   std::string csv =
-      "test,category,precision,lut_size,cost_model,folded_into,status,adequate,cheapest,pareto,flip_mean,flip_max,"
+      "test,category,precision,lut_size,cost_model,target,folded_into,status,adequate,cheapest,pareto,flip_mean,flip_"
+      "max,"
       "max_abs,psnr,ulp_max,result_nan,result_inf,non_finite_failures,passes,pixels_filled,memory_bytes,time_ms\n";
   for (const TestAdvice& test : report.advice.tests) {
     for (std::size_t i = 0; i < test.points.size(); ++i) {
@@ -209,8 +211,9 @@ std::string sweep_csv(const SweepReport& report) {
       csv += csv_field(test.test_id) + "," + csv_field(test.category) + "," +
              std::string(precision_name(point.configuration.precision)) + "," +
              std::to_string(point.configuration.lut_size) + "," +
-             std::string(select::cost_model_name(point.configuration.cost_model)) + "," + csv_field(point.folded_into) +
-             "," + std::string(conformance::case_status_name(point.status)) + "," + (point.adequate ? "1" : "0") + "," +
+             std::string(select::cost_model_name(point.configuration.cost_model)) + "," +
+             csv_field(point.configuration.target) + "," + csv_field(point.folded_into) + "," +
+             std::string(conformance::case_status_name(point.status)) + "," + (point.adequate ? "1" : "0") + "," +
              (test.cheapest == i ? "1" : "0") + "," + (on_front ? "1" : "0") + "," + metric(point.flip_mean) + "," +
              metric(point.flip_max) + "," + metric(point.max_abs) + "," + metric(point.psnr) + "," +
              metric(point.ulp_max) + "," + std::to_string(point.result_nan) + "," + std::to_string(point.result_inf) +

@@ -41,6 +41,8 @@ std::variant<std::vector<CaseResult>, std::string> run_corpus(const CorpusRunOpt
   if (lut_sizes.empty()) lut_sizes.push_back(0);
   std::vector<select::CostModel> cost_models = options.cost_models;
   if (cost_models.empty()) cost_models.push_back(select::CostModel::passes);
+  std::vector<std::string> targets = options.targets;
+  if (targets.empty()) targets.push_back(options.target);
   for (const CorpusEntry& entry : listing.entries) {
     if (!options.test_ids.empty() &&
         std::find(options.test_ids.begin(), options.test_ids.end(), entry.id) == options.test_ids.end())
@@ -54,9 +56,10 @@ std::variant<std::vector<CaseResult>, std::string> run_corpus(const CorpusRunOpt
     for (Precision precision : precisions) {
       std::string name = entry.id + "/" + std::string(precision_name(precision));
       if (filter && !std::regex_search(name, *filter)) continue;
-      for (int lut_size : lut_sizes)
-        for (select::CostModel cost_model : cost_models)
-          item.configurations.push_back({precision, lut_size, cost_model, options.target});
+      for (const std::string& target : targets)
+        for (int lut_size : lut_sizes)
+          for (select::CostModel cost_model : cost_models)
+            item.configurations.push_back({precision, lut_size, cost_model, target});
     }
     if (!item.configurations.empty()) selected.push_back(std::move(item));
   }

@@ -26,6 +26,7 @@ struct CorpusRunOptions {
   // (empty: the precision's default table size; the `passes` model).
   std::vector<int> lut_sizes;
   std::vector<select::CostModel> cost_models;
+  std::vector<std::string> targets;             // the sweep's target axis (empty: `target` alone)
   int warm_frames = 0;                          // warm frames timed after each case's cold one
   bool fold_identical_programs = false;         // CaseRunnerOptions::fold_identical_programs
   std::string image_directory;                  // CaseRunnerOptions::image_directory

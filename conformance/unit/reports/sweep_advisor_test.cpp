@@ -62,7 +62,12 @@ TEST(SweepOptions, ListsParseInOrderAndRefuseBadOrRepeatedValues) {
   EXPECT_FALSE(problem(parse_lut_size_list("65537")).empty());
   EXPECT_FALSE(problem(parse_lut_size_list("64.5")).empty());
   EXPECT_FALSE(problem(parse_lut_size_list("")).empty());
-  EXPECT_NE(problem(parse_target_list("gl12,gl20")).find("gl12 (the one target"), std::string::npos);
+  // A target that does not exist is refused, naming the ones that do.
+  EXPECT_NE(problem(parse_target_list("gl12,gl20")).find("'gl20' is not a target: give gl12, glsl"), std::string::npos)
+      << problem(parse_target_list("gl12,gl20"));
+  ASSERT_TRUE(std::holds_alternative<std::vector<std::string>>(parse_target_list("glsl,gl12")));
+  EXPECT_EQ(std::get<std::vector<std::string>>(parse_target_list("glsl,gl12")),
+            (std::vector<std::string>{"glsl", "gl12"}));
   EXPECT_FALSE(problem(parse_cost_model_list("fast")).empty());
 }
 
