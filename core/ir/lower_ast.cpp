@@ -199,7 +199,7 @@ class Lowerer {
   void spend(const lang::SourceRange& range) {
     if (++statements_ > inputs_.statement_budget) {
       fail(range, "the shader unrolls to more than " + std::to_string(inputs_.statement_budget) +
-                      " statements (repeat counts multiply); gl12 would need at least that many passes");
+                      " statements (repeat counts multiply); a multipass target would need at least that many passes");
     }
   }
 
@@ -241,7 +241,7 @@ class Lowerer {
         if (ref.symbol->kind == lang::ast::Symbol::Kind::predefined) return predefined(ref);
         Binding* binding = slot(ref.symbol);
         if (!binding || !binding->value)
-          fail(ref.range, "'" + ref.name + "' is used before it has a value (gl12 needs it at compile time)");
+          fail(ref.range, "'" + ref.name + "' is used before it has a value (mpshade needs it at compile time)");
         return *binding->value;
       }
       case NodeKind::Unary: {
@@ -288,7 +288,7 @@ class Lowerer {
         });
       }
       default:
-        fail(expr.range, std::string("gl12 cannot evaluate a ") + node_kind_name(expr.kind) + " at compile time");
+        fail(expr.range, std::string("mpshade cannot evaluate a ") + node_kind_name(expr.kind) + " at compile time");
     }
   }
 
@@ -299,7 +299,7 @@ class Lowerer {
 
   Operand index(const Index& index) {
     if (index.base->type.is_varying())
-      fail(index.range, "a varying channel FB[ch] is only lowered as the left side of a relation (gl12)");
+      fail(index.range, "a varying channel FB[ch] is only lowered as the left side of a relation");
     if (index.base->kind == NodeKind::Index) {
       const auto& inner = static_cast<const Index&>(*index.base);
       if (!inner.base->type.is_array() && inner.base->type.base == BaseType::matrix) {
@@ -311,7 +311,7 @@ class Lowerer {
       }
     }
     Operand at = evaluate(*index.index);
-    if (at.is_parameter()) fail(index.index->range, "gl12 needs a uniform index here, not a parameter one");
+    if (at.is_parameter()) fail(index.index->range, "mpshade needs a uniform index here, not a parameter one");
     lang::SourceRange range = index.index->range;
     double i = at.current.scalar();
     return lift({evaluate(*index.base)},
@@ -406,7 +406,7 @@ class Lowerer {
   int lookup_table(const Expr& table_expr) {
     Operand table = evaluate(table_expr);
     if (table.is_parameter())
-      fail(table_expr.range, "gl12 builds lookup tables at compile time: the table must be uniform, not parameter");
+      fail(table_expr.range, "mpshade builds lookup tables at compile time: the table must be uniform, not parameter");
     const Value& value = table.current;
     if (!value.is_array || value.elements.size() < 2)
       fail(table_expr.range,
@@ -435,7 +435,7 @@ class Lowerer {
   std::string string_argument(const Expr& expr) {
     Operand name = evaluate(expr);
     if (name.current.base != BaseType::string || name.current.is_array)
-      fail(expr.range, "gl12 takes textures by name: a texture array is not lowered");
+      fail(expr.range, "mpshade takes textures by name: a texture array is not lowered");
     return name.current.text;
   }
 
@@ -443,7 +443,7 @@ class Lowerer {
     const lang::BuiltinSignature& signature = *call.builtin;
     const auto& args = call.arguments;
     auto not_lowered = [&](const std::string& what, const std::string& note = "") -> NodeId {
-      fail(call.range, what + " is not lowered by gl12 yet" + note);
+      fail(call.range, what + " is not lowered by mpshade yet" + note);
     };
     switch (signature.function) {
       case BuiltinFunction::texture:
@@ -525,7 +525,7 @@ class Lowerer {
   void setup_light(const Call& call) {
     if (varying_depth_ > 0)
       fail(call.range,
-           "setupLight() under a varying condition is not lowered by gl12: the configured light would differ "
+           "setupLight() under a varying condition is not lowered by mpshade: the configured light would differ "
            "between pixels; call it before the varying if or while");
     configured_light_ = light_number(*call.arguments[0]);
   }
@@ -541,7 +541,7 @@ class Lowerer {
                            static_cast<const VariableRef*>(inner)->symbol->kind == Symbol::Kind::predefined;
     if (!is_light_vector)
       fail(vector.range, std::string(call.builtin->name) +
-                             "() along a computed light vector is not lowered by gl12: its lighting pass takes the "
+                             "() along a computed light vector is not lowered by mpshade: its lighting pass takes the "
                              "direction from the light configured by setupLight(); pass lightVector itself");
   }
 
@@ -588,7 +588,7 @@ class Lowerer {
       // isl clamps every varying value of the light shader and isl+ none: the light's colour must be
       // computed under the rules of the program it is drawn in.
       if (light->shader->shader.clamp_to_unit_range != builder_clamps_)
-        fail(range, std::string("gl12 draws a light shader's colour inside the surface shader's passes, so both must "
+        fail(range, std::string("mpshade draws a light shader's colour inside the surface shader's passes, so both must "
                                 "be in one dialect; this surface shader is ") +
                         (builder_clamps_ ? "isl" : "isl+") + " and the light shader of light " +
                         std::to_string(light->number) + " is not");
@@ -650,7 +650,7 @@ class Lowerer {
       case BuiltinFunction::step:
       case BuiltinFunction::mod:
         fail(call.range, name +
-                             "() of a varying value is not lowered by gl12: it jumps, and a lookup table interpolates "
+                             "() of a varying value is not lowered by mpshade: it jumps, and a lookup table interpolates "
                              "linearly across a jump (an error up to the jump's height). Compare instead: "
                              "if (FB[0] > k) selects per pixel exactly");
       case BuiltinFunction::sqrt:
@@ -670,8 +670,8 @@ class Lowerer {
       default:
         // noise mixes the channels through its lattice: neither a per-channel table nor a colour matrix has it.
         fail(call.range, name +
-                             "() of a varying value is not lowered by gl12 yet: it combines channels in a way "
-                             "neither a lookup table (one channel at a time) nor a colour matrix computes; gl12 "
+                             "() of a varying value is not lowered by mpshade yet: it combines channels in a way "
+                             "neither a lookup table (one channel at a time) nor a colour matrix computes; mpshade "
                              "lowers dot, length and normalize of varying colours");
     }
     // One argument varies per pixel; the others are fixed into the table.
@@ -679,7 +679,7 @@ class Lowerer {
     for (std::size_t i = 0; i < args.size(); ++i)
       if (depends_on_pixel(*args[i])) per_pixel.push_back(i);
     if (per_pixel.size() != 1)
-      fail(call.range, name + "() is computed by gl12 through a lookup table of one varying argument; here " +
+      fail(call.range, name + "() is computed by mpshade through a lookup table of one varying argument; here " +
                            std::to_string(per_pixel.size()) + " arguments vary per pixel");
     const std::size_t varying_argument = per_pixel.front();
     std::vector<Value> fixed_arguments;
@@ -799,7 +799,7 @@ class Lowerer {
   NodeId varying(const Expr& expr) {
     if (!depends_on_pixel(expr)) {
       if (expr.type.base != BaseType::color && expr.type.base != BaseType::float_)
-        fail(expr.range, "gl12 draws only colour values");
+        fail(expr.range, "mpshade draws only colour values");
       // Convert nodes inside apply isl's clamp; saying it again at the top names the hidden slot (idempotent).
       bool clamps = expr.kind == NodeKind::Convert && static_cast<const Convert&>(expr).clamps;
       return constant_colour(evaluate(expr), clamps, expr.range);
@@ -823,14 +823,14 @@ class Lowerer {
               convert.operand->type.base == BaseType::color ||
               (convert.operand->type.base == BaseType::float_ && convert.type.base == BaseType::color);
           if (!float_or_colour || (convert.type.base != BaseType::color && convert.type.base != BaseType::float_))
-            fail(expr.range, "gl12 converts varying values only between float and color");
+            fail(expr.range, "mpshade converts varying values only between float and color");
           return varying(*convert.operand);
         }
         return constant_colour(evaluate(*convert.operand), convert.clamps, expr.range);
       }
       case NodeKind::Call: {
         const auto& call = static_cast<const Call&>(expr);
-        if (call.function) fail(call.range, "gl12 lowers a varying function call only as FB = f(...)");
+        if (call.function) fail(call.range, "mpshade lowers a varying function call only as FB = f(...)");
         return varying_builtin(call);
       }
       case NodeKind::Binary: {
@@ -856,7 +856,7 @@ class Lowerer {
         const auto& index = static_cast<const Index&>(expr);
         return channel_of(varying(*index.base), uniform_channel(*index.index));
       }
-      default: fail(expr.range, std::string("gl12 does not lower a varying ") + node_kind_name(expr.kind) + " yet");
+      default: fail(expr.range, std::string("mpshade does not lower a varying ") + node_kind_name(expr.kind) + " yet");
     }
   }
 
@@ -864,7 +864,7 @@ class Lowerer {
   int uniform_channel(const Expr& index) {
     Operand channel = evaluate(index);
     if (channel.is_parameter() || depends_on_pixel(index))
-      fail(index.range, "gl12 reads a varying colour's channel only at a uniform index (0 red … 3 alpha)");
+      fail(index.range, "mpshade reads a varying colour's channel only at a uniform index (0 red … 3 alpha)");
     double ch = std::floor(channel.current.scalar());
     if (!(ch >= 0 && ch <= 3))
       fail(index.range, "framebuffer channel index " + channel.current.to_string() + " is not 0 to 3");
@@ -969,7 +969,7 @@ class Lowerer {
       case NodeKind::If: return lower_if(static_cast<const If&>(statement));
       case NodeKind::Repeat: {
         const auto& loop = static_cast<const Repeat&>(statement);
-        if (loop.count->type.is_varying()) fail(loop.count->range, "gl12 does not lower a varying repeat count yet");
+        if (loop.count->type.is_varying()) fail(loop.count->range, "mpshade does not lower a varying repeat count yet");
         double times = std::max(
             0.0,
             std::floor(fixed(evaluate(*loop.count), loop.count->range, "parameter repeat count").current.scalar()));
@@ -1001,11 +1001,11 @@ class Lowerer {
         const auto* builtin =
             call.call->kind == NodeKind::Call ? static_cast<const Call&>(*call.call).builtin : nullptr;
         if (!builtin || builtin->function != BuiltinFunction::setupLight)
-          fail(statement.range, "gl12 lowers only setupLight(n) as a call statement");
+          fail(statement.range, "mpshade lowers only setupLight(n) as a call statement");
         setup_light(static_cast<const Call&>(*call.call));
         return;
       }
-      default: fail(statement.range, std::string("gl12 cannot lower a ") + node_kind_name(statement.kind));
+      default: fail(statement.range, std::string("mpshade cannot lower a ") + node_kind_name(statement.kind));
     }
   }
 
@@ -1061,7 +1061,7 @@ class Lowerer {
         std::string outer = lang::ast::binary_op_spelling(compound.op);
         std::string inner = next.combined.front().connective == Connective::all_of ? "&&" : "||";
         fail(compound.right->range,
-             "gl12 combines varying relations left to right into one stencil bit, so the right "
+             "mpshade combines varying relations left to right into one stencil bit, so the right "
              "operand of " +
                  outer +
                  " must be a single relation: write the compound part "
@@ -1083,7 +1083,7 @@ class Lowerer {
   Relation single_relation(const Expr& condition, std::string* restore = nullptr) {
     auto refuse = [&]() -> Relation {
       fail(condition.range,
-           "gl12 lowers a varying condition as FB[channel] op value, with a uniform channel and a uniform "
+           "mpshade lowers a varying condition as FB[channel] op value, with a uniform channel and a uniform "
            "or parameter value (isl+ also compares varying floats, in an if with one relation)");
     };
     if (condition.kind != NodeKind::Binary) return refuse();
@@ -1150,7 +1150,7 @@ class Lowerer {
 
   void assign(const Assign& assign) {
     if (assign.targets.size() > 1 && assign.value->type.is_varying())
-      fail(assign.range, "a chained assignment of a varying value is not lowered by gl12");
+      fail(assign.range, "a chained assignment of a varying value is not lowered by mpshade");
     const Expr& first_target = *assign.targets.front();
     if (first_target.type.is_varying()) return assign_varying(assign, first_target);
     Operand value = evaluate(*assign.value);
@@ -1165,7 +1165,7 @@ class Lowerer {
       mask = static_cast<const ChannelMask*>(root)->mask;
       root = static_cast<const ChannelMask*>(root)->base.get();
     }
-    if (root->kind != NodeKind::VariableRef) fail(target.range, "gl12 cannot assign to this varying target");
+    if (root->kind != NodeKind::VariableRef) fail(target.range, "mpshade cannot assign to this varying target");
     const auto& ref = static_cast<const VariableRef&>(*root);
     if (ref.name != "FB" || !ref.symbol || ref.symbol->kind != lang::ast::Symbol::Kind::predefined) {
       Binding* binding = slot(ref.symbol);
@@ -1181,7 +1181,7 @@ class Lowerer {
       value = static_cast<const Convert*>(value)->operand.get();
     if (value->kind == NodeKind::Call && static_cast<const Call*>(value)->function) {
       if (assign.op != AssignOp::assign || mask != 0xf)
-        fail(assign.range, "gl12 lowers a varying function call only as FB = f(...)");
+        fail(assign.range, "mpshade lowers a varying function call only as FB = f(...)");
       call_function(*static_cast<const Call*>(value)->function, *static_cast<const Call*>(value));
       return;
     }
@@ -1199,19 +1199,19 @@ class Lowerer {
       path.push_back(static_cast<const Index*>(root));
       root = static_cast<const Index*>(root)->base.get();
     }
-    if (root->kind != NodeKind::VariableRef) fail(target.range, "gl12 cannot assign to this target");
+    if (root->kind != NodeKind::VariableRef) fail(target.range, "mpshade cannot assign to this target");
     const auto& ref = static_cast<const VariableRef&>(*root);
     bool is_predefined = ref.symbol && ref.symbol->kind == lang::ast::Symbol::Kind::predefined;
     Binding* binding = is_predefined ? nullptr : slot(ref.symbol);
     if (!is_predefined && !binding) fail(target.range, "unknown variable '" + ref.name + "'");
     if (varying_depth_ > (binding ? binding->varying_depth : 0))
       fail(range, "'" + ref.name +
-                      "' is assigned under a varying condition: its value would differ per pixel, which gl12 "
+                      "' is assigned under a varying condition: its value would differ per pixel, which mpshade "
                       "cannot hold in a uniform variable");
     std::vector<double> indexes;
     for (std::size_t i = path.size(); i-- > 0;) {
       Operand at = evaluate(*path[i]->index);
-      if (at.is_parameter()) fail(path[i]->index->range, "gl12 needs a uniform index here, not a parameter one");
+      if (at.is_parameter()) fail(path[i]->index->range, "mpshade needs a uniform index here, not a parameter one");
       indexes.push_back(at.current.scalar());
     }
     std::optional<Operand> current;
@@ -1308,7 +1308,7 @@ std::optional<LightShaderProblem> light_shader_problem(const LoweredShader& ligh
   };
   if (light.light_vector_assignment)
     return LightShaderProblem{*light.light_vector_assignment,
-                              "gl12 does not render a light shader that assigns lightVector (its lighting pass "
+                              "mpshade does not render a light shader that assigns lightVector (its lighting pass "
                               "places the light where the scene puts it); move the light with [light-shader at "
                               "X,Y,Z] or --light FILE@X,Y,Z instead"};
   const std::vector<Statement>& body = light.shader.body;
@@ -1317,13 +1317,13 @@ std::optional<LightShaderProblem> light_shader_problem(const LoweredShader& ligh
     if (!write || i > 0) {
       pass::SourceOrigin origin = std::visit([](const auto& statement) { return statement.origin; }, body[i]);
       return LightShaderProblem{range_of(origin),
-                                "gl12 renders a light shader whose colour is one framebuffer expression; this one "
+                                "mpshade renders a light shader whose colour is one framebuffer expression; this one "
                                 "needs a varying if or while, or saves FB in a varying variable (compute the "
                                 "colour in one expression, e.g. FB *= project(...) * 0.5)"};
     }
     if (reads_lights_or_variables(light.shader, write->tree))
       return LightShaderProblem{range_of(write->origin),
-                                "gl12 does not render a light shader that calls ambient(), diffuse() or "
+                                "mpshade does not render a light shader that calls ambient(), diffuse() or "
                                 "specular() or reads a varying variable"};
   }
   return std::nullopt;

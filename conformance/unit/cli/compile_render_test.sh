@@ -173,7 +173,7 @@ PY
     printf 'distantlight w() {\n  FB = texture("ramp");\n  if (FB[0] > .5) FB = 1;\n}\n' >"$work/w.isl"
     run render --shader "$work/d.isl" --light "$work/w.isl" --precision fp32 -o "$work/l.exr"
     [[ $status -eq 1 && ! -e "$work/l.exr" ]] || fail "a light shader gl12 cannot draw exited $status or wrote output"
-    grep -q 'w.isl:3:.*error: gl12 renders a light shader whose colour is one framebuffer expression' "$err" \
+    grep -q 'w.isl:3:.*error: mpshade renders a light shader whose colour is one framebuffer expression' "$err" \
       || fail "light-shader error does not name the line or say what is supported" ;;
   render-light-shaders)
     # The paper's leaves light (Figure 3) lights a sphere through --light FILE@X,Y,Z: its two projections, the

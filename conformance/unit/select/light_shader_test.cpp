@@ -199,7 +199,7 @@ TEST(LightShadersErrors, VaryingIfInALightShaderIsRefusedAtItsLine) {
   std::string errors = errors_of(compile_test_file(path, Precision::fp32));
   // The [light-shader] section starts at line 9: its if is line 12.
   EXPECT_NE(errors.find(".shader_test:12:"), std::string::npos) << errors;
-  EXPECT_NE(errors.find("error: gl12 renders a light shader whose colour is one framebuffer expression"),
+  EXPECT_NE(errors.find("error: mpshade renders a light shader whose colour is one framebuffer expression"),
             std::string::npos)
       << errors;
 }
@@ -209,7 +209,7 @@ TEST(LightShadersErrors, LightShaderThatMovesItsLightIsRefused) {
       write_test_file("moves", scene_text("[light-shader]\ndistantlight d() {\n  lightVector = color(0, 1, 0, 0);\n}\n",
                                           "surface s() { FB = diffuse(); }"));
   std::string errors = errors_of(compile_test_file(path, Precision::fp32));
-  EXPECT_NE(errors.find(".shader_test:11:3: error: gl12 does not render a light shader that assigns lightVector"),
+  EXPECT_NE(errors.find(".shader_test:11:3: error: mpshade does not render a light shader that assigns lightVector"),
             std::string::npos)
       << errors;
 }
@@ -225,7 +225,7 @@ TEST(LightShadersErrors, LightShaderInAnotherDialectIsRefusedWhereItsLightIsUsed
   scene::SceneRequest request = testfile::scene_request(std::get<testfile::TestFile>(read));
   request.light_shaders.at(0).source.dialect = "isl+";
   std::string errors = errors_of(render::compile_request(request, {}));
-  EXPECT_NE(errors.find(".shader_test:13:8: error: gl12 draws a light shader's colour inside the surface shader's"),
+  EXPECT_NE(errors.find(".shader_test:13:8: error: mpshade draws a light shader's colour inside the surface shader's"),
             std::string::npos)
       << errors;
 }

@@ -223,7 +223,7 @@ TEST(LowerAst, IslPlusMathThatJumpsIsAClearError) {
   Compiled c =
       compile("surface s() {\n  FB = texture(\"noise\");\n  FB = floor(FB * 4);\n}", Precision::fp32, {}, "m.islp");
   EXPECT_FALSE(c.lowered);
-  EXPECT_NE(c.errors.find("m.islp:3:8: error: floor() of a varying value is not lowered by gl12: it jumps"),
+  EXPECT_NE(c.errors.find("m.islp:3:8: error: floor() of a varying value is not lowered by mpshade: it jumps"),
             std::string::npos)
       << c.errors;
   EXPECT_NE(c.errors.find("if (FB[0] > k)"), std::string::npos) << c.errors;
@@ -372,7 +372,7 @@ TEST(LowerAst, CompoundRelationOnTheRightIsAnErrorSayingHowToWriteIt) {
   Compiled c = compile(
       "surface s() {\n  FB = texture(\"ramp\");\n  if (FB[0] > .25 && (FB[0] < .5 || FB[1] > .75)) FB = 0;\n}\n",
       Precision::fp32, {}, "r.islp");
-  EXPECT_NE(c.errors.find("r.islp:3:23: error: gl12 combines varying relations left to right into one stencil bit"),
+  EXPECT_NE(c.errors.find("r.islp:3:23: error: mpshade combines varying relations left to right into one stencil bit"),
             std::string::npos)
       << c.errors;
   EXPECT_NE(c.errors.find("(b || c) && a"), std::string::npos) << c.errors;
@@ -486,21 +486,21 @@ TEST(LowerAst, VaryingFloatRefusalsNameWhatIsSupported) {
   // A loop's relation is evaluated again after each iteration, so it must read FB itself.
   Compiled loop = compile("surface s() {\n  varying float r = texture(\"ramp\")[0];\n  while (r > .5) FB *= .5;\n}\n",
                           Precision::fp32, {}, "f.islp");
-  EXPECT_NE(loop.errors.find("f.islp:3:10: error: gl12 lowers a varying condition as FB[channel] op value"),
+  EXPECT_NE(loop.errors.find("f.islp:3:10: error: mpshade lowers a varying condition as FB[channel] op value"),
             std::string::npos)
       << loop.errors;
   EXPECT_NE(loop.errors.find("in an if with one relation"), std::string::npos) << loop.errors;
   Compiled compound =
       compile("surface s() {\n  varying float r = texture(\"ramp\")[0];\n  if (FB[0] > .5 && r > .5) FB = 0;\n}\n",
               Precision::fp32, {}, "f.islp");
-  EXPECT_NE(compound.errors.find("f.islp:3:21: error: gl12 lowers a varying condition as FB[channel] op value"),
+  EXPECT_NE(compound.errors.find("f.islp:3:21: error: mpshade lowers a varying condition as FB[channel] op value"),
             std::string::npos)
       << compound.errors;
   Compiled noise = compile("surface s() {\n  FB = noise(texture(\"ramp\"));\n}\n", Precision::fp32, {}, "f.islp");
-  EXPECT_NE(noise.errors.find("f.islp:2:8: error: noise() of a varying value is not lowered by gl12 yet"),
+  EXPECT_NE(noise.errors.find("f.islp:2:8: error: noise() of a varying value is not lowered by mpshade yet"),
             std::string::npos)
       << noise.errors;
-  EXPECT_NE(noise.errors.find("gl12 lowers dot, length and normalize"), std::string::npos) << noise.errors;
+  EXPECT_NE(noise.errors.find("mpshade lowers dot, length and normalize"), std::string::npos) << noise.errors;
 }
 
 }  // namespace

@@ -258,7 +258,7 @@ TEST(MathTables, NormalizeDividesByTheLengthRaisedToAnEighth) {
 TEST(MathTables, NoiseOfAVaryingColourIsAnError) {
   Compiled c = compile("surface s() {\n  FB = noise(texture(\"ramp\") * 2 - 1);\n}");
   EXPECT_FALSE(c.lowered);
-  EXPECT_NE(c.errors.find("m.islp:2:8: error: noise() of a varying value is not lowered by gl12 yet: it "
+  EXPECT_NE(c.errors.find("m.islp:2:8: error: noise() of a varying value is not lowered by mpshade yet: it "
                           "combines channels"),
             std::string::npos)
       << c.errors;
@@ -266,7 +266,7 @@ TEST(MathTables, NoiseOfAVaryingColourIsAnError) {
 
 TEST(MathTables, TwoVaryingArgumentsOfATableFunctionAreAnError) {
   Compiled c = compile("surface s() {\n  FB = pow(texture(\"ramp\"), texture(\"noise\"));\n}");
-  EXPECT_NE(c.errors.find("m.islp:2:8: error: pow() is computed by gl12 through a lookup table of one varying "
+  EXPECT_NE(c.errors.find("m.islp:2:8: error: pow() is computed by mpshade through a lookup table of one varying "
                           "argument; here 2 arguments vary per pixel"),
             std::string::npos)
       << c.errors;
