@@ -588,10 +588,11 @@ class Lowerer {
       // isl clamps every varying value of the light shader and isl+ none: the light's colour must be
       // computed under the rules of the program it is drawn in.
       if (light->shader->shader.clamp_to_unit_range != builder_clamps_)
-        fail(range, std::string("mpshade draws a light shader's colour inside the surface shader's passes, so both must "
-                                "be in one dialect; this surface shader is ") +
-                        (builder_clamps_ ? "isl" : "isl+") + " and the light shader of light " +
-                        std::to_string(light->number) + " is not");
+        fail(range,
+             std::string("mpshade draws a light shader's colour inside the surface shader's passes, so both must "
+                         "be in one dialect; this surface shader is ") +
+                 (builder_clamps_ ? "isl" : "isl+") + " and the light shader of light " +
+                 std::to_string(light->number) + " is not");
       pass::LightSelection one{std::vector<int>{light->number}, std::nullopt};
       const Shader& colour_shader = light->shader->shader;
       std::optional<NodeId> tree;
@@ -649,10 +650,11 @@ class Lowerer {
       case BuiltinFunction::sign:
       case BuiltinFunction::step:
       case BuiltinFunction::mod:
-        fail(call.range, name +
-                             "() of a varying value is not lowered by mpshade: it jumps, and a lookup table interpolates "
-                             "linearly across a jump (an error up to the jump's height). Compare instead: "
-                             "if (FB[0] > k) selects per pixel exactly");
+        fail(call.range,
+             name +
+                 "() of a varying value is not lowered by mpshade: it jumps, and a lookup table interpolates "
+                 "linearly across a jump (an error up to the jump's height). Compare instead: "
+                 "if (FB[0] > k) selects per pixel exactly");
       case BuiltinFunction::sqrt:
       case BuiltinFunction::exp:
       case BuiltinFunction::log:
