@@ -1,6 +1,6 @@
-// mpshade compile: compile an ISL shader into its list of OpenGL passes (target gl12) and print them in
-// the stable text format of core/pass/pass_text.h (the golden-file format); --explain adds the IR and
-// the cover chosen for each framebuffer statement with its costs; -o writes the runnable pass-list file.
+// mpshade compile: compile an ISL shader into its list of OpenGL passes (for --target, gl12 by default) and print them
+// in the stable text format of core/pass/pass_text.h (the golden-file format); --explain adds the IR and the cover
+// chosen for each framebuffer statement with its costs; -o writes the runnable pass-list file.
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -116,11 +116,9 @@ Command add_compile_command(CLI::App& parent) {
       "frame / 24) and --param NAME=VALUE for the shader's arguments; the scene has no lights here.\n"
       "-o FILE.passes writes the runnable pass-list file instead (the listing plus table entries and parameter\n"
       "values), which render --passes and triage --passes run, e.g. after editing a pass by hand.\n"
-      "Exit status: 0 compiled, 1 the shader has an error or gl12 cannot express it, 2 usage errors.");
+      "Exit status: 0 compiled, 1 the shader has an error or the target cannot express it, 2 usage errors.");
   app->add_option("FILE", options->file, "ISL shader file")->required()->type_name("FILE");
-  app->add_option("--target", options->target, target_option_help())
-      ->check(CLI::IsMember(select::target_names()))
-      ->capture_default_str();
+  add_target_option(*app, options->target);
   app->add_option("--precision", options->precision, "Framebuffer precision: rgba8, fp16 or fp32")
       ->check(CLI::IsMember({"rgba8", "fp16", "fp32"}))
       ->capture_default_str();

@@ -1,4 +1,4 @@
-// mpshade render: compile each --shader (or a test file's surface shaders) for gl12 and run the passes on
+// mpshade render: compile each --shader (or a test file's surface shaders) for the target and run the passes on
 // the OSMesa executor at the chosen precision (core/render/multipass_render.h); write the image as EXR (atomically),
 // optionally a PNG through the display transform, per-pass statistics as JSON (--stats) and the framebuffer after every
 // pass (--dump-passes).
@@ -197,7 +197,7 @@ Command add_render_command(CLI::App& parent) {
   auto options = std::make_shared<RenderOptions>();
   CLI::App* app = parent.add_subcommand("render", "Render a scene with the multipass compiler on OpenGL (OSMesa)");
   app->footer(
-      "Compiles each --shader (or the surface shaders of TESTFILE) for gl12 and runs its passes on llvmpipe:\n"
+      "Compiles each --shader (or the surface shaders of TESTFILE) for --target and runs its passes on llvmpipe:\n"
       "one cold frame (it pays llvmpipe's shader JIT; its image is the one written), then --frames warm\n"
       "frames, whose median gives the rates in --stats.\n"
       "Exit status: 0 rendered, 1 a shader, scene or output error (nothing written, or the error says which outputs\n"
@@ -206,9 +206,7 @@ Command add_render_command(CLI::App& parent) {
   app->add_option("--precision", options->precision, "Framebuffer precision: rgba8, fp16 or fp32")
       ->required()
       ->check(CLI::IsMember({"rgba8", "fp16", "fp32"}));
-  app->add_option("--target", options->target, target_option_help())
-      ->check(CLI::IsMember(select::target_names()))
-      ->capture_default_str();
+  add_target_option(*app, options->target);
   add_compiler_options(*app, options->compiler);
   app->add_flag("--check-gl", options->check_gl, "Check for GL errors after every pass");
   app->add_option("--max-texture-mb", options->max_texture_mb,

@@ -206,9 +206,7 @@ Command add_triage_command(CLI::App& parent) {
   app->add_option("--precision", options->precision, "Framebuffer precision: rgba8, fp16 or fp32")
       ->required()
       ->check(CLI::IsMember({"rgba8", "fp16", "fp32"}));
-  app->add_option("--target", options->target, target_option_help())
-      ->check(CLI::IsMember(select::target_names()))
-      ->capture_default_str();
+  add_target_option(*app, options->target);
   app->add_option("--passes", options->passes, "Run this pass-list file instead of compiling the shaders")
       ->type_name("FILE.passes");
   app->add_flag("--json", options->json, "Print the buckets as JSON");

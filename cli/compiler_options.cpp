@@ -3,12 +3,12 @@
 
 namespace mpshade::cli {
 
-std::string target_option_help() {
-  std::string text = "What the shaders compile for:";
-  for (const select::Target* target : select::all_targets())
-    text += " " + std::string(target->name()) + " (" + std::string(target->summary()) + ");";
-  text.back() = '.';
-  return text;
+void add_target_option(CLI::App& app, std::string& target) {
+  std::string help = "What the shaders compile for:";
+  for (const select::Target* each : select::all_targets())
+    help += " " + std::string(each->name()) + " (" + std::string(each->summary()) + ");";
+  help.back() = '.';
+  app.add_option("--target", target, help)->check(CLI::IsMember(select::target_names()))->capture_default_str();
 }
 
 void add_compiler_options(CLI::App& app, CompilerOptions& options) {

@@ -17,8 +17,9 @@ struct CompilerOptions {
   select::CostModel parsed_cost_model() const { return *select::parse_cost_model(cost_model); }
 };
 
-// The help text of --target: every target with its one-line summary.
-std::string target_option_help();
+// Declares --target on `app`: one of select::target_names() (checked by CLI11), the help listing every target
+// with its summary.
+void add_target_option(CLI::App& app, std::string& target);
 
 // Declares --lut-size and --cost-model on `app`, checked by CLI11 (bad values are usage errors, exit 2).
 void add_compiler_options(CLI::App& app, CompilerOptions& options);

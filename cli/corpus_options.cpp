@@ -14,9 +14,7 @@ namespace mpshade::cli {
 
 void add_corpus_options(CLI::App& app, CorpusOptions& options) {
   app.add_option("--corpus", options.corpus, "Corpus folder")->capture_default_str()->type_name("DIR");
-  app.add_option("--target", options.target, target_option_help())
-      ->check(CLI::IsMember(select::target_names()))
-      ->capture_default_str();
+  add_target_option(app, options.target);
   app.add_option("--precision", options.precisions, "rgba8, fp16 or fp32 (repeatable; default all three)")
       ->check(CLI::IsMember({"rgba8", "fp16", "fp32"}));
   app.add_option("--filter", options.filter, "Only cases whose name ID/PRECISION matches this regular expression")
