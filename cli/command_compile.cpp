@@ -47,7 +47,7 @@ int run_compile(const CompileOptions& options) {
   // The pass-list reader knows gl12's passes only: a file it could not read back is not written.
   if (!options.output.empty() && options.target != select::default_target_name) {
     std::fprintf(stderr,
-                 "mpshade compile: error: -o %s: pass-list files hold gl12 passes; target %s's shader passes cannot "
+                 "mpshade compile: error: -o %s: pass-list files hold gl12 passes; target %s's passes cannot "
                  "be read back yet, so none is written (leave out -o to print the listing)\n",
                  options.output.c_str(), options.target.c_str());
     return exit_failure;

@@ -53,6 +53,7 @@ std::variant<CorpusPassCounts, std::string> count_corpus_passes(const std::strin
       continue;
     }
     const scene::SceneRequest request = testfile::scene_request(std::get<testfile::TestFile>(read));
+    std::map<Precision, int> gl12_passes;  // the default target comes first in target_names()
     for (const std::string& target : select::target_names())
       for (Precision precision : all_precisions) {
         render::MultipassSettings settings;
@@ -73,6 +74,12 @@ std::variant<CorpusPassCounts, std::string> count_corpus_passes(const std::strin
           result.errors.push_back(entry.id + " on " + target + " at " + precision_text + ": " + std::to_string(passes) +
                                   " passes for " + std::to_string(request_compiled.shaders.size()) +
                                   " surface shaders, where the target draws each in one pass");
+        if (target == select::default_target_name) gl12_passes[precision] = passes;
+        // A target that folds gl12's passes must never draw more of them.
+        if (select::find_target(target)->capabilities().never_more_passes_than_gl12 && gl12_passes.count(precision) &&
+            passes > gl12_passes[precision])
+          result.errors.push_back(entry.id + " on " + target + " at " + precision_text + ": " + std::to_string(passes) +
+                                  " passes, more than gl12's " + std::to_string(gl12_passes[precision]));
         result.counts.push_back({entry.id, target, precision_text, passes});
       }
   }

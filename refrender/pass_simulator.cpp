@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "core/gl/pass_executor.h"
 #include "core/pass/pass_text.h"
@@ -93,6 +94,55 @@ double factor(pass::BlendFactor f, const Pixel& source, const Pixel& destination
     case pass::BlendFactor::one_minus_destination_alpha: return 1 - destination[3];
   }
   MPSHADE_UNREACHABLE("BlendFactor");
+}
+
+// ---- Texture-environment stages (target combiners) ----
+
+// An argument as its operand reads its source: alpha operands broadcast the alpha; in the alpha channel a colour
+// operand reads the alpha itself (GL's alpha operands are SRC_ALPHA and ONE_MINUS_SRC_ALPHA only).
+Pixel operand_value(const Machine& m, pass::CombineOperand operand, const Pixel& source) {
+  switch (operand) {
+    case pass::CombineOperand::colour: return source;
+    case pass::CombineOperand::one_minus_colour:
+      return {m.gpu(1 - source[0]), m.gpu(1 - source[1]), m.gpu(1 - source[2]), m.gpu(1 - source[3])};
+    case pass::CombineOperand::alpha: return {source[3], source[3], source[3], source[3]};
+    case pass::CombineOperand::one_minus_alpha: {
+      const double inverted = m.gpu(1 - source[3]);
+      return {inverted, inverted, inverted, inverted};
+    }
+  }
+  MPSHADE_UNREACHABLE("CombineOperand");
+}
+
+// One stage: the texture-environment equation of its function (OpenGL 4.5 compatibility profile, table 16.2;
+// ARB_texture_env_dot3), times its scale, clamped to [0, 1] as the specification has every stage. (llvmpipe
+// leaves out the clamp where arguments in [0, 1] cannot leave the range; the compiler folds only such arguments,
+// so where it errs, this clamp and the GL disagree and oracle (b) sees it.)
+Pixel combine_stage(const Machine& m, const pass::CombinerStage& stage, const std::array<Pixel, 3>& a) {
+  Pixel out{};
+  auto each = [&](auto f) {
+    for (size_t c = 0; c < 4; ++c) out[c] = m.gpu(f(c));
+  };
+  switch (stage.function) {
+    case pass::CombineFunction::replace: out = a[0]; break;
+    case pass::CombineFunction::modulate: each([&](size_t c) { return a[0][c] * a[1][c]; }); break;
+    case pass::CombineFunction::add: each([&](size_t c) { return a[0][c] + a[1][c]; }); break;
+    case pass::CombineFunction::add_signed: each([&](size_t c) { return m.gpu(a[0][c] + a[1][c]) - 0.5; }); break;
+    case pass::CombineFunction::interpolate:
+      each([&](size_t c) { return m.gpu(a[0][c] * a[2][c]) + m.gpu(a[1][c] * m.gpu(1 - a[2][c])); });
+      break;
+    case pass::CombineFunction::subtract: each([&](size_t c) { return a[0][c] - a[1][c]; }); break;
+    case pass::CombineFunction::dot3_rgb:
+    case pass::CombineFunction::dot3_rgba: {
+      double dot = 0;
+      for (size_t c = 0; c < 3; ++c) dot = m.gpu(dot + m.gpu(m.gpu(a[0][c] - 0.5) * m.gpu(a[1][c] - 0.5)));
+      dot = m.gpu(4 * dot);
+      out = {dot, dot, dot, stage.function == pass::CombineFunction::dot3_rgba ? dot : a[0][3]};
+      break;
+    }
+  }
+  for (size_t c = 0; c < 4; ++c) out[c] = m.clamp_unit(out[c] * (c < 3 ? stage.rgb_scale : stage.alpha_scale));
+  return out;
 }
 
 // The per-fragment operations after shading, in OpenGL's order: alpha test, stencil test and operations,
@@ -443,6 +493,47 @@ SimulatedImage simulate_passes(const scene::Scene& scene, const std::vector<gl::
           for (int x = box.x0; x < box.x1; ++x)
             m.stencil[static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)] &=
                 ~clear->stencil_bits;
+      } else if (const auto* combiner = std::get_if<pass::CombinerPass>(&current)) {
+        const bool rectangle = combiner->coverage == pass::Coverage::bounding_box_under_stencil;
+        MPSHADE_ASSERT(rectangle != combiner->state.depth.enabled, "combiner pass whose depth test is not its cover's");
+        // GL clamps the primary colour (a vertex colour) and, under fragment clamping, the environment colours.
+        auto constant_value = [&](const pass::ConstantColour& constant) {
+          Pixel value = m.gpu(source_value(constant, 0, index));
+          for (double& c : value) c = m.clamp_unit(c);
+          return value;
+        };
+        const Pixel primary = constant_value(combiner->primary_colour);
+        std::vector<Pixel> constants;
+        for (const pass::CombinerStage& stage : combiner->stages) constants.push_back(constant_value(stage.constant));
+        for (int y = 0; y < height; ++y)
+          for (int x = 0; x < width; ++x) {
+            size_t p = static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x);
+            if (rectangle ? !box.contains(x, y) : !visible[p]) continue;
+            Pixel previous = primary;
+            for (size_t k = 0; k < combiner->stages.size(); ++k) {
+              const pass::CombinerStage& stage = combiner->stages[k];
+              const Pixel texel = std::visit(
+                  [&](const auto& read) -> Pixel {
+                    if constexpr (std::is_same_v<std::decay_t<decltype(read)>, std::monostate>) {
+                      return {1, 1, 1, 1};  // the executor's white texel
+                    } else {
+                      return m.gpu(source_value(read, p, index));
+                    }
+                  },
+                  stage.texture);
+              std::array<Pixel, 3> arguments{};
+              for (size_t a = 0; a < 3; ++a) {
+                const pass::CombineArgument& argument = stage.arguments[a];
+                const Pixel* from = &previous;
+                if (argument.source == pass::CombineSource::texture) from = &texel;
+                if (argument.source == pass::CombineSource::constant) from = &constants[k];
+                if (argument.source == pass::CombineSource::primary_colour) from = &primary;
+                arguments[a] = operand_value(m, argument.operand, *from);
+              }
+              previous = combine_stage(m, stage, arguments);
+            }
+            write_fragment(m, combiner->state, p, previous);
+          }
       } else if (const auto* shader = std::get_if<pass::ShaderPass>(&current)) {
         MPSHADE_ASSERT(shader->state.depth.enabled && shader->state.depth.comparison == pass::Comparison::equal,
                        "shader pass without depth EQUAL");

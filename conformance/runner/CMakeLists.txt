@@ -65,26 +65,28 @@ foreach(precision rgba8 fp16 fp32)
   set_tests_properties(conformance.quick.${precision} PROPERTIES LABELS "conformance.quick;nightly"
                                                                 FIXTURES_REQUIRED conformance_results)
 endforeach()
-# Target glsl (one generated fragment program a shader): every case at every precision, in 4 shards a precision.
-# Each case compiles its own GLSL program (llvmpipe's JIT, tens of milliseconds), so the whole run takes minutes:
-# the batches are nightly, and ./ci/test runs the quick tests on glsl (conformance.glsl.quick.<precision>).
-foreach(precision rgba8 fp16 fp32)
-  foreach(shard RANGE 1 4)
-    set(name conformance.glsl.${precision}.${shard})
+# The other targets: every case at every precision, in 4 shards a precision. On glsl each case compiles its own
+# GLSL program (llvmpipe's JIT, tens of milliseconds), so a whole run takes minutes: the batches are nightly, and
+# ./ci/test runs the quick tests on each target (conformance.<target>.quick.<precision>).
+foreach(target glsl combiners)
+  foreach(precision rgba8 fp16 fp32)
+    foreach(shard RANGE 1 4)
+      set(name conformance.${target}.${precision}.${shard})
+      add_test(NAME ${name}
+               COMMAND mpshade conform --corpus ${corpus_root} --target ${target} --precision ${precision}
+                       --shard ${shard}/4 -j1 --timeout 120 --junit ${results_dir}/${name}.xml
+                       --json ${results_dir}/${name}.json --artifacts ${CMAKE_BINARY_DIR}/conformance-failures
+               WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+      set_tests_properties(${name} PROPERTIES LABELS "conformance.${target};conformance.${target}.${precision};nightly"
+                                              FIXTURES_REQUIRED conformance_results)
+    endforeach()
+    set(name conformance.${target}.quick.${precision})
     add_test(NAME ${name}
-             COMMAND mpshade conform --corpus ${corpus_root} --target glsl --precision ${precision} --shard ${shard}/4
-                     -j1 --timeout 120 --junit ${results_dir}/${name}.xml --json ${results_dir}/${name}.json
+             COMMAND mpshade conform --corpus ${corpus_root} --target ${target} --precision ${precision} --quick -j1
+                     --timeout 120 --junit ${results_dir}/${name}.xml --json ${results_dir}/${name}.json
                      --artifacts ${CMAKE_BINARY_DIR}/conformance-failures
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-    set_tests_properties(${name} PROPERTIES LABELS "conformance.glsl;conformance.glsl.${precision};nightly"
+    set_tests_properties(${name} PROPERTIES LABELS "conformance;conformance.${target};conformance.${target}.quick"
                                             FIXTURES_REQUIRED conformance_results)
   endforeach()
-  set(name conformance.glsl.quick.${precision})
-  add_test(NAME ${name}
-           COMMAND mpshade conform --corpus ${corpus_root} --target glsl --precision ${precision} --quick -j1
-                   --timeout 120 --junit ${results_dir}/${name}.xml --json ${results_dir}/${name}.json
-                   --artifacts ${CMAKE_BINARY_DIR}/conformance-failures
-           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(${name} PROPERTIES LABELS "conformance;conformance.glsl;conformance.glsl.quick"
-                                          FIXTURES_REQUIRED conformance_results)
 endforeach()

@@ -427,6 +427,16 @@ double executor_error_bound(const std::vector<const pass::PassProgram*>& program
     if (const auto* copy = std::get_if<pass::CopyPass>(&p))
       if (const auto* lookup = std::get_if<pass::ChannelLookup>(&copy->operation))
         absolute += table_filter(program, lookup->table);
+    // A texture-environment stage (target combiners) is one more operation, as a fragment program's node is: 4
+    // units, and its texture read's coordinate error.
+    if (const auto* combiner = std::get_if<pass::CombinerPass>(&p))
+      for (const pass::CombinerStage& stage : combiner->stages) {
+        units += 4;
+        if (const auto* lookup = std::get_if<pass::TextureLookup>(&stage.texture))
+          absolute += texture_coordinate_error(lookup->texture);
+        if (const auto* lookup = std::get_if<pass::ProjectiveLookup>(&stage.texture))
+          absolute += texture_coordinate_error(lookup->texture);
+      }
     return units + absolute / unit;
   };
   // A fragment program's node (target glsl) is one operation, as a gl12 pass is: 4 units, and the same extras

@@ -283,6 +283,18 @@ CaseResult CaseRunner::run_unfolded(const testfile::TestFile& test, const render
   result.metrics_milliseconds = milliseconds_since(start);
   result.status = evaluation.status;
   result.message = evaluation.explanation;
+  // [expect] passes: the compiled pass count on this target, exactly.
+  const auto expected_passes = judged.passes.find(settings.target);
+  if (expected_passes != judged.passes.end()) {
+    const int passes = render::pass_count(compiled);
+    if (passes != expected_passes->second) {
+      result.status = CaseStatus::fail;
+      result.message += test.path + ":" + std::to_string(judged.passes_line) + ": passes: target " + settings.target +
+                        " at " + std::string(precision_name(precision)) + " takes " + std::to_string(passes) +
+                        " passes, the test expects " + std::to_string(expected_passes->second) +
+                        " (update the count if the change is intended)\n";
+    }
+  }
   if (evaluation.status == CaseStatus::fail)
     write_artifacts(result, *reference.image, rendering.image, evaluation,
                     {{"simulator_exact.exr", picture_image(simulated.exact)},

@@ -34,13 +34,14 @@ GLuint compile(const std::string& name, GLenum stage, const std::string& source)
 InternalProgram::InternalProgram(std::string name, const std::string& vertex_source, const std::string& fragment_source)
     : name_(std::move(name)) {
   GLuint vertex = compile(name_, GL_VERTEX_SHADER, vertex_source);
-  GLuint fragment = compile(name_, GL_FRAGMENT_SHADER, fragment_source);
+  // No fragment shader: the compatibility profile runs the fixed-function fragment stage (texture environments).
+  GLuint fragment = fragment_source.empty() ? 0 : compile(name_, GL_FRAGMENT_SHADER, fragment_source);
   program_ = glCreateProgram();
   glAttachShader(program_, vertex);
-  glAttachShader(program_, fragment);
+  if (fragment != 0) glAttachShader(program_, fragment);
   glLinkProgram(program_);
   glDeleteShader(vertex);
-  glDeleteShader(fragment);
+  if (fragment != 0) glDeleteShader(fragment);
   GLint ok = 0;
   glGetProgramiv(program_, GL_LINK_STATUS, &ok);
   if (!ok) {

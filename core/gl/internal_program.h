@@ -11,7 +11,8 @@ namespace mpshade::gl {
 
 class InternalProgram {
  public:
-  // Compiles and links; `name` identifies the program in error messages.
+  // Compiles and links; `name` identifies the program in error messages. An empty `fragment_source` links the
+  // vertex shader alone, for the fixed-function fragment stage.
   InternalProgram(std::string name, const std::string& vertex_source, const std::string& fragment_source);
   ~InternalProgram();
   InternalProgram(const InternalProgram&) = delete;

@@ -63,6 +63,7 @@ OffscreenContext::OffscreenContext() : state_(std::make_unique<State>()) {
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &info_.max_texture_size);
   glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &info_.max_renderbuffer_size);
   glGetIntegerv(GL_MAX_TEXTURE_IMAGE_UNITS, &info_.max_texture_image_units);
+  glGetIntegerv(GL_MAX_TEXTURE_UNITS, &info_.max_texture_units);
   current_info = &info_;
 
   // Values outside [0,1] must reach float framebuffers untouched: clamping is the compiler's decision

@@ -18,6 +18,7 @@ struct ContextInfo {
   int max_texture_size = 0;
   int max_renderbuffer_size = 0;
   int max_texture_image_units = 0;  // GL_MAX_TEXTURE_IMAGE_UNITS: samplers one fragment program may read
+  int max_texture_units = 0;        // GL_MAX_TEXTURE_UNITS: fixed-function texture units (texture-environment stages)
 };
 
 class OffscreenContext {

@@ -56,6 +56,41 @@ void main() {
 }
 )";
 
+// Combiner passes (target combiners) run the fixed-function fragment stage: these vertex shaders feed it the
+// primary colour and one texture coordinate a unit, by the unit's kind (a stage_coordinates value): through a
+// texture lookup's coordinate matrix, a projective lookup's matrix on the world position, or the window position
+// (a saved variable read at the fragment's own pixel: (clip.xy + clip.w)/2 divided by q = clip.w is the window
+// position over the framebuffer's size). The fixed-function lookup divides s and t by q, as texture_read does.
+std::string combiner_vertex_source(bool rectangle) {
+  std::string source = "#version 450 compatibility\n";
+  source += rectangle ? "uniform vec4 rectangle;\n"
+                      : "layout(location = 0) in vec3 in_position;\nlayout(location = 3) in vec2 in_texcoord;\n"
+                        "uniform mat4 world_to_clip;\ninvariant gl_Position;\n";
+  source += "uniform vec4 primary;\nuniform int unit_kind[8];\nuniform mat4 unit_matrix[8];\nvoid main() {\n";
+  source += rectangle ? "  vec2 corner = vec2((gl_VertexID & 1) != 0 ? rectangle.z : rectangle.x, (gl_VertexID & 2) != "
+                        "0 ? rectangle.w : rectangle.y);\n  gl_Position = vec4(corner, 0.0, 1.0);\n"
+                      : "  gl_Position = world_to_clip * vec4(in_position, 1.0);\n";
+  source += "  gl_FrontColor = primary;\n  vec4 c;\n";
+  // gl_TexCoord is indexed by constants only (GLSL: an unsized built-in array).
+  for (int unit = 0; unit < 8; ++unit) {
+    const std::string k = std::to_string(unit);
+    source += "  c = vec4(0.0, 0.0, 0.0, 1.0);\n";
+    if (!rectangle)
+      source += "  if (unit_kind[" + k + "] == 1) c = unit_matrix[" + k + "] * vec4(in_texcoord, 0.0, 1.0);\n" +
+                "  if (unit_kind[" + k + "] == 2) c = unit_matrix[" + k + "] * vec4(in_position, 1.0);\n";
+    source += "  if (unit_kind[" + k +
+              "] == 3) c = vec4((gl_Position.xy + gl_Position.w) * 0.5, 0.0, gl_Position.w);\n" + "  gl_TexCoord[" + k +
+              "] = c;\n";
+  }
+  return source + "}\n";
+}
+enum stage_coordinates {
+  no_coordinates = 0,
+  lookup_coordinates = 1,
+  projective_coordinates = 2,
+  window_coordinates = 3
+};
+
 const char* fragment_header =
     "#version 450 compatibility\nin vec3 v_position;\nin vec3 v_normal;\nin vec2 v_texcoord;\n"
     "out vec4 colour;\n";
@@ -214,6 +249,71 @@ void apply_state(const pass::PassState& requested) {
   }
 }
 
+// The texture environment of the active unit: GL_COMBINE with the stage's function, arguments, scales and colour
+// (ARB_texture_env_combine, ARB_texture_env_dot3; OpenGL 4.5 compatibility profile, 16.1). Alpha runs the same
+// function with alpha operands, except dot3_rgb, whose alpha replaces with argument 0's.
+void set_texture_environment(const pass::CombinerStage& stage, const pass::Colour& constant) {
+  auto function = [](pass::CombineFunction f) -> GLint {
+    switch (f) {
+      case pass::CombineFunction::replace: return GL_REPLACE;
+      case pass::CombineFunction::modulate: return GL_MODULATE;
+      case pass::CombineFunction::add: return GL_ADD;
+      case pass::CombineFunction::add_signed: return GL_ADD_SIGNED;
+      case pass::CombineFunction::interpolate: return GL_INTERPOLATE;
+      case pass::CombineFunction::subtract: return GL_SUBTRACT;
+      case pass::CombineFunction::dot3_rgb: return GL_DOT3_RGB;
+      case pass::CombineFunction::dot3_rgba: return GL_DOT3_RGBA;
+    }
+    MPSHADE_UNREACHABLE("CombineFunction");
+  };
+  auto source = [](pass::CombineSource from) -> GLint {
+    switch (from) {
+      case pass::CombineSource::texture: return GL_TEXTURE;
+      case pass::CombineSource::constant: return GL_CONSTANT;
+      case pass::CombineSource::primary_colour: return GL_PRIMARY_COLOR;
+      case pass::CombineSource::previous: return GL_PREVIOUS;
+    }
+    MPSHADE_UNREACHABLE("CombineSource");
+  };
+  auto rgb_operand = [](pass::CombineOperand operand) -> GLint {
+    switch (operand) {
+      case pass::CombineOperand::colour: return GL_SRC_COLOR;
+      case pass::CombineOperand::one_minus_colour: return GL_ONE_MINUS_SRC_COLOR;
+      case pass::CombineOperand::alpha: return GL_SRC_ALPHA;
+      case pass::CombineOperand::one_minus_alpha: return GL_ONE_MINUS_SRC_ALPHA;
+    }
+    MPSHADE_UNREACHABLE("CombineOperand");
+  };
+  auto alpha_operand = [](pass::CombineOperand operand) -> GLint {
+    const bool inverted =
+        operand == pass::CombineOperand::one_minus_colour || operand == pass::CombineOperand::one_minus_alpha;
+    return inverted ? GL_ONE_MINUS_SRC_ALPHA : GL_SRC_ALPHA;
+  };
+  static constexpr GLenum source_names[3][2] = {
+      {GL_SOURCE0_RGB, GL_SOURCE0_ALPHA}, {GL_SOURCE1_RGB, GL_SOURCE1_ALPHA}, {GL_SOURCE2_RGB, GL_SOURCE2_ALPHA}};
+  static constexpr GLenum operand_names[3][2] = {
+      {GL_OPERAND0_RGB, GL_OPERAND0_ALPHA}, {GL_OPERAND1_RGB, GL_OPERAND1_ALPHA}, {GL_OPERAND2_RGB, GL_OPERAND2_ALPHA}};
+  glEnable(GL_TEXTURE_2D);
+  glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_COMBINE);
+  glTexEnvi(GL_TEXTURE_ENV, GL_COMBINE_RGB, function(stage.function));
+  const bool alpha_replaces = stage.function == pass::CombineFunction::dot3_rgb;
+  glTexEnvi(
+      GL_TEXTURE_ENV, GL_COMBINE_ALPHA,
+      alpha_replaces || stage.function == pass::CombineFunction::dot3_rgba ? GL_REPLACE : function(stage.function));
+  for (std::size_t k = 0; k < 3; ++k) {
+    const pass::CombineArgument& argument = stage.arguments[k];
+    glTexEnvi(GL_TEXTURE_ENV, source_names[k][0], source(argument.source));
+    glTexEnvi(GL_TEXTURE_ENV, source_names[k][1], source(argument.source));
+    glTexEnvi(GL_TEXTURE_ENV, operand_names[k][0], rgb_operand(argument.operand));
+    glTexEnvi(GL_TEXTURE_ENV, operand_names[k][1], alpha_operand(argument.operand));
+  }
+  glTexEnvf(GL_TEXTURE_ENV, GL_RGB_SCALE, static_cast<float>(stage.rgb_scale));
+  glTexEnvf(GL_TEXTURE_ENV, GL_ALPHA_SCALE, static_cast<float>(stage.alpha_scale));
+  const float colour[4] = {static_cast<float>(constant[0]), static_cast<float>(constant[1]),
+                           static_cast<float>(constant[2]), static_cast<float>(constant[3])};
+  glTexEnvfv(GL_TEXTURE_ENV, GL_TEXTURE_ENV_COLOR, colour);
+}
+
 void upload_matrix(const InternalProgram& program, const char* name, const scene::Matrix4& m) {
   // Row-major, row-vector matrices read column-major are GL's column-vector matrices (vector_math.h).
   float values[16];
@@ -234,7 +334,8 @@ const char* pass_kind(const pass::Pass& pass) {
     case 2: return "copytex";
     case 3: return "query";
     case 4: return "clear";
-    default: return "shader";
+    case 5: return "shader";
+    default: return "stages";
   }
 }
 
@@ -347,7 +448,10 @@ struct PassExecutor::State {
   LazyProgram lookup{"lookup table", rectangle_vertex_source, lookup_fragment()};
   LazyProgram dependent_read{"dependent read", rectangle_vertex_source, dependent_read_fragment()};
   LazyProgram scale_bias{"scale and bias", rectangle_vertex_source, scale_bias_fragment()};
+  LazyProgram combiner{"texture-environment stages", combiner_vertex_source(false), ""};
+  LazyProgram combiner_rectangle{"texture-environment stages (bounding box)", combiner_vertex_source(true), ""};
   GLuint empty_vertex_array = 0;
+  GLuint white_texel = 0;  // what a stage that reads no texture has on its unit: a disabled unit skips its stage
 
   // Kept across frames (a frame allocates nothing the previous one had): the framebuffer, the copy scratch and the
   // texture variables at the last frame's precision, and the query objects.
@@ -373,8 +477,16 @@ struct PassExecutor::State {
     }
     glGenVertexArrays(1, &empty_vertex_array);
     glGenQueries(1, &frame_timer);
+    const float white[4] = {1, 1, 1, 1};
+    glGenTextures(1, &white_texel);
+    glBindTexture(GL_TEXTURE_2D, white_texel);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, 1, 1, 0, GL_RGBA, GL_FLOAT, white);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glBindTexture(GL_TEXTURE_2D, 0);
   }
   ~State() {
+    glDeleteTextures(1, &white_texel);
     glDeleteVertexArrays(1, &empty_vertex_array);
     glDeleteQueries(1, &frame_timer);
   }
@@ -496,6 +608,15 @@ struct PassExecutor::State {
     program.set_float((prefix + "exponent").c_str(), static_cast<float>(term.specular_exponent));
   }
 
+  // A constant colour's value this frame: its hidden parameter's when it names one.
+  static pass::Colour constant_value(const pass::ConstantColour& constant,
+                                     const std::vector<pass::Colour>& hidden_parameters) {
+    if (constant.parameter_slot < 0) return constant.value;
+    MPSHADE_ASSERT(static_cast<size_t>(constant.parameter_slot) < hidden_parameters.size(),
+                   "hidden parameter slot without a value");
+    return hidden_parameters[static_cast<size_t>(constant.parameter_slot)];
+  }
+
   pass::Colour ambient_sum(const pass::Lighting& term) const {
     pass::Colour sum{0, 0, 0, 1};
     for (const scene::Light& light : pass::selected_lights(term.term, term.selection, scene.lights)) {
@@ -538,6 +659,12 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
         if (const auto* e = std::get_if<pass::EnvironmentLookup>(&geom->source)) name = e->texture;
       } else if (const auto* copy = std::get_if<pass::CopyPass>(&current)) {
         if (const auto* d = std::get_if<pass::DependentRead>(&copy->operation)) name = d->texture;
+      } else if (const auto* combiner = std::get_if<pass::CombinerPass>(&current)) {
+        for (const pass::CombinerStage& stage : combiner->stages) {
+          if (const auto* t = std::get_if<pass::TextureLookup>(&stage.texture)) s.texture_named(t->texture, int(index));
+          if (const auto* p = std::get_if<pass::ProjectiveLookup>(&stage.texture))
+            s.texture_named(p->texture, int(index));
+        }
       }
       if (!name.empty()) s.texture_named(name, static_cast<int>(index));
     }
@@ -657,13 +784,7 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
         if (const auto* constant = std::get_if<pass::ConstantColour>(&geom->source)) {
           const InternalProgram& p = rectangle ? *s.constant_rectangle : *s.constant;
           rectangle ? s.use(p) : s.use_mesh_program(p);
-          pass::Colour value = constant->value;
-          if (constant->parameter_slot >= 0) {
-            MPSHADE_ASSERT(static_cast<size_t>(constant->parameter_slot) < object.hidden_parameters.size(),
-                           "hidden parameter slot without a value");
-            value = object.hidden_parameters[static_cast<size_t>(constant->parameter_slot)];
-          }
-          upload_colour(p, "value", value);
+          upload_colour(p, "value", s.constant_value(*constant, object.hidden_parameters));
           rectangle ? s.draw_rectangle(p, box) : mesh.draw();
         } else if (const auto* restore = std::get_if<pass::RestoreVariable>(&geom->source)) {
           const InternalProgram& p = rectangle ? *s.restore_rectangle : *s.restore;
@@ -771,6 +892,45 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
         glClear(GL_STENCIL_BUFFER_BIT);
         glDisable(GL_SCISSOR_TEST);
         s.applied_state.reset();  // the stencil write mask changed behind apply()'s back
+      } else if (const auto* combiner = std::get_if<pass::CombinerPass>(&current)) {
+        origin = combiner->origin;
+        s.apply(combiner->state);
+        const bool rectangle = combiner->coverage == pass::Coverage::bounding_box_under_stencil;
+        const InternalProgram& p = rectangle ? *s.combiner_rectangle : *s.combiner;
+        rectangle ? s.use(p) : s.use_mesh_program(p);
+        upload_colour(p, "primary", s.constant_value(combiner->primary_colour, object.hidden_parameters));
+        MPSHADE_ASSERT(combiner->stages.size() <= 8, "more than 8 texture-environment stages reached the executor");
+        for (std::size_t unit = 0; unit < combiner->stages.size(); ++unit) {
+          const pass::CombinerStage& stage = combiner->stages[unit];
+          const std::string kind = "unit_kind[" + std::to_string(unit) + "]";
+          const std::string matrix = "unit_matrix[" + std::to_string(unit) + "]";
+          int coordinates = no_coordinates;
+          if (const auto* lookup = std::get_if<pass::TextureLookup>(&stage.texture)) {
+            MPSHADE_ASSERT(!rectangle && lookup->modulate == pass::Colour({1, 1, 1, 1}),
+                           "a stage's texture lookup with a GL_MODULATE colour or without geometry");
+            s.texture_named(lookup->texture, index).bind(static_cast<int>(unit));
+            upload_matrix(p, matrix.c_str(), lookup->coordinate_matrix);
+            coordinates = lookup_coordinates;
+          } else if (const auto* projective = std::get_if<pass::ProjectiveLookup>(&stage.texture)) {
+            MPSHADE_ASSERT(!rectangle, "a bounding-box stage with a projective lookup");
+            s.texture_named(projective->texture, index).bind(static_cast<int>(unit));
+            upload_matrix(p, matrix.c_str(), projective->projection_matrix);
+            coordinates = projective_coordinates;
+          } else {
+            glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(unit));
+            const auto* restore = std::get_if<pass::RestoreVariable>(&stage.texture);
+            glBindTexture(GL_TEXTURE_2D, restore ? variable(restore->texture_variable) : s.white_texel);
+            if (restore) coordinates = window_coordinates;
+          }
+          p.set_int(kind.c_str(), coordinates);
+          set_texture_environment(stage, s.constant_value(stage.constant, object.hidden_parameters));
+        }
+        rectangle ? s.draw_rectangle(p, box) : mesh.draw();
+        for (std::size_t unit = 0; unit < combiner->stages.size(); ++unit) {
+          glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(unit));
+          glDisable(GL_TEXTURE_2D);
+        }
+        glActiveTexture(GL_TEXTURE0);
       } else if (const auto* shader = std::get_if<pass::ShaderPass>(&current)) {
         origin = shader->origin;
         copy_framebuffer_to_scratch();

@@ -4,7 +4,8 @@
 // draws the object (or its screen bounding box under its stencil) with a source colour; a CopyPass
 // copies the framebuffer onto itself through exactly one pixel operation; a CopyTexturePass saves the
 // framebuffer into a texture variable; a QueryPass counts pixels to end a varying loop; a ClearPass
-// clears stencil bits; a ShaderPass runs a whole fragment program (target glsl). Every pass carries its whole OpenGL
+// clears stencil bits; a ShaderPass runs a whole fragment program (target glsl); a CombinerPass draws through a
+// chain of texture-environment stages (target combiners). Every pass carries its whole OpenGL
 // state and the source line that produced it, so a pass list is self-describing: the GL executor, the CPU pass
 // simulator and the text dump (pass_text.h) all read the same structure and nothing else.
 #pragma once
@@ -347,7 +348,55 @@ struct ShaderPass {
   SourceOrigin origin;
 };
 
-using Pass = std::variant<GeomPass, CopyPass, CopyTexturePass, QueryPass, ClearPass, ShaderPass>;
+// ---- A chain of texture-environment stages (target combiners) ------------------------------------------
+
+// ARB_texture_env_combine (OpenGL 1.3 core): each stage computes one function of up to three arguments and
+// clamps it to [0, 1]; stage 0's "previous" is the primary colour. RGB and alpha run the same function with
+// the same arguments (their alpha operands reading alpha), except dot3_rgb, whose alpha is argument 0's alpha.
+enum class CombineFunction {
+  replace,      // a0
+  modulate,     // a0 · a1
+  add,          // a0 + a1
+  add_signed,   // a0 + a1 − ½
+  interpolate,  // a0 · a2 + a1 · (1 − a2)
+  subtract,     // a0 − a1
+  dot3_rgb,     // 4 · Σ_rgb (a0 − ½)(a1 − ½) in r, g, b (ARB_texture_env_dot3)
+  dot3_rgba,    // the same in every channel
+};
+enum class CombineSource { texture, constant, primary_colour, previous };
+// What an argument reads of its source: the colour (alpha: its alpha), 1 − it, the alpha broadcast, 1 − alpha.
+enum class CombineOperand { colour, one_minus_colour, alpha, one_minus_alpha };
+
+struct CombineArgument {
+  CombineSource source = CombineSource::previous;
+  CombineOperand operand = CombineOperand::colour;
+  friend bool operator==(const CombineArgument&, const CombineArgument&) = default;
+};
+
+// The texture a stage's unit reads: a lookup through its coordinate matrix (`modulate` must be 1: a stage
+// modulates with an argument), a projective lookup, or a saved texture variable at the fragment's own pixel.
+using StageTexture = std::variant<std::monostate, TextureLookup, ProjectiveLookup, RestoreVariable>;
+
+struct CombinerStage {
+  CombineFunction function = CombineFunction::replace;
+  std::array<CombineArgument, 3> arguments{};
+  int rgb_scale = 1, alpha_scale = 1;  // GL_RGB_SCALE / GL_ALPHA_SCALE: 1, 2 or 4, applied before the clamp
+  ConstantColour constant;             // GL_TEXTURE_ENV_COLOR (GL clamps it to [0, 1])
+  StageTexture texture;                // monostate: the stage reads no texture (the unit gets a white texel)
+  friend bool operator==(const CombinerStage&, const CombinerStage&) = default;
+};
+
+// Draws like a geometry pass, the fragment colour being the last stage's result (the primary colour, clamped
+// to [0, 1] as GL clamps vertex colours, when there is no stage).
+struct CombinerPass {
+  ConstantColour primary_colour;
+  std::vector<CombinerStage> stages;
+  Coverage coverage = Coverage::object_geometry;
+  PassState state;
+  SourceOrigin origin;
+};
+
+using Pass = std::variant<GeomPass, CopyPass, CopyTexturePass, QueryPass, ClearPass, ShaderPass, CombinerPass>;
 
 // ---- A compiled shader ------------------------------------------------------------------------------
 

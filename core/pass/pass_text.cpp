@@ -229,6 +229,68 @@ void statements_text(const std::vector<FragmentStatement>& block, const std::str
   }
 }
 
+const char* name(CombineFunction function) {
+  switch (function) {
+    case CombineFunction::replace: return "replace";
+    case CombineFunction::modulate: return "modulate";
+    case CombineFunction::add: return "add";
+    case CombineFunction::add_signed: return "add_signed";
+    case CombineFunction::interpolate: return "interpolate";
+    case CombineFunction::subtract: return "subtract";
+    case CombineFunction::dot3_rgb: return "dot3_rgb";
+    case CombineFunction::dot3_rgba: return "dot3_rgba";
+  }
+  MPSHADE_UNREACHABLE("CombineFunction");
+}
+
+int argument_count(CombineFunction function) {
+  switch (function) {
+    case CombineFunction::replace: return 1;
+    case CombineFunction::interpolate: return 3;
+    default: return 2;
+  }
+}
+
+std::string argument_text(const CombineArgument& argument) {
+  std::string source;
+  switch (argument.source) {
+    case CombineSource::texture: source = "texture"; break;
+    case CombineSource::constant: source = "constant"; break;
+    case CombineSource::primary_colour: source = "primary"; break;
+    case CombineSource::previous: source = "previous"; break;
+  }
+  switch (argument.operand) {
+    case CombineOperand::colour: return source;
+    case CombineOperand::one_minus_colour: return "1-" + source;
+    case CombineOperand::alpha: return source + ".a";
+    case CombineOperand::one_minus_alpha: return "1-" + source + ".a";
+  }
+  MPSHADE_UNREACHABLE("CombineOperand");
+}
+
+struct StageTextureText {
+  std::string operator()(std::monostate) const { return "none"; }
+  template <typename Source>
+  std::string operator()(const Source& source) const {
+    return SourceText{}(source);
+  }
+};
+
+std::string stage_text(const CombinerStage& stage) {
+  std::string text = name(stage.function) + std::string("(");
+  for (int k = 0; k < argument_count(stage.function); ++k)
+    text += (k > 0 ? ", " : "") + argument_text(stage.arguments[static_cast<std::size_t>(k)]);
+  text += ")";
+  if (stage.rgb_scale != 1 || stage.alpha_scale != 1)
+    text += " scale=" + std::to_string(stage.rgb_scale) + "," + std::to_string(stage.alpha_scale);
+  for (const CombineArgument& argument : stage.arguments)
+    if (argument.source == CombineSource::constant) {
+      text += " constant=" + SourceText{}(stage.constant);
+      break;
+    }
+  return text + " texture=" + std::visit(StageTextureText{}, stage.texture);
+}
+
 struct PassText {
   std::string operator()(const GeomPass& p) const {
     return std::string("geom    cover=") + (p.coverage == Coverage::object_geometry ? "geometry" : "bbox") +
@@ -247,6 +309,15 @@ struct PassText {
   }
   std::string operator()(const ClearPass& p) const {
     return "clear   stencil=" + hex(p.stencil_bits) + origin(p.origin);
+  }
+  // The stages follow on lines of their own, indented, one a texture unit.
+  std::string operator()(const CombinerPass& p) const {
+    std::string text = std::string("stages  cover=") + (p.coverage == Coverage::object_geometry ? "geometry" : "bbox") +
+                       " primary=" + SourceText{}(p.primary_colour) + " " + format_pass_state(p.state) +
+                       origin(p.origin);
+    for (std::size_t k = 0; k < p.stages.size(); ++k)
+      text += "\n      unit " + std::to_string(k) + ": " + stage_text(p.stages[k]);
+    return text;
   }
   // The program follows on lines of its own, indented: each node `nK = …`, then the statements.
   std::string operator()(const ShaderPass& p) const {

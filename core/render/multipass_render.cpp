@@ -30,6 +30,13 @@ std::vector<std::pair<std::string, pass::SourceOrigin>> textures_read_by(const p
     if (std::optional<std::string> name = texture_read_by(geom->source)) read.emplace_back(*name, geom->origin);
   } else if (const auto* copy = std::get_if<pass::CopyPass>(&pass)) {
     if (const auto* t = std::get_if<pass::DependentRead>(&copy->operation)) read.emplace_back(t->texture, copy->origin);
+  } else if (const auto* combiner = std::get_if<pass::CombinerPass>(&pass)) {
+    for (const pass::CombinerStage& stage : combiner->stages) {
+      if (const auto* t = std::get_if<pass::TextureLookup>(&stage.texture))
+        read.emplace_back(t->texture, combiner->origin);
+      if (const auto* t = std::get_if<pass::ProjectiveLookup>(&stage.texture))
+        read.emplace_back(t->texture, combiner->origin);
+    }
   } else if (const auto* shader = std::get_if<pass::ShaderPass>(&pass)) {
     for (const auto& [node, origin] : pass::nodes_with_origins(shader->program)) {
       if (node->operation == pass::FragmentOperation::dependent_read) read.emplace_back(node->texture, origin);
@@ -110,6 +117,16 @@ std::optional<std::string> check_execution_limits(const scene::Scene& scene,
                                              std::to_string(units) + " texture units, over this OpenGL's " +
                                              std::to_string(max_units) +
                                              " (GL_MAX_TEXTURE_IMAGE_UNITS): compile it for target gl12");
+      }
+      if (const auto* combiner = std::get_if<pass::CombinerPass>(&p)) {
+        // One texture unit a stage (a stage reads its own unit's texture, or a white texel on it).
+        const int max_units = gl::current_context_info().max_texture_units;
+        if (combiner->stages.size() > static_cast<std::size_t>(max_units))
+          return located(combiner->origin, "a combiner pass chains " + std::to_string(combiner->stages.size()) +
+                                               " texture-environment stages, over this OpenGL's " +
+                                               std::to_string(max_units) +
+                                               " fixed-function texture units (GL_MAX_TEXTURE_UNITS): compile it "
+                                               "for target gl12");
       }
       for (const auto& [lighting, origin] : lighting_of(p)) {
         std::size_t count = pass::selected_lights(lighting->term, lighting->selection, scene.lights).size();

@@ -1,6 +1,7 @@
 // The list of targets, and the selection vocabulary's few functions (selection.h).
 #include "core/select/target.h"
 
+#include "core/select/combiners.h"
 #include "core/select/gl12.h"
 #include "core/select/glsl.h"
 #include "core/support/internal_error.h"
@@ -24,7 +25,7 @@ std::optional<CostModel> parse_cost_model(std::string_view name) {
 int default_lut_size(Precision precision) { return precision == Precision::rgba8 ? 256 : 1024; }
 
 const std::vector<const Target*>& all_targets() {
-  static const std::vector<const Target*> targets = {&gl12_target(), &glsl_target()};
+  static const std::vector<const Target*> targets = {&gl12_target(), &glsl_target(), &combiners_target()};
   return targets;
 }
 

@@ -20,6 +20,9 @@ struct TargetCapabilities {
   int max_varying_nesting = 0;
   // Whether one pass runs a whole surface shader (glsl), or one operation (gl12).
   bool whole_shader_in_one_pass = false;
+  // Whether the target's passes are gl12's with some folded together (combiners): never more than gl12's, which
+  // the pass-count gate checks on every corpus test.
+  bool never_more_passes_than_gl12 = false;
 };
 
 class Target {

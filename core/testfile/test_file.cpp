@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/scene/scene_settings.h"
+#include "core/select/target.h"
 #include "core/support/input_file.h"
 #include "core/support/internal_error.h"
 
@@ -318,10 +319,41 @@ class Reader {
         error(line, value_column, "non-finite '" + std::string(value) + "': expected reference, forbid or match");
     } else if (key == "divergence") {
       expectation.divergence = std::string(value);
+    } else if (key == "passes") {
+      expect_passes(line, value, value_column, expectation);
     } else {
       error(line, key_column,
             "unknown key '" + std::string(key) +
-                "' in [expect]; keys are max-abs, mean-abs, rmse, flip-mean, stored-max-abs, non-finite, divergence");
+                "' in [expect]; keys are max-abs, mean-abs, rmse, flip-mean, stored-max-abs, non-finite, divergence, "
+                "passes");
+    }
+  }
+
+  // `passes: TARGET COUNT, TARGET COUNT, …`
+  void expect_passes(int line, std::string_view value, int value_column, Expectation& expectation) {
+    expectation.passes_line = line;
+    std::size_t at = 0;
+    while (at <= value.size()) {
+      std::size_t comma = value.find(',', at);
+      if (comma == std::string_view::npos) comma = value.size();
+      std::string_view entry = value.substr(at, comma - at);
+      const std::size_t first = entry.find_first_not_of(' ');
+      const int column = value_column + static_cast<int>(at + (first == std::string_view::npos ? 0 : first));
+      std::istringstream words{std::string(entry)};
+      std::string target, extra;
+      long long count = -1;
+      if (!(words >> target >> count) || (words >> extra) || count < 1 || count > 1000000) {
+        error(line, column,
+              "passes '" + std::string(trim(entry)) +
+                  "': expected a target and a pass count ≥ 1, e.g. 'passes: gl12 12, combiners 10, glsl 1'");
+      } else if (!select::find_target(target)) {
+        error(line, column, "passes: unknown target '" + target + "'; targets are " + select::target_names_text());
+      } else if (expectation.passes.count(target)) {
+        error(line, column, "passes: target " + target + " counted twice in one [expect]");
+      } else {
+        expectation.passes[target] = static_cast<int>(count);
+      }
+      at = comma + 1;
     }
   }
 
@@ -354,7 +386,9 @@ class Reader {
 };
 
 bool same_expectation(const Expectation& a, const Expectation& b) {
-  if (a.non_finite != b.non_finite || a.divergence != b.divergence || a.bounds.size() != b.bounds.size()) return false;
+  if (a.non_finite != b.non_finite || a.divergence != b.divergence || a.bounds.size() != b.bounds.size() ||
+      a.passes != b.passes)
+    return false;
   for (size_t i = 0; i < a.bounds.size(); ++i)
     if (a.bounds[i].metric != b.bounds[i].metric || a.bounds[i].limit != b.bounds[i].limit) return false;
   return true;
@@ -443,6 +477,15 @@ std::string format_test_file(const TestFile& test) {
       out << metric_name(bound.metric) << ": " << shortest(bound.limit) << "\n";
     if (expectation.non_finite != NonFiniteRule::reference)
       out << "non-finite: " << non_finite_rule_name(expectation.non_finite) << "\n";
+    if (!expectation.passes.empty()) {
+      out << "passes:";
+      const char* separator = " ";
+      for (const auto& [target, count] : expectation.passes) {
+        out << separator << target << " " << count;
+        separator = ", ";
+      }
+      out << "\n";
+    }
   }
   return out.str();
 }

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -59,6 +60,11 @@ struct Expectation {
   std::vector<Bound> bounds;
   NonFiniteRule non_finite = NonFiniteRule::reference;
   std::optional<std::string> divergence;
+  // `passes: gl12 12, combiners 10, glsl 1`: the passes the compiled shaders take on each named target at this
+  // precision, exactly (as Mesa's shader-db tracks instruction counts): a change either way fails the case until
+  // the file is updated. Targets not named are not checked.
+  std::map<std::string, int> passes;
+  int passes_line = 0;
   int line = 0;  // of the [expect ...] header
 };
 

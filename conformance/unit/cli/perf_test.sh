@@ -165,8 +165,8 @@ case "$case_name" in
     record "$work/raised.json"
     run perf check --db "$db"
     [[ $status -eq 1 ]] || fail "a raised pass count: check exited $status"
-    test=$(jq -r '.counts[0].test' "$work/counts.json")
-    grep -q "^REGRESSION $test gl12 rgba8: .* passes" "$out" || fail "the raised pass count is not named" ;;
+    raised=$(jq -r '.counts[0] | "\(.test) \(.target) \(.precision)"' "$work/counts.json")
+    grep -q "^REGRESSION $raised: .* passes" "$out" || fail "the raised pass count ($raised) is not named" ;;
   perf-record-newer-schema-is-refused)
     gbjson "$work/a.json" 9 1.0
     record "$work/a.json"

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "conformance/support/gl_test_environment.h"
+#include "conformance/unit/select/ramp_scene.h"
 #include "core/gl/pass_executor.h"
 #include "core/ir/shader_builder.h"
 #include "core/pass/pass_text.h"
@@ -20,14 +21,8 @@ SelectionResult compile(const ir::Shader& shader, Precision precision = Precisio
   return glsl_target().select(shader, {precision, CostModel::passes});
 }
 
-// A 16 × 4 quad: column x reads the ramp at s = (x + ½)/16 (the ramp texture is s itself in every channel).
-scene::Scene ramp_scene() {
-  scene::Scene scene;
-  scene.width = 16;
-  scene.height = 4;
-  scene.objects.push_back({scene::GeometryKind::quad, scene::Matrix4::identity(), {}, {}});
-  return scene;
-}
+// The ramp texture is s itself in every channel.
+using testing_scenes::ramp_scene;
 
 std::vector<gl::Rgba> run_on_gl(const scene::Scene& scene, const pass::PassProgram& program) {
   gl::PassExecutor executor(scene, scene::builtin_texture);

@@ -5,6 +5,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <map>
+
 namespace mpshade::testfile {
 namespace {
 
@@ -177,6 +179,29 @@ TEST(TestFileReader, ConstantKeyKeepsItsReasonAndRoundTrips) {
   EXPECT_EQ(parse_ok(format_test_file(test)).constant, test.constant);
   EXPECT_FALSE(parse_ok("[test]\npurpose: p\n[surface]\nsurface s() { FB = 1; }\n[expect all]\nmax-abs: 0\n")
                    .constant.has_value());
+}
+
+// `passes:` gives each named target's exact pass count at the section's precisions (the published tests'
+// shader-db counts); it is checked against the targets mpshade has, and written back.
+TEST(TestFileReader, PassCountsPerTargetAreReadCheckedAndRoundTrip) {
+  const std::string head = "[test]\npurpose: p\n[surface]\nsurface s() { FB = 1; }\n";
+  TestFile test = parse_ok(head +
+                           "[expect rgba8]\nmax-abs: 0\npasses: gl12 12, combiners 10\n[expect fp16 fp32]\n"
+                           "max-abs: 0\npasses: glsl 1\n");
+  const Expectation& rgba8 = test.expectation(Precision::rgba8);
+  EXPECT_EQ(rgba8.passes, (std::map<std::string, int>{{"gl12", 12}, {"combiners", 10}}));
+  EXPECT_EQ(rgba8.passes_line, 7);
+  EXPECT_EQ(test.expectation(Precision::fp32).passes, (std::map<std::string, int>{{"glsl", 1}}));
+  const TestFile again = parse_ok(format_test_file(test));
+  EXPECT_EQ(again.expectation(Precision::rgba8).passes, rgba8.passes);
+  EXPECT_EQ(again.expectation(Precision::fp16).passes, test.expectation(Precision::fp16).passes);
+  EXPECT_THAT(first_error(head + "[expect all]\nmax-abs: 0\npasses: gl13 4\n"),
+              HasSubstr("t.shader_test:7:9: error: passes: unknown target 'gl13'; targets are gl12, glsl, combiners"));
+  EXPECT_THAT(first_error(head + "[expect all]\nmax-abs: 0\npasses: gl12 4, glsl\n"),
+              HasSubstr("t.shader_test:7:17: error: passes 'glsl': expected a target and a pass count"));
+  EXPECT_THAT(first_error(head + "[expect all]\nmax-abs: 0\npasses: gl12 0\n"), HasSubstr("pass count ≥ 1"));
+  EXPECT_THAT(first_error(head + "[expect all]\nmax-abs: 0\npasses: gl12 3, gl12 4\n"),
+              HasSubstr("t.shader_test:7:17: error: passes: target gl12 counted twice"));
 }
 
 TEST(TestFileReader, UnreadableFileIsAnErrorNamingIt) {
