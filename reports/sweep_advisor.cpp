@@ -232,6 +232,7 @@ SweepAdvice advise(const std::vector<CaseResult>& results, const AdvisorSettings
       }
       const ConfigurationPoint& chosen = test.points[*test.cheapest];
       ++category.cheapest_precision[static_cast<std::size_t>(precision_rank(chosen.configuration.precision))];
+      ++category.cheapest_target[chosen.configuration.target];
       if (!test.fp32_baseline) continue;
       const ConfigurationPoint& fp32 = test.points[*test.fp32_baseline];
       ++category.compared;

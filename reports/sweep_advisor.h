@@ -1,7 +1,8 @@
 // The sweep advisor: from every test × configuration of a sweep, per test the Pareto front of error against
 // time and the cheapest configuration that is good enough (a budget, or the test's own [expect] bounds), and
-// per category the share of tests whose cheapest adequate precision is rgba8, fp16 or fp32 with what that
-// choice saves against always using fp32. Pure: no GL, no files (its rules are tested on hand-made results).
+// per category the share of tests whose cheapest adequate precision is rgba8, fp16 or fp32 (and, over a sweep of
+// several targets, whose cheapest adequate target is each one) with what that choice saves against always fp32. Pure:
+// no GL, no files (its rules are tested on hand-made results).
 #pragma once
 
 #include <array>
@@ -64,8 +65,9 @@ struct TestAdvice {
 struct CategoryAdvice {
   std::string category;  // "(all)" for the row over every category
   int tests = 0;
-  std::array<int, 3> cheapest_precision{};  // tests whose cheapest adequate precision is rgba8, fp16, fp32
-  int without_adequate = 0;                 // tests no configuration of the sweep is adequate for
+  std::array<int, 3> cheapest_precision{};     // tests whose cheapest adequate precision is rgba8, fp16, fp32
+  std::map<std::string, int> cheapest_target;  // tests whose cheapest adequate configuration is on each target
+  int without_adequate = 0;                    // tests no configuration of the sweep is adequate for
   // Over the tests with a choice and an fp32 configuration: summed time and memory of the choice and of fp32.
   int compared = 0;
   double chosen_ms = 0, fp32_ms = 0;

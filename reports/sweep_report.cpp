@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <set>
+#include <string>
 
 #include "core/support/output_file.h"
 #include "reports/chart_js.h"
@@ -148,12 +150,14 @@ nlohmann::json sweep_report_json(const SweepReport& report) {
                           {"fp16", category.cheapest_precision[1]},
                           {"fp32", category.cheapest_precision[2]},
                           {"without_adequate", category.without_adequate},
+                          {"targets", category.cheapest_target},
                           {"compared", category.compared},
                           {"chosen_ms", category.chosen_ms},
                           {"fp32_ms", category.fp32_ms},
                           {"chosen_bytes", category.chosen_bytes},
                           {"fp32_bytes", category.fp32_bytes}});
   json["categories"] = std::move(categories);
+  json["targets"] = swept_targets(report.advice);
   nlohmann::json tests = nlohmann::json::array();
   for (const TestAdvice& test : report.advice.tests) {
     nlohmann::json points = nlohmann::json::array();
@@ -225,6 +229,13 @@ std::string sweep_csv(const SweepReport& report) {
   return csv;
 }
 
+std::set<std::string> swept_targets(const SweepAdvice& advice) {
+  std::set<std::string> targets;
+  for (const TestAdvice& test : advice.tests)
+    for (const ConfigurationPoint& point : test.points) targets.insert(point.configuration.target);
+  return targets;
+}
+
 std::string advice_markdown(const SweepAdvice& advice, const std::string& budget, double time_tolerance) {
   std::string text =
       "\n## Cheapest adequate precision\n\nAdequate: meets " + budget +
@@ -243,6 +254,25 @@ std::string advice_markdown(const SweepAdvice& advice, const std::string& budget
             percent(static_cast<double>(category.fp32_bytes - category.chosen_bytes),
                     static_cast<double>(category.fp32_bytes)) +
             " |\n";
+  }
+  // Over several targets, the same count by the target of each test's cheapest adequate configuration.
+  const std::set<std::string> targets = swept_targets(advice);
+  if (targets.size() < 2) return text;
+  text +=
+      "\n## Cheapest adequate target\n\nThe target of each test's cheapest adequate configuration (the same choice "
+      "as above).\n\n| category | tests |";
+  for (const std::string& target : targets) text += " " + target + " |";
+  text += " none adequate |\n| --- | --- |";
+  for (std::size_t k = 0; k <= targets.size(); ++k) text += " --- |";
+  text += "\n";
+  for (const CategoryAdvice& category : advice.categories) {
+    auto share = [&](int count) { return std::to_string(count) + " (" + percent(count, category.tests) + ")"; };
+    text += "| " + category.category + " | " + std::to_string(category.tests) + " |";
+    for (const std::string& target : targets) {
+      auto found = category.cheapest_target.find(target);
+      text += " " + share(found == category.cheapest_target.end() ? 0 : found->second) + " |";
+    }
+    text += " " + share(category.without_adequate) + " |\n";
   }
   return text;
 }

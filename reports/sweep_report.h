@@ -6,6 +6,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -69,6 +70,8 @@ nlohmann::json sweep_report_json(const SweepReport& report);
 std::string sweep_csv(const SweepReport& report);
 // The advice as Markdown (per category shares and savings), appended to precision_sweep.md.
 std::string advice_markdown(const SweepAdvice& advice, const std::string& budget, double time_tolerance);
+// The targets the sweep's configurations ran on; over two or more, the advice is also counted by target.
+std::set<std::string> swept_targets(const SweepAdvice& advice);
 
 // Whether a file or folder of this name is one a report folder holds (the page's files, the data, the Markdown,
 // images/): a folder holding anything else is never replaced by a report.

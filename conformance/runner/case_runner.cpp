@@ -189,6 +189,7 @@ CaseResult CaseRunner::run(const testfile::TestFile& test, const std::string& te
       CaseResult folded = earlier;
       folded.lut_size = result.lut_size;
       folded.cost_model = result.cost_model;
+      folded.target = result.target;  // a program another target also compiles to is still this target's run
       folded.reproduce = result.reproduce;
       folded.folded_into =
           earlier.folded_into.empty() ? configuration_label(earlier.configuration()) : earlier.folded_into;

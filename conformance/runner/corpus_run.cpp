@@ -91,10 +91,10 @@ std::variant<std::vector<CaseResult>, std::string> run_corpus(const CorpusRunOpt
   supervision.jobs = options.jobs;
   supervision.timeout_seconds = options.timeout_seconds;
   supervision.memory_limit_bytes = options.memory_limit_bytes;
+  // Each result names the target it ran on (a sweep runs several): its baseline rule is that target's.
   auto judge = [&](CaseResult& result) {
-    result.target = options.target;
     const BaselineRule* rule =
-        options.baseline ? options.baseline->rule_for(options.target, result.precision, result.test_id) : nullptr;
+        options.baseline ? options.baseline->rule_for(result.target, result.precision, result.test_id) : nullptr;
     result.outcome = outcome_against_baseline(result, rule);
   };
   supervision.on_result = [&](const CaseResult& result, std::size_t done, std::size_t total) {
@@ -132,7 +132,6 @@ std::variant<std::vector<CaseResult>, std::string> run_corpus(const CorpusRunOpt
     if (!case_status_is_good(second[k].status)) continue;  // failed again: the first result stands
     CaseStatus first_status = first.status;
     first = std::move(second[k]);
-    first.target = options.target;
     first.outcome = CaseOutcome::flake;
     first.first_status = first_status;
   }

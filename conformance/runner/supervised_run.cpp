@@ -50,6 +50,7 @@ CaseResult supervision_verdict(const WorkItem& item, const CaseConfiguration& co
   result.precision = precision;
   result.lut_size = configuration.lut_size != 0 ? configuration.lut_size : select::default_lut_size(precision);
   result.cost_model = configuration.cost_model;
+  result.target = configuration.target;
   result.status = status;
   result.message = std::move(message) + "\n";
   result.reproduce =
@@ -407,6 +408,7 @@ CaseFunctionFactory case_runner_factory(CaseRunnerOptions runner_options, FaultI
         result.lut_size =
             configuration.lut_size != 0 ? configuration.lut_size : select::default_lut_size(configuration.precision);
         result.cost_model = configuration.cost_model;
+        result.target = configuration.target;
         result.status = CaseStatus::error;
         result.message = failure->render();
         return result;

@@ -48,6 +48,19 @@
     document.getElementById("advice-table").appendChild(table(
         ["category", "tests", "rgba8", "fp16", "fp32", "none adequate", "time saved vs fp32", "memory saved vs fp32"],
         rows));
+    // A sweep over several targets: the same choice counted by its target.
+    const targets = data.targets || [];
+    if (targets.length > 1) {
+      const heading = document.createElement("h3");
+      heading.textContent = "Cheapest adequate target";
+      document.getElementById("advice-table").appendChild(heading);
+      const targetRows = data.categories.map((c) => [c.category, c.tests].concat(
+          targets.map((t) => { const n = (c.targets || {})[t] || 0; return n + " (" + percent(n, c.tests) + ")"; }),
+          [c.without_adequate + " (" + percent(c.without_adequate, c.tests) + ")"]));
+      const targetTable = table(["category", "tests"].concat(targets, ["none adequate"]), targetRows);
+      targetTable.id = "advice-target-table";
+      document.getElementById("advice-table").appendChild(targetTable);
+    }
     const categories = data.categories.filter((c) => c.category !== "(all)");
     const datasets = precisions.map((p) => ({label: p, backgroundColor: colours[p],
                                              data: categories.map((c) => c.tests ? 100 * c[p] / c.tests : 0)}));

@@ -94,3 +94,7 @@ add_test(NAME sweep.report_in_chromium
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:mpshade> sweep-page-draws-every-chart-in-chromium
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(sweep.report_in_chromium PROPERTIES LABELS "nightly;sweep")
+add_test(NAME sweep.report_by_target_in_chromium
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:mpshade> sweep-page-counts-the-cheapest-target
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(sweep.report_by_target_in_chromium PROPERTIES LABELS "nightly;sweep")

@@ -131,6 +131,17 @@ PY
     check_page_in_chromium "$work/report/index.html" 5 "$work/sweep.png" 1400,3200
     grep -q 'class="case"' "$work/dom.html" || fail "no worst-offender image in the page"
     if [[ -n ${MPSHADE_SWEEP_SCREENSHOT:-} ]]; then cp "$work/sweep.png" "$MPSHADE_SWEEP_SCREENSHOT"; fi ;;
+  sweep-page-counts-the-cheapest-target)
+    # Two targets: the Markdown and the page count each test's cheapest adequate configuration by its target.
+    small_corpus
+    run sweep --corpus "$work/corpus" --precisions fp32 --targets gl12,combiners -j2 -o "$work/report"
+    [[ $status -eq 0 ]] || fail "sweep exited $status"
+    grep -q '^## Cheapest adequate target' "$work/report/precision_sweep.md" || fail "no table by target in the Markdown"
+    grep -q '| (all) | .* | .* | .* | .* |' <(sed -n '/Cheapest adequate target/,$p' "$work/report/precision_sweep.md") ||
+      fail "the table by target has no (all) row"
+    source "$(dirname "$0")/page_in_chromium.sh"
+    check_page_in_chromium "$work/report/index.html" 3 "$work/sweep.png" 1400,3200
+    grep -q 'id="advice-target-table"' "$work/dom.html" || fail "no table by target in the page" ;;
   *)
     fail "unknown case $case_name" ;;
 esac

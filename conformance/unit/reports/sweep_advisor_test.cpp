@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "reports/sweep_report.h"
 
@@ -175,10 +176,30 @@ TEST(SweepAdvisor, CategorySharesAndSavingsAgainstFp32) {
   EXPECT_EQ(all.category, "(all)");
   EXPECT_EQ(all.tests, 3);
   EXPECT_EQ(all.without_adequate, 1);
+  EXPECT_EQ(a.cheapest_target, (std::map<std::string, int>{{"gl12", 2}}));
   // With a budget of flip-mean ≤ 0.5 a/q's rgba8 (0.3) is adequate and faster: rgba8 for both of a.
   AdvisorSettings loose;
   loose.budget.bounds[Metric::flip_mean] = 0.5;
   EXPECT_EQ(advise(results, loose).categories[0].cheapest_precision, (std::array<int, 3>{2, 0, 0}));
+}
+
+TEST(SweepAdvisor, OverSeveralTargetsEachChoiceIsCountedByItsTarget) {
+  // Test a/p: gl12 fp32 at 3 ms, combiners fp32 at 2 ms (both adequate) → combiners. Test a/q: combiners fails,
+  // gl12 passes → gl12. The Markdown then has a table by target: combiners 1 (50 %), gl12 1 (50 %).
+  auto on = [](CaseResult r, const std::string& target) {
+    r.target = target;
+    return r;
+  };
+  std::vector<CaseResult> results = {on(result("a/p", Precision::fp32, 0, 3), "gl12"),
+                                     on(result("a/p", Precision::fp32, 0, 2), "combiners"),
+                                     on(result("a/q", Precision::fp32, 0, 2), "gl12"),
+                                     on(result("a/q", Precision::fp32, 0.4, 1, 3, CaseStatus::fail), "combiners")};
+  SweepAdvice advice = advise(results, AdvisorSettings{});
+  ASSERT_EQ(advice.categories.size(), 2u);  // a, (all)
+  EXPECT_EQ(advice.categories[0].cheapest_target, (std::map<std::string, int>{{"combiners", 1}, {"gl12", 1}}));
+  const std::string markdown = advice_markdown(advice, "the tests' [expect] bounds", 0.05);
+  EXPECT_NE(markdown.find("## Cheapest adequate target"), std::string::npos) << markdown;
+  EXPECT_NE(markdown.find("| a | 2 | 1 (50 %) | 1 (50 %) | 0 (0 %) |"), std::string::npos) << markdown;
 }
 
 TEST(SweepAdvisor, WorstOffendersOnePerTestHighestFirstFoldedSkipped) {
