@@ -234,11 +234,33 @@ void division_by_tiny(Category& category) {
                     std::string(from_ramp ? "FB = ramp" : "FB = 0.5") + "; FB /= " + spelled(d) +
                         ": division by a tiny uniform value (× its reciprocal)",
                     shader.source(), true, e, "16x16"),
-          from_ramp ? std::optional<std::string>()
-                    : std::optional<std::string>(
-                          "0.5 divided by one folded divisor at every pixel: the store of the quotient is the test")));
+          from_ramp && d != 0
+              ? std::optional<std::string>()
+              : std::optional<std::string>(
+                    from_ramp ? "s / 0 is +inf at every pixel (s > 0 at every pixel centre, A too): how each format "
+                                "stores +inf is the test"
+                              : "0.5 divided by one folded divisor at every pixel: the store of the quotient is the "
+                                "test")));
     }
   }
+}
+
+// What a float format keeps of s in ((k·s + a) − a) / k, with `step` the format's step at a + k and `error` the
+// argued bound. A step of 1 or more is larger than s's whole range at 16×16 (1/32 to 31/32, range 15/16), so
+// the bound could not fail a wrong image of that range (the lint's bound-above-signal): then a + k·s rounds to a
+// itself (a is a multiple of the step: 1e4 of 8, 6e4 of 32, 1e8 of 8) and nothing of s survives, which no bound
+// against the reference can tell from a wrong image; oracle (b), the GL image against the simulator emulating
+// the format (which rounds a + s to a as well and keeps A = 0.5), is then the numeric check.
+testfile::Expectation cancellation_expectation(const std::string& format, double sum, double step, double error) {
+  const std::string resolution =
+      format + "'s step at " + spelled(sum) + " is " + spelled(step) + ": a + s − a keeps s only to that resolution";
+  if (error >= 15.0 / 16)
+    return expectation({}, NonFiniteRule::forbid,
+                       format + "'s step at " + spelled(sum) + " is " + spelled(step) +
+                           ", more than s's whole range: a + s − a keeps nothing of s; oracle (b), the simulator "
+                           "emulating the format, is the check");
+  return error > 0.05 ? expectation({bound(Metric::max_abs, error)}, NonFiniteRule::forbid, resolution)
+                      : expectation({bound(Metric::max_abs, error)}, NonFiniteRule::forbid);
 }
 
 // FB = ramp; FB *= k; FB += a; FB −= a; FB /= k: the result is s, what survives of it is the format's
@@ -255,21 +277,12 @@ void cancellation(Category& category) {
       Expectations e;
       // a + k·s rounds once (≤ 1 ulp at a + k), a − a is exact (Sterbenz), ÷ k divides the error.
       double fp32 = ulp32(a + k) / k + 0x1p-22;
-      at(e, Precision::fp32) =
-          fp32 > 0.05 ? expectation({bound(Metric::max_abs, fp32)}, NonFiniteRule::forbid,
-                                    "binary32's step at " + spelled(a + k) + " is " + spelled(ulp32(a + k)) +
-                                        ": a + s − a keeps s only to that resolution")
-                      : expectation({bound(Metric::max_abs, fp32)}, NonFiniteRule::forbid);
+      at(e, Precision::fp32) = cancellation_expectation("binary32", a + k, ulp32(a + k), fp32);
       if (a + k > binary16_max) {
         at(e, Precision::fp16) =
             expectation({}, NonFiniteRule::forbid, "a + s saturates at 65504 in binary16: a + s − a loses s entirely");
       } else {
-        double fp16 = ulp16(a + k) / k + 0x1p-9;
-        at(e, Precision::fp16) =
-            fp16 > 0.05 ? expectation({bound(Metric::max_abs, fp16)}, NonFiniteRule::forbid,
-                                      "binary16's step at " + spelled(a + k) + " is " + spelled(ulp16(a + k)) +
-                                          ": a + s − a keeps s only to that resolution")
-                        : expectation({bound(Metric::max_abs, fp16)}, NonFiniteRule::forbid);
+        at(e, Precision::fp16) = cancellation_expectation("binary16", a + k, ulp16(a + k), ulp16(a + k) / k + 0x1p-9);
       }
       // Whether rgba8 clamps the constant a to 1 or not, a + s stores 1 and 1 − a stores 0: the whole signal is
       // lost, so no bound against the reference can fail on a wrong image; oracle (b) (the simulator emulating
@@ -308,8 +321,17 @@ void accumulation(Category& category) {
     at(e, Precision::fp32) = expectation({bound(Metric::max_abs, std::fmax(fp32, 1e-7))}, NonFiniteRule::forbid);
     // binary16 rounds toward zero: each addition loses less than min(addend, one step of the sum).
     if (final_value > binary16_max) {
-      at(e, Precision::fp16) = expectation({bound(Metric::stored_max_abs, final_value)}, NonFiniteRule::forbid,
-                                           "the sum saturates at 65504");
+      // Below 65504 one step of binary16 is at most 32 and rounding toward zero loses less than a step, so each
+      // addition raises the running sum by more than addend − 32; when n such gains reach 65504 the sum gets
+      // there and stays (a finite overflow saturates at 65504, measured): the result is 65504 exactly, which is
+      // store(reference) too. Any other binary16 value is a step (32) or more away: half a step bounds it.
+      const double top_step = ulp16(binary16_max);
+      at(e, Precision::fp16) =
+          chain.addend > top_step && n * (chain.addend - top_step) >= binary16_max
+              ? expectation({bound(Metric::stored_max_abs, top_step / 2)}, NonFiniteRule::forbid,
+                            "the sum saturates at 65504")
+              : expectation({}, NonFiniteRule::forbid,
+                            "the sum saturates at 65504: oracle (b), the simulator emulating binary16, is the check");
     } else {
       double fp16 = n * std::fmin(chain.addend, ulp16(final_value)) + n * ulp32(chain.addend) + ulp16(chain.start);
       std::string reason = "binary16 rounds each of the " + std::to_string(chain.count) +
@@ -418,10 +440,15 @@ void subnormal_chains(Category& category) {
                                  ? expectation({bound(Metric::max_abs, v)}, NonFiniteRule::forbid)
                                  : expectation({bound(Metric::max_abs, v * 0x1p-22 + 1e-45)}, NonFiniteRule::forbid);
     if (lowest < -24 && exponent > -24) {
+      // The product is 0 where the reference is v: an error of exactly v. Where v is the image's largest value
+      // (A is 0.5) that bound equals the signal and cannot fail a wrong image; oracle (b), the simulator
+      // emulating binary16 (which stores the intermediate as 0 too, and A = 0.5), is then the check.
+      const std::string reason = "binary16 stores the intermediate 2^" + std::to_string(lowest) +
+                                 " as 0 (below its smallest subnormal 2^-24): the product cannot recover it";
       at(e, Precision::fp16) =
-          expectation({bound(Metric::max_abs, v)}, NonFiniteRule::forbid,
-                      "binary16 stores the intermediate 2^" + std::to_string(lowest) +
-                          " as 0 (below its smallest subnormal 2^-24): the product cannot recover it");
+          v >= 0.5 ? expectation({}, NonFiniteRule::forbid,
+                                 reason + "; oracle (b), the simulator emulating binary16, is the check")
+                   : expectation({bound(Metric::max_abs, v)}, NonFiniteRule::forbid, reason);
     } else {
       at(e, Precision::fp16) = expectation({bound(Metric::stored_max_abs, 0x1p-24)}, NonFiniteRule::forbid);
     }

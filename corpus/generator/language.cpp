@@ -636,18 +636,36 @@ void lookups(Category& category) {
       for (const char* start : {"ramp", "checker"}) {
         TrackedShader shader("lookup", false);
         std::vector<Expression> entries;
+        // The checker's A of 1 would go through a table that ends at 0 (invert) to the background's 0 wherever
+        // its R is 1 too: A = 1/2 first keeps those pixels drawn. The step's transition lies at 1/2 (between
+        // the two middle entries), so there A = 3/4, on its flat upper part, keeps them drawn instead.
+        const bool checker = std::string(start) == "checker";
+        const double checker_alpha = std::string(shape.slug) == "step" ? 0.75 : 0.5;
+        // The values the lookup can see: the 16×16 quad's ramp is s = (i + 0.5)/16 at its pixel centres (A = 1),
+        // the checker is 0 or 1 (its samples fall inside the 8-texel squares) with A as above. Each is one
+        // stored texture read, off by at most 1/255 at rgba8 (a half-level rounding and the read-back) and
+        // 2⁻¹⁰ at fp16: `margin` covers both. The slope that amplifies that error is the steepest table segment
+        // those inputs can reach, not the whole table's (the 256-entry step rises by 255 between entries 127 and
+        // 128, which the ramp's pixel centres miss by 0.029 and the checker by 1/2: its lookups read flat parts).
+        std::vector<double> inputs = checker ? std::vector<double>{0, 1, checker_alpha} : std::vector<double>{1};
+        if (!checker)
+          for (int i = 0; i < 16; ++i) inputs.push_back((i + 0.5) / 16);
+        const double margin = 2.0 / 255;
         double slope = 0, previous = shape.f(0);
         for (int i = 0; i < size; ++i) {
           double value = shape.f(static_cast<double>(i) / (size - 1));
           entries.emplace_back(value);
-          if (i > 0) slope = std::fmax(slope, std::fabs(value - previous) * (size - 1));
+          const double segment_low = static_cast<double>(i - 1) / (size - 1),
+                       segment_high = segment_low + 1.0 / (size - 1);
+          const bool reached = std::any_of(inputs.begin(), inputs.end(), [&](double x) {
+            return x + margin >= segment_low && x - margin <= segment_high;
+          });
+          if (i > 0 && reached) slope = std::fmax(slope, std::fabs(value - previous) * (size - 1));
           previous = value;
         }
         Expression table = shader.declare_table(BaseType::float_, "lut", entries);
         shader.assign(drawn(embedded::texture(start)));
-        // The checker's A of 1 would go through a table that ends at 0 (invert) to the background's 0 wherever
-        // its R is 1 too: A = 1/2 first keeps those pixels drawn.
-        if (std::string(start) == "checker") shader.assign(leaf(Expression(0.5), 0.5, 0.5), "a");
+        if (checker) shader.assign(leaf(Expression(checker_alpha), checker_alpha, checker_alpha), "a");
         shader.lookup(table, slope, 1);
         category.add(make_case(std::string("lookup_") + shape.slug + "_" + std::to_string(size) + "_" + start,
                                std::string("FB = lookup(FB, a ") + std::to_string(size) + "-entry " + shape.slug +

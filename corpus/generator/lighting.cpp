@@ -26,7 +26,8 @@ Operand ambient_term() {
 }
 
 // A deterministic light of a kind, its colour summing with the others to at most `share` per channel.
-std::string light_setting(const std::string& kind, Random& random, double share, bool above_plane = false) {
+std::string light_setting(const std::string& kind, Random& random, double share, bool above_plane = false,
+                          bool before_cube = false) {
   char text[128];
   double r = share * random.dyadic(0.25, 1), g = share * random.dyadic(0.25, 1), b = share * random.dyadic(0.25, 1);
   if (kind == "ambient") {
@@ -36,6 +37,9 @@ std::string light_setting(const std::string& kind, Random& random, double share,
     double x = random.dyadic(-2, 2), y = random.dyadic(-2, 2), z = random.dyadic(0.5, 3);
     // The plane (y = 0, facing +y) is lit only from above: a light below it would leave it black.
     if (above_plane) y = std::fabs(y) + 0.5;
+    // The camera on +z sees one face of the cube, z = 1, and a point light behind that face's plane leaves it
+    // unlit whole (N·L < 0 at every point of a flat face): such a light moves 1 toward the camera.
+    if (before_cube && kind == "point" && z <= 1) z += 1;
     std::snprintf(text, sizeof text, "%s:%g,%g,%g:%g,%g,%g", kind.c_str(), x, y, z, r, g, b);
   }
   return text;
@@ -75,7 +79,7 @@ void light_kinds_and_counts(Category& category) {
         lights.reserve(static_cast<size_t>(count));
         for (int i = 0; i < count; ++i) {
           lights.push_back(light_setting(mix.kinds[static_cast<size_t>(i) % mix.kinds.size()], random, 1.5 / count,
-                                         geometry == "plane"));
+                                         geometry == "plane", geometry == "cube"));
         }
         TrackedShader shader("lit", false);
         shader.assign(drawn(embedded::diffuse()));
@@ -113,8 +117,12 @@ void lighting_terms(Category& category) {
                       "specular(" + number_slug(exponent) + ")" + (with_diffuse ? " over a diffuse base" : "") +
                           " on the " + geometry + ": Blinn-Phong highlight, 0^0 = 1" + surface_colour_words(geometry),
                       shader, false, geometry, lighting_size);
-        test.file.lights = {light_setting("distant", random, 0.8, geometry == "plane"),
-                            light_setting("point", random, 0.5, geometry == "plane")};
+        // On a flat face the diffuse base times the half ramp plus a wide highlight (specular(1) on the quad)
+        // exceeds 1 at every pixel with lights of up to 0.8 and 0.5, and isl's clamp leaves one colour: there the
+        // lights are half as bright, so the sum stays inside [0,1] where the highlight is weak.
+        const double dimmed = with_diffuse && is_flat(geometry) ? 0.5 : 1;
+        test.file.lights = {light_setting("distant", random, 0.8 * dimmed, geometry == "plane", geometry == "cube"),
+                            light_setting("point", random, 0.5 * dimmed, geometry == "plane", geometry == "cube")};
         category.add(std::move(test));
       }
     }
@@ -140,12 +148,19 @@ void lighting_terms(Category& category) {
           "diffuse_coloured_" + std::to_string(variant) + "_on_" + geometry,
           "diffuse() from a coloured light times a surface colour on the " + geometry + surface_colour_words(geometry),
           shader, false, geometry, lighting_size);
-      // Variant 2: from behind and to the side, so the image has both the lit rim and the unlit rest.
-      test.file.lights = {variant == 2 ? std::string("distant:2,0,-1:1,1,1")
-                                       : light_setting("distant", random, 1, geometry == "plane")};
+      // Variant 2: from behind and to the side, so the image has both the lit rim and the unlit rest. The cube
+      // shows the camera one flat face, which such a light leaves unlit whole: there a point light beside the
+      // face and just in front of its plane z = 1, so N·L = 0.5/|L − P| falls from 0.45 to 0.16 across it.
+      const bool cube = geometry == "cube";
+      test.file.lights = {variant != 2 ? light_setting("distant", random, 1, geometry == "plane")
+                          : cube       ? std::string("point:2,0,1.5:1,1,1")
+                                       : std::string("distant:2,0,-1:1,1,1")};
       if (variant == 2)
         test.file.purpose =
-            "diffuse() from a light behind and beside the " + geometry + ": max(0, N·L) is 0 where it faces away";
+            cube
+                ? "diffuse() from a point light beside the cube, just in front of its visible face: N·L at grazing "
+                  "angles, falling across the face (a light behind it would leave that face unlit whole)"
+                : "diffuse() from a light behind and beside the " + geometry + ": max(0, N·L) is 0 where it faces away";
       category.add(std::move(test));
     }
   }
@@ -183,17 +198,28 @@ void texture_mapping(Category& category) {
       const std::string& texture = textures[(i + 2) % textures.size()];
       TrackedShader shader("projected", false);
       shader.assign(drawn(embedded::call("project", {embedded::string_literal(texture), xforms[i].matrix})));
+      // project("bricks", scale(0.5)) on the quad at 48×48 samples texel 128x at x = -1 + (k + 0.5)/24, so
+      // 2.67 + 5.33k (mod 32) across and (mod 16) up: always between two brick texels, never on the mortar
+      // (texels 0 and 1 of each 32-wide brick and 16-high course), one colour. At 40×40 the samples fall at
+      // 3.2 + 6.4k: texel 16 (mortar on the odd courses, shifted by 16) across and row 0 (mod 16) up.
+      const bool bricks_alias = geometry == "quad" && texture == "bricks" && std::string(xforms[i].slug) == "scale";
       category.add(make_case(joined({"project_", texture, "_", xforms[i].slug, "_on_", geometry}),
                              joined({"project(\"", texture, "\", ", xforms[i].slug, ") on the ", geometry,
                                      ": texture coordinates from the position"}),
-                             shader, false, geometry, lighting_size));
+                             shader, false, geometry, bricks_alias ? "40x40" : lighting_size));
     }
     {
+      // Without a matrix project() samples at the world (x, y): on the plane y = 0 that is the line t = 0, where
+      // the repeating checker's bilinear filter mixes rows 63 and 0 (opposite squares) to 1/2 everywhere. The
+      // clamped ramp there is R = x: the plain form still shows on the plane.
+      const std::string texture = geometry == "plane" ? "ramp" : "checker";
       TrackedShader shader("projected_plain", false);
-      shader.assign(drawn(embedded::call("project", {embedded::string_literal("checker")})));
-      category.add(make_case("project_checker_plain_on_" + geometry,
-                             "project(\"checker\") without a matrix on the " + geometry, shader, false, geometry,
-                             lighting_size));
+      shader.assign(drawn(embedded::call("project", {embedded::string_literal(texture)})));
+      category.add(
+          make_case("project_" + texture + "_plain_on_" + geometry,
+                    "project(\"" + texture + "\") without a matrix on the " + geometry +
+                        (geometry == "plane" ? ": the plane y = 0 projects to t = 0, where the ramp is R = x" : ""),
+                    shader, false, geometry, lighting_size));
     }
     // environment(name): a sphere map of the reflected view vector; sky's sun above 1 in isl+.
     for (bool isl_plus : {false, true}) {
