@@ -190,4 +190,31 @@ std::vector<Finding> lint_test(const testfile::TestFile& test, const std::string
   return findings;
 }
 
+void accept_smoke(const testfile::TestFile& test, const std::string& test_id, std::vector<Finding>& findings) {
+  for (Precision precision : all_precisions) {
+    const testfile::Expectation& expectation = test.expectation(precision);
+    if (!expectation.smoke) continue;
+    const auto without_force = [&](const Finding& finding) {
+      return finding.precision == precision && (finding.rule == "null-passes" || finding.rule == "divergence-no-bound");
+    };
+    const auto accepted = std::remove_if(findings.begin(), findings.end(), without_force);
+    const bool had_none = accepted == findings.end();
+    findings.erase(accepted, findings.end());
+    const std::string where = "[expect " + std::string(precision_name(precision)) + "]";
+    if (had_none) {
+      findings.push_back(Finding{test_id, true, "stale-smoke",
+                                 where + " says 'smoke: " + *expectation.smoke +
+                                     "' but its expectation fails an image that draws nothing: drop the key",
+                                 precision});
+    } else {
+      findings.push_back(Finding{test_id, false, "smoke",
+                                 where +
+                                     " is a smoke expectation: an image that draws nothing meets it, accepted for "
+                                     "its stated reason: " +
+                                     *expectation.smoke,
+                                 precision});
+    }
+  }
+}
+
 }  // namespace mpshade::conformance::lint

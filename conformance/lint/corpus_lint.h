@@ -10,7 +10,10 @@
 //     that says `constant:`, the reference's largest magnitude;
 //   - divergences: each carries at least one numeric bound; one whose reference the precision's format holds
 //     to one store (clamp, rounding, saturation change nothing) is reported as not diverging in the final
-//     values (an error under `strict`: its loss, if any, is in intermediate values and should be argued).
+//     values (an error under `strict`: its loss, if any, is in intermediate values and should be argued);
+//   - smoke: a precision that says `smoke: REASON` (a declared divergence no value bound can follow: a chaotic
+//     iteration, a sawtooth table) has its null-passes and divergence-no-bound findings accepted, each reported
+//     as a notice with its reason (never silently); one whose expectation has force anyway is stale (an error).
 #pragma once
 
 #include <optional>
@@ -27,7 +30,7 @@ struct Finding {
   std::string test_id;
   bool is_error = true;  // false: a notice (an error under strict)
   std::string rule;      // "trivial", "stale-constant", "null-passes", "bound-above-signal", "divergence-no-bound",
-                         // "divergence-does-not-diverge"
+                         // "divergence-does-not-diverge", "smoke", "stale-smoke"
   std::string message;
   std::optional<Precision> precision = std::nullopt;  // the expectation a per-precision finding is about
 };
@@ -56,5 +59,11 @@ struct Options {
 // Every finding of one test. `flip` is reused across calls.
 std::vector<Finding> lint_test(const testfile::TestFile& test, const std::string& test_id,
                                const image::Image& reference, const Options& options, metrics::FlipEvaluator& flip);
+
+// Applies the test's `smoke:` expectations to its findings, once every other judgement is made (oracle (b)'s
+// settling included): for each precision that says `smoke: REASON`, its null-passes and divergence-no-bound
+// findings become one notice "smoke" that quotes REASON; a smoke precision with neither finding has force, and
+// gets the error "stale-smoke" (drop the key).
+void accept_smoke(const testfile::TestFile& test, const std::string& test_id, std::vector<Finding>& findings);
 
 }  // namespace mpshade::conformance::lint

@@ -104,6 +104,7 @@ int lint_corpus(const std::string& root, const std::string& filter, bool strict)
     std::vector<conformance::lint::Finding> findings =
         conformance::lint::lint_test(test, entry.id, reference, options, flip);
     settled_by_b += settle_by_emulation(blank_executor, test, entry.id, findings);
+    conformance::lint::accept_smoke(test, entry.id, findings);
     for (const conformance::lint::Finding& finding : findings) {
       std::cout << entry.path << ": " << (finding.is_error ? "error" : "notice") << ": [" << finding.rule << "] "
                 << finding.message << "\n";
@@ -123,6 +124,8 @@ int lint_corpus(const std::string& root, const std::string& filter, bool strict)
               100.0 * trivial / tests);
   std::printf("findings settled by oracle (b), the emulating simulator (an executor that draws nothing fails): %d\n",
               settled_by_b);
+  std::printf("smoke expectations, accepted for their stated reason (an image that draws nothing meets them): %d\n",
+              by_rule.count("smoke") ? by_rule.at("smoke") : 0);
   if (unrendered > 0) std::printf("tests whose reference did not render: %d\n", unrendered);
   return errors > 0 ? 1 : 0;
 }

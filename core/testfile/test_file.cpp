@@ -318,10 +318,13 @@ class Reader {
         error(line, value_column, "non-finite '" + std::string(value) + "': expected reference, forbid or match");
     } else if (key == "divergence") {
       expectation.divergence = std::string(value);
+    } else if (key == "smoke") {
+      expectation.smoke = std::string(value);
     } else {
       error(line, key_column,
             "unknown key '" + std::string(key) +
-                "' in [expect]; keys are max-abs, mean-abs, rmse, flip-mean, stored-max-abs, non-finite, divergence");
+                "' in [expect]; keys are max-abs, mean-abs, rmse, flip-mean, stored-max-abs, non-finite, divergence, "
+                "smoke");
     }
   }
 
@@ -340,6 +343,11 @@ class Reader {
         error(expectation->line, 1,
               "[expect] for " + std::string(precision_name(precision)) +
                   " states no bound: give at least one metric bound or a divergence with its reason");
+      } else if (expectation->smoke && !expectation->divergence) {
+        error(expectation->line, 1,
+              "[expect] for " + std::string(precision_name(precision)) +
+                  " says 'smoke:' without a divergence: a smoke expectation is a declared divergence that asserts "
+                  "no value; add 'divergence: REASON' or drop 'smoke:'");
       }
     }
   }
@@ -354,7 +362,9 @@ class Reader {
 };
 
 bool same_expectation(const Expectation& a, const Expectation& b) {
-  if (a.non_finite != b.non_finite || a.divergence != b.divergence || a.bounds.size() != b.bounds.size()) return false;
+  if (a.non_finite != b.non_finite || a.divergence != b.divergence || a.smoke != b.smoke ||
+      a.bounds.size() != b.bounds.size())
+    return false;
   for (size_t i = 0; i < a.bounds.size(); ++i)
     if (a.bounds[i].metric != b.bounds[i].metric || a.bounds[i].limit != b.bounds[i].limit) return false;
   return true;
@@ -439,6 +449,7 @@ std::string format_test_file(const TestFile& test) {
     }
     out << "]\n";
     if (expectation.divergence) out << "divergence: " << *expectation.divergence << "\n";
+    if (expectation.smoke) out << "smoke: " << *expectation.smoke << "\n";
     for (const Bound& bound : expectation.bounds)
       out << metric_name(bound.metric) << ": " << shortest(bound.limit) << "\n";
     if (expectation.non_finite != NonFiniteRule::reference)

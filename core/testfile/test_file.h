@@ -8,6 +8,7 @@
 //   [surface]                   ISL source of a surface shader (repeatable: applied in turn)
 //   [light-shader at X,Y,Z]     ISL source of a light shader, placed by the optional "at"
 //   [expect rgba8 fp16 fp32]    per precision: bounds against the reference, NaN rule, or a divergence
+//                               (with `smoke: reason` when it asserts no value)
 //
 // Malformed files are errors naming file:line:col and saying what fits; nothing is guessed.
 #pragma once
@@ -59,6 +60,11 @@ struct Expectation {
   std::vector<Bound> bounds;
   NonFiniteRule non_finite = NonFiniteRule::reference;
   std::optional<std::string> divergence;
+  // `smoke: REASON` (with a divergence only): the precision knowingly asserts nothing an image that draws nothing
+  // would fail (a chaotic or table-amplified loss that no value bound can follow), and REASON says why and where
+  // the test's intent is checked with force instead. The runner ignores it; the corpus lint accepts such a
+  // precision's null-passes and divergence-no-bound findings and lists it (corpus/README.md, "The corpus lint").
+  std::optional<std::string> smoke;
   int line = 0;  // of the [expect ...] header
 };
 

@@ -186,5 +186,34 @@ TEST_F(CorpusLintTest, TheBackgroundAloneIsAnEmptyReference) {
   EXPECT_THAT(findings.front().message, HasSubstr("the background alone"));
 }
 
+TEST_F(CorpusLintTest, ASmokeExpectationIsAcceptedWithItsReasonAndReported) {
+  // A divergence with only finiteness: a blank image meets it and no value is bounded (two errors) until the
+  // precision says `smoke:`; then one notice quotes the reason and no error remains.
+  testfile::Expectation finite_only;
+  finite_only.non_finite = testfile::NonFiniteRule::forbid;
+  finite_only.divergence = "chaotic iteration";
+  testfile::TestFile test = with_expectation(bounded(Metric::max_abs, 0.01));
+  test.expectations[static_cast<size_t>(Precision::rgba8)] = finite_only;
+  image::Image reference = ramp();
+  reference.at(0, 0).r = 3;
+  auto findings = lint_test(test, "t", reference, options, flip);
+  accept_smoke(test, "t", findings);
+  EXPECT_THAT(rules_of(findings), ::testing::Contains("null-passes"));  // no smoke key: nothing accepted
+  finite_only.smoke = "escape counts flip at the set's boundary; the orbit test bounds the arithmetic";
+  test.expectations[static_cast<size_t>(Precision::rgba8)] = finite_only;
+  findings = lint_test(test, "t", reference, options, flip);
+  accept_smoke(test, "t", findings);
+  EXPECT_TRUE(rules_of(findings).empty());
+  ASSERT_EQ(rules_of(findings, false), std::vector<std::string>{"smoke"});
+  EXPECT_FALSE(findings.front().is_error);
+  EXPECT_THAT(findings.front().message, HasSubstr("the orbit test bounds the arithmetic"));
+  // A smoke expectation that has force after all (a bound a blank image fails) is stale: an error.
+  finite_only.bounds = {{Metric::stored_max_abs, 0.004, 3}};
+  test.expectations[static_cast<size_t>(Precision::rgba8)] = finite_only;
+  findings = lint_test(test, "t", reference, options, flip);
+  accept_smoke(test, "t", findings);
+  EXPECT_EQ(rules_of(findings), std::vector<std::string>{"stale-smoke"});
+}
+
 }  // namespace
 }  // namespace mpshade::conformance::lint

@@ -114,6 +114,11 @@ TEST(TestFileWriter, WritesTextThatReadsBackToTheSameTest) {
   EXPECT_EQ(again.surfaces.at(0).source, test.surfaces.at(0).source);
   EXPECT_EQ(again.lights, test.lights);
   EXPECT_EQ(again.expectation(Precision::rgba8).divergence, test.expectation(Precision::rgba8).divergence);
+  // A smoke expectation is written back with its reason.
+  TestFile smoke = test;
+  smoke.expectations[static_cast<size_t>(Precision::rgba8)]->smoke = "no value bound can follow the flips";
+  EXPECT_EQ(parse_ok(format_test_file(smoke)).expectation(Precision::rgba8).smoke,
+            "no value bound can follow the flips");
   // Equal expectations share one section.
   EXPECT_THAT(written, HasSubstr("[expect fp16 fp32]\nmax-abs: 1e-4\nflip-mean: 0.001\n"));
 }
@@ -152,6 +157,12 @@ TEST(TestFileReader, MalformedFilesNameLineAndColumn) {
               HasSubstr("no expectation for fp32: add [expect fp32]"));
   EXPECT_THAT(first_error("[test]\npurpose: p\n[surface]\nsurface s() { FB = 1; }\n[expect all]\n"),
               HasSubstr("t.shader_test:5:1: error: [expect] for rgba8 states no bound"));
+  EXPECT_THAT(first_error("[test]\npurpose: p\n[surface]\nsurface s() { FB = 1; }\n[expect all]\nmax-abs: 0\n"
+                          "smoke: r\n"),
+              HasSubstr("t.shader_test:5:1: error: [expect] for rgba8 says 'smoke:' without a divergence"));
+  EXPECT_EQ(first_error("[test]\npurpose: p\n[surface]\nsurface s() { FB = 1; }\n[expect all]\ndivergence: d\n"
+                        "smoke: r\n"),
+            "(accepted)");
   EXPECT_THAT(first_error("[test]\n[surface]\nsurface s() { FB = 1; }\n[expect all]\nmax-abs: 0\n"),
               HasSubstr("no 'purpose:' line"));
   EXPECT_THAT(first_error("[test]\npurpose: p\n[expect all]\nmax-abs: 0\n"), HasSubstr("no [surface] section"));
