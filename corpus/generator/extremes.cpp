@@ -252,15 +252,14 @@ void division_by_tiny(Category& category) {
 // against the reference can tell from a wrong image; oracle (b), the GL image against the simulator emulating
 // the format (which rounds a + s to a as well and keeps A = 0.5), is then the numeric check.
 testfile::Expectation cancellation_expectation(const std::string& format, double sum, double step, double error) {
-  const std::string resolution =
-      format + "'s step at " + spelled(sum) + " is " + spelled(step) + ": a + s − a keeps s only to that resolution";
   if (error >= 15.0 / 16)
     return expectation({}, NonFiniteRule::forbid,
                        format + "'s step at " + spelled(sum) + " is " + spelled(step) +
                            ", more than s's whole range: a + s − a keeps nothing of s; oracle (b), the simulator "
                            "emulating the format, is the check");
-  return error > 0.05 ? expectation({bound(Metric::max_abs, error)}, NonFiniteRule::forbid, resolution)
-                      : expectation({bound(Metric::max_abs, error)}, NonFiniteRule::forbid);
+  // Below that the loss is in the intermediate a + k·s only: the final s is a value every format stores within
+  // one store, so the argued bound is a plain bound, not a divergence (the lint's divergence-does-not-diverge).
+  return expectation({bound(Metric::max_abs, error)}, NonFiniteRule::forbid);
 }
 
 // FB = ramp; FB *= k; FB += a; FB −= a; FB /= k: the result is s, what survives of it is the format's
@@ -334,15 +333,10 @@ void accumulation(Category& category) {
                             "the sum saturates at 65504: oracle (b), the simulator emulating binary16, is the check");
     } else {
       double fp16 = n * std::fmin(chain.addend, ulp16(final_value)) + n * ulp32(chain.addend) + ulp16(chain.start);
-      std::string reason = "binary16 rounds each of the " + std::to_string(chain.count) +
-                           " additions toward zero and the addend is below one step of the sum: it drifts below "
-                           "the reference by up to " +
-                           spelled(fp16);
-      // A divergence only where the addend is below one step of the sum: then the loss is certain.
-      at(e, Precision::fp16) =
-          chain.addend < ulp16(final_value)
-              ? expectation({bound(Metric::max_abs, fp16)}, NonFiniteRule::forbid, reason)
-              : expectation({bound(Metric::max_abs, std::fmax(fp16, 1e-7))}, NonFiniteRule::forbid);
+      // binary16 rounds each addition toward zero; where the addend is below one step of the sum the sum drifts
+      // below the reference by up to `fp16`. That is a loss of the intermediate sums (the final value itself is
+      // stored within one step), so the argued drift is a plain bound, not a divergence.
+      at(e, Precision::fp16) = expectation({bound(Metric::max_abs, std::fmax(fp16, 1e-7))}, NonFiniteRule::forbid);
     }
     // rgba8: each addition's result rounds to the nearest level, at most half a level (an addend below
     // half a level is lost entirely, which is within that).
@@ -448,7 +442,9 @@ void subnormal_chains(Category& category) {
       at(e, Precision::fp16) =
           v >= 0.5 ? expectation({}, NonFiniteRule::forbid,
                                  reason + "; oracle (b), the simulator emulating binary16, is the check")
-                   : expectation({bound(Metric::max_abs, v)}, NonFiniteRule::forbid, reason);
+                   // Below that, max-abs v bounds the loss (of an intermediate: the final v is a value binary16
+                   // stores within one step) as a plain bound, not a divergence.
+                   : expectation({bound(Metric::max_abs, v)}, NonFiniteRule::forbid);
     } else {
       at(e, Precision::fp16) = expectation({bound(Metric::stored_max_abs, 0x1p-24)}, NonFiniteRule::forbid);
     }

@@ -38,6 +38,28 @@ image::Image ramp() {
   return image;
 }
 
+// A declared divergence that holds finiteness only (no value bound).
+testfile::Expectation finite_only_divergence(const std::string& reason) {
+  testfile::Expectation expectation;
+  expectation.non_finite = testfile::NonFiniteRule::forbid;
+  expectation.divergence = reason;
+  return expectation;
+}
+
+// A test whose rgba8 expectation is `rgba8` and whose others bound max-abs by 0.01 (which a ramp gives force),
+// with the ramp's first R at 3 as its reference: beyond rgba8, so a divergence there is real.
+struct DivergingAtRgba8 {
+  testfile::TestFile test;
+  image::Image reference;
+};
+
+DivergingAtRgba8 diverging_at_rgba8(const testfile::Expectation& rgba8) {
+  DivergingAtRgba8 result{with_expectation(bounded(Metric::max_abs, 0.01)), ramp()};
+  result.test.expectations[static_cast<size_t>(Precision::rgba8)] = rgba8;
+  result.reference.at(0, 0).r = 3;
+  return result;
+}
+
 std::vector<std::string> rules_of(const std::vector<Finding>& findings, bool errors_only = true) {
   std::vector<std::string> rules;
   for (const Finding& finding : findings)
@@ -107,13 +129,8 @@ TEST_F(CorpusLintTest, AFormatThatStoresOneColourIsJudgedByItsMagnitude) {
 }
 
 TEST_F(CorpusLintTest, FailsADivergenceWithoutANumericBound) {
-  testfile::Expectation finite_only;
-  finite_only.non_finite = testfile::NonFiniteRule::forbid;
-  finite_only.divergence = "values outside [0,1] are clamped";
-  testfile::TestFile test = with_expectation(bounded(Metric::max_abs, 0.01));
-  test.expectations[static_cast<size_t>(Precision::rgba8)] = finite_only;
-  image::Image reference = ramp();
-  reference.at(0, 0).r = 3;  // beyond rgba8: the divergence is real
+  testfile::Expectation finite_only = finite_only_divergence("values outside [0,1] are clamped");
+  auto [test, reference] = diverging_at_rgba8(finite_only);
   auto findings = lint_test(test, "t", reference, options, flip);
   auto rules = rules_of(findings);
   EXPECT_THAT(rules, ::testing::Contains("divergence-no-bound"));
@@ -189,13 +206,8 @@ TEST_F(CorpusLintTest, TheBackgroundAloneIsAnEmptyReference) {
 TEST_F(CorpusLintTest, ASmokeExpectationIsAcceptedWithItsReasonAndReported) {
   // A divergence with only finiteness: a blank image meets it and no value is bounded (two errors) until the
   // precision says `smoke:`; then one notice quotes the reason and no error remains.
-  testfile::Expectation finite_only;
-  finite_only.non_finite = testfile::NonFiniteRule::forbid;
-  finite_only.divergence = "chaotic iteration";
-  testfile::TestFile test = with_expectation(bounded(Metric::max_abs, 0.01));
-  test.expectations[static_cast<size_t>(Precision::rgba8)] = finite_only;
-  image::Image reference = ramp();
-  reference.at(0, 0).r = 3;
+  testfile::Expectation finite_only = finite_only_divergence("chaotic iteration");
+  auto [test, reference] = diverging_at_rgba8(finite_only);
   auto findings = lint_test(test, "t", reference, options, flip);
   accept_smoke(test, "t", findings);
   EXPECT_THAT(rules_of(findings), ::testing::Contains("null-passes"));  // no smoke key: nothing accepted
