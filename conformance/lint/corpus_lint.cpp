@@ -49,6 +49,11 @@ double largest_store_loss(const image::Image& reference, const image::Image& sto
   return loss;
 }
 
+bool has_nan(const image::Image& image) {
+  const float* values = image.channel_data();
+  return std::any_of(values, values + image.pixel_count() * 4, [](float value) { return std::isnan(value); });
+}
+
 bool bounds_a_value(testfile::Metric metric) { return metric != testfile::Metric::flip_mean; }
 
 }  // namespace
@@ -179,6 +184,10 @@ std::vector<Finding> lint_test(const testfile::TestFile& test, const std::string
                  "') with no numeric bound: add stored-max-abs (against the format-stored reference) or max-abs");
     }
     double loss = largest_store_loss(reference, stored, precision);
+    // isl clamps every fragment colour to [0,1] (GL_CLAMP_FRAGMENT_COLOR), which turns a NaN into 0 on llvmpipe
+    // (measured, docs/ARCHITECTURE.md "Known problems"), whereas the reference keeps NaN visible and the float
+    // formats store it as NaN: an isl reference with a NaN diverges in its final values at every precision.
+    if (test.dialect == "isl" && has_nan(reference)) loss = std::nan("");
     if (loss == 0) {
       report(options.strict, "divergence-does-not-diverge",
              where + " declares a divergence ('" + *expectation.divergence + "') but the " +

@@ -86,8 +86,14 @@ Expectations constant_expectations(double v, bool isl_clamped = false) {
           : expectation({bound(Metric::stored_max_abs, std::fmax(ulp32(v), 1e-45))}, NonFiniteRule::forbid);
   // fp16: the binary32 rounding can cross one binary16 step before the store rounds toward zero.
   if (magnitude > binary16_max) {
-    at(e, Precision::fp16) = expectation({bound(Metric::stored_max_abs, ulp16(binary16_max))}, NonFiniteRule::forbid,
-                                         "binary16 saturates finite values above 65504 at 65504 (round toward zero)");
+    // Saturating at 65504 is the format's rounding toward zero when v lies within one binary16 step (2⁻¹⁰·|v|,
+    // what one store may lose) of 65504 (65505, 65519, 65520, 2^16): then the store loses no more than any other
+    // and the bound is plain; beyond that the loss exceeds a store, a divergence.
+    const bool within_one_store = magnitude - binary16_max < std::ldexp(magnitude, -10);
+    at(e, Precision::fp16) =
+        within_one_store ? expectation({bound(Metric::stored_max_abs, ulp16(binary16_max))}, NonFiniteRule::forbid)
+                         : expectation({bound(Metric::stored_max_abs, ulp16(binary16_max))}, NonFiniteRule::forbid,
+                                       "binary16 saturates finite values above 65504 at 65504 (round toward zero)");
   } else {
     at(e, Precision::fp16) = expectation({bound(Metric::stored_max_abs, ulp16(v))}, NonFiniteRule::forbid);
   }

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace mpshade::conformance::lint {
 namespace {
@@ -164,6 +165,22 @@ TEST_F(CorpusLintTest, ReportsADivergenceThatDoesNotDivergeAndFailsItWhenStrict)
   image::Image beyond = ramp();
   beyond.at(7, 7).r = 1.5f;
   EXPECT_TRUE(lint_test(test, "t", beyond, options, flip).empty());
+  // At fp32 a NaN is stored as NaN, but isl's fragment-colour clamp turns it into 0: an isl test with a NaN in
+  // its reference diverges there, an isl+ one does not.
+  testfile::Expectation nan_diverging = bounded(Metric::stored_max_abs, 1e-6);
+  nan_diverging.divergence = "isl's fragment-colour clamp turns NaN into 0";
+  test.expectations[static_cast<size_t>(Precision::fp32)] = nan_diverging;
+  image::Image with_nan = beyond;
+  with_nan.at(3, 3).g = std::nanf("");
+  auto fp32_rules = [&] {
+    std::vector<std::string> rules;
+    for (const Finding& finding : lint_test(test, "t", with_nan, options, flip))
+      if (finding.precision == Precision::fp32) rules.push_back(finding.rule);
+    return rules;
+  };
+  EXPECT_TRUE(fp32_rules().empty());
+  test.dialect = "isl+";
+  EXPECT_EQ(fp32_rules(), std::vector<std::string>{"divergence-does-not-diverge"});
 }
 
 TEST_F(CorpusLintTest, TrivialReferencesNeedTheirReason) {
