@@ -9,7 +9,7 @@ mpshade_target_defaults(mpshade_corpus_lint)
 target_link_libraries(mpshade_corpus_lint PRIVATE mpshade_corpus_lint_rules mpshade_conformance_runner CLI11::CLI11)
 
 # The whole corpus: every reference rendered once (fp64, on the GL G-buffer) and judged, and the findings oracle
-# (b) may settle run once more with an executor that draws nothing. About 40 s on this machine (2156 tests); the
+# (b) may settle run once more with an executor that draws nothing. About 50 s as ctest on this machine (2156 tests); the
 # corpus passes it (0 errors), so it is part of the default suite: a test without force fails ./ci/test.
 add_test(NAME corpus.lint COMMAND mpshade_corpus_lint ${PROJECT_SOURCE_DIR}/corpus)
 set_tests_properties(corpus.lint PROPERTIES LABELS "corpus;lint")
