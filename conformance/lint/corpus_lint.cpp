@@ -49,6 +49,11 @@ double largest_store_loss(const image::Image& reference, const image::Image& sto
   return loss;
 }
 
+bool has_nan(const image::Image& image) {
+  const float* values = image.channel_data();
+  return std::any_of(values, values + image.pixel_count() * 4, [](float value) { return std::isnan(value); });
+}
+
 bool bounds_a_value(testfile::Metric metric) { return metric != testfile::Metric::flip_mean; }
 
 }  // namespace
@@ -179,6 +184,10 @@ std::vector<Finding> lint_test(const testfile::TestFile& test, const std::string
                  "') with no numeric bound: add stored-max-abs (against the format-stored reference) or max-abs");
     }
     double loss = largest_store_loss(reference, stored, precision);
+    // isl clamps every fragment colour to [0,1] (GL_CLAMP_FRAGMENT_COLOR), which turns a NaN into 0 on llvmpipe
+    // (measured, docs/ARCHITECTURE.md "Known problems"), whereas the reference keeps NaN visible and the float
+    // formats store it as NaN: an isl reference with a NaN diverges in its final values at every precision.
+    if (test.dialect == "isl" && has_nan(reference)) loss = std::nan("");
     if (loss == 0) {
       report(options.strict, "divergence-does-not-diverge",
              where + " declares a divergence ('" + *expectation.divergence + "') but the " +
@@ -188,6 +197,33 @@ std::vector<Finding> lint_test(const testfile::TestFile& test, const std::string
     }
   }
   return findings;
+}
+
+void accept_smoke(const testfile::TestFile& test, const std::string& test_id, std::vector<Finding>& findings) {
+  for (Precision precision : all_precisions) {
+    const testfile::Expectation& expectation = test.expectation(precision);
+    if (!expectation.smoke) continue;
+    const auto without_force = [&](const Finding& finding) {
+      return finding.precision == precision && (finding.rule == "null-passes" || finding.rule == "divergence-no-bound");
+    };
+    const auto accepted = std::remove_if(findings.begin(), findings.end(), without_force);
+    const bool had_none = accepted == findings.end();
+    findings.erase(accepted, findings.end());
+    const std::string where = "[expect " + std::string(precision_name(precision)) + "]";
+    if (had_none) {
+      findings.push_back(Finding{test_id, true, "stale-smoke",
+                                 where + " says 'smoke: " + *expectation.smoke +
+                                     "' but its expectation fails an image that draws nothing: drop the key",
+                                 precision});
+    } else {
+      findings.push_back(Finding{test_id, false, "smoke",
+                                 where +
+                                     " is a smoke expectation: an image that draws nothing meets it, accepted for "
+                                     "its stated reason: " +
+                                     *expectation.smoke,
+                                 precision});
+    }
+  }
 }
 
 }  // namespace mpshade::conformance::lint

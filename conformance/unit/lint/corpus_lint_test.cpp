@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace mpshade::conformance::lint {
 namespace {
@@ -36,6 +37,28 @@ image::Image ramp() {
       image.at(x, y) = {s, s, s, 1};
     }
   return image;
+}
+
+// A declared divergence that holds finiteness only (no value bound).
+testfile::Expectation finite_only_divergence(const std::string& reason) {
+  testfile::Expectation expectation;
+  expectation.non_finite = testfile::NonFiniteRule::forbid;
+  expectation.divergence = reason;
+  return expectation;
+}
+
+// A test whose rgba8 expectation is `rgba8` and whose others bound max-abs by 0.01 (which a ramp gives force),
+// with the ramp's first R at 3 as its reference: beyond rgba8, so a divergence there is real.
+struct DivergingAtRgba8 {
+  testfile::TestFile test;
+  image::Image reference;
+};
+
+DivergingAtRgba8 diverging_at_rgba8(const testfile::Expectation& rgba8) {
+  DivergingAtRgba8 result{with_expectation(bounded(Metric::max_abs, 0.01)), ramp()};
+  result.test.expectations[static_cast<size_t>(Precision::rgba8)] = rgba8;
+  result.reference.at(0, 0).r = 3;
+  return result;
 }
 
 std::vector<std::string> rules_of(const std::vector<Finding>& findings, bool errors_only = true) {
@@ -107,13 +130,8 @@ TEST_F(CorpusLintTest, AFormatThatStoresOneColourIsJudgedByItsMagnitude) {
 }
 
 TEST_F(CorpusLintTest, FailsADivergenceWithoutANumericBound) {
-  testfile::Expectation finite_only;
-  finite_only.non_finite = testfile::NonFiniteRule::forbid;
-  finite_only.divergence = "values outside [0,1] are clamped";
-  testfile::TestFile test = with_expectation(bounded(Metric::max_abs, 0.01));
-  test.expectations[static_cast<size_t>(Precision::rgba8)] = finite_only;
-  image::Image reference = ramp();
-  reference.at(0, 0).r = 3;  // beyond rgba8: the divergence is real
+  testfile::Expectation finite_only = finite_only_divergence("values outside [0,1] are clamped");
+  auto [test, reference] = diverging_at_rgba8(finite_only);
   auto findings = lint_test(test, "t", reference, options, flip);
   auto rules = rules_of(findings);
   EXPECT_THAT(rules, ::testing::Contains("divergence-no-bound"));
@@ -147,6 +165,22 @@ TEST_F(CorpusLintTest, ReportsADivergenceThatDoesNotDivergeAndFailsItWhenStrict)
   image::Image beyond = ramp();
   beyond.at(7, 7).r = 1.5f;
   EXPECT_TRUE(lint_test(test, "t", beyond, options, flip).empty());
+  // At fp32 a NaN is stored as NaN, but isl's fragment-colour clamp turns it into 0: an isl test with a NaN in
+  // its reference diverges there, an isl+ one does not.
+  testfile::Expectation nan_diverging = bounded(Metric::stored_max_abs, 1e-6);
+  nan_diverging.divergence = "isl's fragment-colour clamp turns NaN into 0";
+  test.expectations[static_cast<size_t>(Precision::fp32)] = nan_diverging;
+  image::Image with_nan = beyond;
+  with_nan.at(3, 3).g = std::nanf("");
+  auto fp32_rules = [&] {
+    std::vector<std::string> rules;
+    for (const Finding& finding : lint_test(test, "t", with_nan, options, flip))
+      if (finding.precision == Precision::fp32) rules.push_back(finding.rule);
+    return rules;
+  };
+  EXPECT_TRUE(fp32_rules().empty());
+  test.dialect = "isl+";
+  EXPECT_EQ(fp32_rules(), std::vector<std::string>{"divergence-does-not-diverge"});
 }
 
 TEST_F(CorpusLintTest, TrivialReferencesNeedTheirReason) {
@@ -184,6 +218,30 @@ TEST_F(CorpusLintTest, TheBackgroundAloneIsAnEmptyReference) {
   auto findings =
       lint_test(with_expectation(bounded(Metric::max_abs, 0.01)), "t", image::Image(4, 4, {0, 0, 0, 0}), options, flip);
   EXPECT_THAT(findings.front().message, HasSubstr("the background alone"));
+}
+
+TEST_F(CorpusLintTest, ASmokeExpectationIsAcceptedWithItsReasonAndReported) {
+  // A divergence with only finiteness: a blank image meets it and no value is bounded (two errors) until the
+  // precision says `smoke:`; then one notice quotes the reason and no error remains.
+  testfile::Expectation finite_only = finite_only_divergence("chaotic iteration");
+  auto [test, reference] = diverging_at_rgba8(finite_only);
+  auto findings = lint_test(test, "t", reference, options, flip);
+  accept_smoke(test, "t", findings);
+  EXPECT_THAT(rules_of(findings), ::testing::Contains("null-passes"));  // no smoke key: nothing accepted
+  finite_only.smoke = "escape counts flip at the set's boundary; the orbit test bounds the arithmetic";
+  test.expectations[static_cast<size_t>(Precision::rgba8)] = finite_only;
+  findings = lint_test(test, "t", reference, options, flip);
+  accept_smoke(test, "t", findings);
+  EXPECT_TRUE(rules_of(findings).empty());
+  ASSERT_EQ(rules_of(findings, false), std::vector<std::string>{"smoke"});
+  EXPECT_FALSE(findings.front().is_error);
+  EXPECT_THAT(findings.front().message, HasSubstr("the orbit test bounds the arithmetic"));
+  // A smoke expectation that has force after all (a bound a blank image fails) is stale: an error.
+  finite_only.bounds = {{Metric::stored_max_abs, 0.004, 3}};
+  test.expectations[static_cast<size_t>(Precision::rgba8)] = finite_only;
+  findings = lint_test(test, "t", reference, options, flip);
+  accept_smoke(test, "t", findings);
+  EXPECT_EQ(rules_of(findings), std::vector<std::string>{"stale-smoke"});
 }
 
 }  // namespace
