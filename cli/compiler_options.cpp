@@ -1,6 +1,8 @@
 // The shared compiler options (compiler_options.h).
 #include "cli/compiler_options.h"
 
+#include <memory>
+
 namespace mpshade::cli {
 
 void add_target_option(CLI::App& app, std::string& target) {
@@ -9,6 +11,33 @@ void add_target_option(CLI::App& app, std::string& target) {
     help += " " + std::string(each->name()) + " (" + std::string(each->summary()) + ");";
   help.back() = '.';
   app.add_option("--target", target, help)->check(CLI::IsMember(select::target_names()))->capture_default_str();
+
+  // --limits is checked as it is read, then folded into the target's name once every option is known (the order
+  // of --target and --limits on the command line does not matter): "glsl" with instructions=8 becomes
+  // "glsl:instructions=8", the configured target every later stage finds by that name.
+  auto limits = std::make_shared<std::string>();
+  app.add_option("--limits", *limits,
+                 "Resource budgets of each pass, as ARB_fragment_program had them: any of instructions=N, "
+                 "textures=T (texture units), temporaries=R, comma-separated; a shader that does not fit is "
+                 "partitioned into several passes through textures (target glsl only; core/select/README.md)")
+      ->type_name("KEY=N,...")
+      ->check(CLI::Validator(
+          [](const std::string& text) -> std::string {
+            auto parsed = select::parse_program_limits(text);
+            if (const auto* problem = std::get_if<std::string>(&parsed)) return *problem;
+            return "";
+          },
+          "KEY=N,..."));
+  app.parse_complete_callback([&target, limits] {
+    if (limits->empty()) return;
+    const select::Target* chosen = select::find_target(target);
+    if (!chosen || !chosen->capabilities().takes_limits)
+      throw CLI::ValidationError("--limits", "target " + target +
+                                                 " takes no resource limits (each of its passes is one fixed-function "
+                                                 "operation); use it with --target glsl");
+    target = select::configured_target_name(target, std::get<select::ProgramLimits>(
+                                                        select::parse_program_limits(*limits)));
+  });
 }
 
 void add_compiler_options(CLI::App& app, CompilerOptions& options) {

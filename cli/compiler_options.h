@@ -18,7 +18,9 @@ struct CompilerOptions {
 };
 
 // Declares --target on `app`: one of select::target_names() (checked by CLI11), the help listing every target
-// with its summary.
+// with its summary; and --limits (resource budgets per pass, select::ProgramLimits), which after parsing turns
+// `target` into the configured name ("glsl:instructions=8", select::configured_target_name). Bad limits, or
+// limits for a target that takes none (gl12), are usage errors naming --limits.
 void add_target_option(CLI::App& app, std::string& target);
 
 // Declares --lut-size and --cost-model on `app`, checked by CLI11 (bad values are usage errors, exit 2).

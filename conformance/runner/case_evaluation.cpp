@@ -227,6 +227,9 @@ struct FragmentErrors {
   const OwnErrors& own;
   ChannelErrors framebuffer;
   std::vector<ChannelErrors> registers;
+  // The errors the texture variables hold (a partitioned program's intermediates, glsl --limits): a restore
+  // reads its variable's error back.
+  const std::vector<ChannelErrors>& texture_variables;
 
   ChannelErrors node(int k) {
     const pass::FragmentNode& n = program.nodes.at(static_cast<std::size_t>(k));
@@ -237,6 +240,10 @@ struct FragmentErrors {
     switch (n.operation) {
       case FragmentOperation::framebuffer: out = framebuffer; break;
       case FragmentOperation::variable: out = registers.at(static_cast<std::size_t>(n.index)); break;
+      case FragmentOperation::source:
+        if (const auto* restore = std::get_if<pass::RestoreVariable>(&n.source))
+          out = texture_variables.at(static_cast<std::size_t>(restore->texture_variable));
+        break;
       case FragmentOperation::lookup: out = through_table(a, tables.at(static_cast<std::size_t>(n.index))); break;
       case FragmentOperation::transform: out = through_matrix(a, n.matrix); break;
       case FragmentOperation::scale_bias: out = through_scale(a, n.colour); break;
@@ -289,10 +296,20 @@ double plain_node_errors(const pass::PassProgram& program, const OwnErrors& own)
 // |scale_c|. Draws, blends and clamps are counted with gain 1 (a blend adds a fresh value whose error is
 // that pass's own term; a clamp only shrinks). A shader pass carries FB's error through its fragment program
 // (FragmentErrors). Returns the largest channel's error after the last pass.
+//
+// A partitioned glsl program (--limits) passes values between its fragment programs through texture variables: a
+// CopyTexturePass keeps the error FB carries at that point (the copy itself is exact: the variable has the
+// framebuffer's format), and a restore in a later fragment program reads that error back. So each intermediate's
+// one format rounding — the own term of the pass that wrote it, 4 units like any pass's store — reaches the
+// result through the restore and the gains after it, once per intermediate write, as a gl12 pass's store does.
+// Without this the fragment program's FB = f(restored values) would start from zero error and drop them.
 double propagated_error(const pass::PassProgram& program, const OwnErrors& own) {
   ChannelErrors carried{};
+  std::vector<ChannelErrors> texture_variables(static_cast<std::size_t>(program.texture_variable_count));
   for (const pass::Pass& p : program.passes) {
-    if (const auto* copy = std::get_if<pass::CopyPass>(&p)) {
+    if (const auto* save = std::get_if<pass::CopyTexturePass>(&p)) {
+      texture_variables.at(static_cast<std::size_t>(save->texture_variable)) = carried;
+    } else if (const auto* copy = std::get_if<pass::CopyPass>(&p)) {
       if (const auto* lookup = std::get_if<pass::ChannelLookup>(&copy->operation)) {
         carried = through_table(carried, program.lookup_tables.at(static_cast<std::size_t>(lookup->table)));
       } else if (const auto* matrix = std::get_if<pass::ColourMatrix>(&copy->operation)) {
@@ -302,7 +319,8 @@ double propagated_error(const pass::PassProgram& program, const OwnErrors& own) 
       }
     } else if (const auto* shader = std::get_if<pass::ShaderPass>(&p)) {
       FragmentErrors errors{shader->program, program.lookup_tables, own, carried,
-                            std::vector<ChannelErrors>(static_cast<std::size_t>(shader->program.registers))};
+                            std::vector<ChannelErrors>(static_cast<std::size_t>(shader->program.registers)),
+                            texture_variables};
       errors.run(shader->program.body);
       carried = errors.framebuffer;
     }

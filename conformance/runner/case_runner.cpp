@@ -46,7 +46,7 @@ std::string reproduce_commands(const std::string& path, const CaseConfiguration&
   if (configuration.lut_size != 0) compiler += " --lut-size " + std::to_string(configuration.lut_size);
   if (configuration.cost_model != select::CostModel::passes)
     compiler += " --cost-model " + std::string(select::cost_model_name(configuration.cost_model));
-  if (configuration.target != select::default_target_name) compiler += " --target " + configuration.target;
+  compiler += select::target_options_text(configuration.target);
   return "mpshade ref " + path + " -o ref.exr && mpshade render " + path + " --precision " + p + compiler + " -o " + p +
          ".exr && mpshade diff ref.exr " + p + ".exr --heatmap flip.png && mpshade triage " + path + " --precision " +
          p + compiler;

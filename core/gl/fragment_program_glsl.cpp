@@ -124,6 +124,8 @@ class Writer {
       source += "uniform sampler2D image_" + std::to_string(k) + ";\n";
     for (std::size_t k = 0; k < result_.tables.size(); ++k)
       source += "uniform sampler2D table_" + std::to_string(k) + ";\n";
+    for (std::size_t k = 0; k < result_.variables.size(); ++k)
+      source += "uniform sampler2D variable_" + std::to_string(k) + ";\n";
     if (result_.hidden_parameters > 0)
       source += "uniform vec4 hidden[" + std::to_string(result_.hidden_parameters) + "];\n";
     source += fragment_source_functions_glsl;
@@ -150,6 +152,12 @@ class Writer {
       if (result_.tables[k] == table) return static_cast<int>(k);
     result_.tables.push_back(table);
     return static_cast<int>(result_.tables.size() - 1);
+  }
+  int variable_unit(int variable) {
+    for (std::size_t k = 0; k < result_.variables.size(); ++k)
+      if (result_.variables[k] == variable) return static_cast<int>(k);
+    result_.variables.push_back(variable);
+    return static_cast<int>(result_.variables.size() - 1);
   }
   std::string hidden(int slot) {
     result_.hidden_parameters = std::max(result_.hidden_parameters, slot + 1);
@@ -182,7 +190,11 @@ class Writer {
       result_.lighting.push_back(*l);
       return "vec4(lighting_" + std::to_string(result_.lighting.size() - 1) + "(), 1.0)";
     }
-    MPSHADE_UNREACHABLE("a fragment program reads a saved texture variable");
+    // A value an earlier pass of a partitioned program saved (core/select/glsl_partition.h), read at this pixel
+    // as a restore pass does.
+    const auto& restore = std::get<pass::RestoreVariable>(source);
+    return "texelFetch(variable_" + std::to_string(variable_unit(restore.texture_variable)) +
+           ", ivec2(gl_FragCoord.xy), 0)";
   }
 
   // Declares nK for the tree rooted at `k`, its operands first, inside the statement that uses it (a node

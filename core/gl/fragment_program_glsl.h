@@ -31,6 +31,7 @@ struct GeneratedFragmentProgram {
   std::string source;                    // the fragment shader (the mesh vertex shader's outputs as inputs)
   std::vector<std::string> textures;     // sampler "image_K" reads textures[K]
   std::vector<int> tables;               // sampler "table_K" reads the program's lookup table tables[K]
+  std::vector<int> variables;            // sampler "variable_K" is texture variable variables[K] (a partition's)
   std::vector<pass::Lighting> lighting;  // lighting_K() sums lighting[K] (uniform prefix "lighting_K_")
   int hidden_parameters = 0;             // uniform vec4 hidden[N]: the hidden parameters' values this frame
 };

@@ -797,6 +797,11 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
           glBindTexture(GL_TEXTURE_2D, tables[static_cast<size_t>(table)]);
           p.set_int(("table_" + std::to_string(k)).c_str(), unit++);
         }
+        for (std::size_t k = 0; k < generated.text.variables.size(); ++k) {
+          glActiveTexture(static_cast<GLenum>(GL_TEXTURE0 + unit));
+          glBindTexture(GL_TEXTURE_2D, variable(generated.text.variables[k]));
+          p.set_int(("variable_" + std::to_string(k)).c_str(), unit++);
+        }
         if (generated.text.hidden_parameters > 0) {
           std::vector<float> values;
           for (int slot = 0; slot < generated.text.hidden_parameters; ++slot) {

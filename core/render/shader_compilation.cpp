@@ -214,6 +214,7 @@ CompileSettings compile_settings_for(const scene::Scene& scene, Precision precis
   }
   settings.uniforms.numambientlights = ambient;
   settings.uniforms.numdirectlights = direct;
+  settings.direct_light_count = static_cast<int>(direct);
   // A surface shader's lightVector before any setupLight is setupLight(0)'s: direct light 0's, as the
   // reference has it (refrender/README.md), or (0, 0, 0, 0) without a direct light.
   settings.surface_light_vector = {0, 0, 0, 0};
@@ -272,6 +273,7 @@ std::optional<CompiledShader> compile_shader(const scene::ShaderSource& source, 
     selection.lut_size = settings.lut_size;
     selection.ambient_light_sum = settings.ambient_light_sum;
     selection.direct_light_sum = settings.direct_light_sum;
+    selection.direct_light_count = settings.direct_light_count;
     selection.texture_ranges = builtin_texture_ranges();
     for (const auto& [name, range] : settings.texture_ranges) selection.texture_ranges[name] = range;
     selection.cost_model = settings.cost_model;

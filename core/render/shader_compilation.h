@@ -22,7 +22,7 @@ namespace mpshade::render {
 inline constexpr std::size_t max_passes = 400000;
 
 struct CompileSettings {
-  std::string target{select::default_target_name};  // a name of select::all_targets() (--target)
+  std::string target{select::default_target_name};  // a target name, or a configured one (select::find_target)
   std::string dialect;                              // "", "isl" or "isl+": overrides the source's own when not empty
   std::vector<std::string> include_directories;
   Precision precision = Precision::fp32;
@@ -35,6 +35,8 @@ struct CompileSettings {
   // direct lights that no light shader colours (those bound their own terms). Unbounded: no scene known.
   pass::Colour ambient_light_sum{ir::infinite, ir::infinite, ir::infinite, ir::infinite};
   pass::Colour direct_light_sum{ir::infinite, ir::infinite, ir::infinite, ir::infinite};
+  // The scene's direct lights (select::SelectionOptions::direct_light_count); nullopt without a scene.
+  std::optional<int> direct_light_count;
   // Lights coloured by light shaders (lowered by lower_light_shader; they must outlive the compilation).
   std::vector<ir::ShadedLight> shaded_lights;
   // A surface shader's lightVector before any setupLight (compile_settings_for: direct light 0's); unset, the

@@ -1,3 +1,3 @@
 mpshade_add_library(mpshade_select
-  SOURCES tree_matcher.cpp gl12_rules.cpp gl12.cpp math_tables.cpp glsl.cpp target.cpp rule_mutation.cpp
+  SOURCES tree_matcher.cpp gl12_rules.cpp gl12.cpp math_tables.cpp glsl.cpp glsl_partition.cpp program_limits.cpp target.cpp rule_mutation.cpp
   DEPENDS mpshade_ir mpshade_pass mpshade_support)

@@ -1,8 +1,12 @@
 // Target glsl: the IR shader as one fragment program (glsl.h).
 #include "core/select/glsl.h"
 
+#include <map>
+#include <memory>
+#include <mutex>
 #include <string>
 
+#include "core/select/glsl_partition.h"
 #include "core/select/math_tables.h"
 #include "core/support/internal_error.h"
 
@@ -149,22 +153,38 @@ class ProgramWriter {
 
 class GlslTarget final : public Target {
  public:
-  std::string_view name() const override { return "glsl"; }
+  explicit GlslTarget(ProgramLimits limits = {})
+      : limits_(limits), name_(configured_target_name("glsl", limits)) {}
+  std::string_view name() const override { return name_; }
   std::string_view summary() const override {
-    return "one generated GLSL fragment program a surface shader: the single-pass baseline";
+    return "one generated GLSL fragment program a surface shader: the single-pass baseline; with --limits, "
+           "partitioned into passes that fit";
   }
-  TargetCapabilities capabilities() const override { return {glsl_max_varying_nesting, true}; }
+  TargetCapabilities capabilities() const override { return {glsl_max_varying_nesting, limits_.unlimited(), true}; }
   // A saved variable is a register, never dearer than drawing the value again: nothing is redrawn.
   bool draws_in_one_pass(const ir::Expressions&, ir::NodeId) const override { return false; }
   std::set<int> variables_worth_saving(const ir::Shader&, const SelectionOptions&) const override { return {}; }
   SelectionResult select(const ir::Shader& shader, const SelectionOptions& options) const override {
-    return select_glsl(shader, options);
+    return select_glsl(shader, options, limits_);
   }
+  const Target* with_limits(const ProgramLimits& limits) const override {
+    // One target per distinct budget, made on first use and kept (find_target hands out plain pointers).
+    static std::mutex guard;
+    static std::map<std::string, std::unique_ptr<GlslTarget>> configured;
+    const std::lock_guard<std::mutex> lock(guard);
+    std::unique_ptr<GlslTarget>& target = configured[program_limits_text(limits)];
+    if (!target) target = std::make_unique<GlslTarget>(limits);
+    return target.get();
+  }
+
+ private:
+  ProgramLimits limits_;
+  std::string name_;
 };
 
 }  // namespace
 
-SelectionResult select_glsl(const ir::Shader& shader, const SelectionOptions& options) {
+SelectionResult select_glsl(const ir::Shader& shader, const SelectionOptions& options, const ProgramLimits& limits) {
   // The program computes in binary32 registers: its math tables are built as for an fp32 framebuffer (no
   // store between statements clamps a value), with the table size the real precision asks for.
   SelectionOptions registers = options;
@@ -184,8 +204,37 @@ SelectionResult select_glsl(const ir::Shader& shader, const SelectionOptions& op
     break;
   }
   whole.state.depth = {true, pass::Comparison::equal, false};
-  program.passes.emplace_back(std::move(whole));
-  result.explanation = "target glsl: the whole shader is one fragment program\n" + ir::format_shader(expressible);
+  if (limits.unlimited()) {
+    program.passes.emplace_back(std::move(whole));
+    result.explanation = "target glsl: the whole shader is one fragment program\n" + ir::format_shader(expressible);
+    return result;
+  }
+  const std::string target_name = configured_target_name("glsl", limits);
+  const ResourceContext context{options.direct_light_count};
+  const ProgramResources resources = measure_program(whole.program, context);
+  const std::string exceeded = exceeded_limit(resources, limits);
+  const std::string cost = "instructions " + std::to_string(resources.instructions) + ", textures " +
+                           std::to_string(resources.textures) + ", temporaries " +
+                           std::to_string(resources.temporaries);
+  if (exceeded.empty()) {
+    program.passes.emplace_back(std::move(whole));
+    result.explanation = "target " + target_name + ": the whole shader is one fragment program (" + cost +
+                         "), within the limits\n" + ir::format_shader(expressible);
+    return result;
+  }
+  PartitionedProgram partitioned = partition_program(whole.program, limits, context);
+  program.passes = std::move(partitioned.passes);
+  program.texture_variable_count = partitioned.texture_variables;
+  int shader_passes = 0;
+  for (const pass::Pass& p : program.passes) shader_passes += std::holds_alternative<pass::ShaderPass>(p) ? 1 : 0;
+  std::string saved;
+  for (int reg : partitioned.saved_registers)
+    saved += (saved.empty() ? "" : ", ") + shader.variable_names.at(static_cast<std::size_t>(reg));
+  result.explanation = "target " + target_name + ": the whole shader as one fragment program (" + cost + ") has " +
+                       exceeded + "; partitioned into " + std::to_string(program.passes.size()) + " passes (" +
+                       std::to_string(shader_passes) + " fragment programs, " + std::to_string(partitioned.cuts) +
+                       " cut subtrees" + (saved.empty() ? "" : ", variables kept in textures: " + saved) + "):\n" +
+                       partitioned.description + ir::format_shader(expressible);
   return result;
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/ir/ir.h"
+#include "core/select/program_limits.h"
 #include "core/select/selection.h"
 
 namespace mpshade::select {
@@ -20,6 +21,8 @@ struct TargetCapabilities {
   int max_varying_nesting = 0;
   // Whether one pass runs a whole surface shader (glsl), or one operation (gl12).
   bool whole_shader_in_one_pass = false;
+  // Whether the target takes resource budgets per pass (`--limits`, Target::with_limits).
+  bool takes_limits = false;
 };
 
 class Target {
@@ -38,11 +41,18 @@ class Target {
   virtual std::set<int> variables_worth_saving(const ir::Shader& shader, const SelectionOptions& options) const = 0;
   // The passes of a shader. Throws SelectionError for a shader the target cannot run, naming its source line.
   virtual SelectionResult select(const ir::Shader& shader, const SelectionOptions& options) const = 0;
+  // The same target with every pass held to `limits` (not unlimited), named configured_target_name(name(),
+  // limits); nullptr for a target that takes no limits.
+  virtual const Target* with_limits(const ProgramLimits& limits) const {
+    static_cast<void>(limits);
+    return nullptr;
+  }
 };
 
 // Every target, the default (gl12) first.
 const std::vector<const Target*>& all_targets();
-// The target named `name`; nullptr when there is none.
+// The target named `name`, or a configured one ("glsl:instructions=8:textures=2", configured_target_name);
+// nullptr when there is none.
 const Target* find_target(std::string_view name);
 // The names of every target, in order ("gl12", "glsl", …): the choices of `--target`.
 std::vector<std::string> target_names();
@@ -50,5 +60,12 @@ std::vector<std::string> target_names();
 std::string target_names_text();
 
 inline constexpr std::string_view default_target_name = "gl12";
+
+// The name reports, baselines and find_target use for `target` held to `limits`: "glsl:instructions=8:textures=2"
+// (the limits that are set, ':'-separated so that a comma-separated list of targets stays one), or the plain name.
+std::string configured_target_name(std::string_view target, const ProgramLimits& limits);
+// The command-line options that select a configured target: " --target glsl --limits instructions=8,textures=2"
+// (empty for the default target), for the commands a report prints to reproduce a case.
+std::string target_options_text(std::string_view configured_name);
 
 }  // namespace mpshade::select
