@@ -35,8 +35,8 @@ void add_target_option(CLI::App& app, std::string& target) {
       throw CLI::ValidationError("--limits", "target " + target +
                                                  " takes no resource limits (each of its passes is one fixed-function "
                                                  "operation); use it with --target glsl");
-    target = select::configured_target_name(target, std::get<select::ProgramLimits>(
-                                                        select::parse_program_limits(*limits)));
+    target =
+        select::configured_target_name(target, std::get<select::ProgramLimits>(select::parse_program_limits(*limits)));
   });
 }
 

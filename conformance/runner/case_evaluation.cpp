@@ -318,7 +318,10 @@ double propagated_error(const pass::PassProgram& program, const OwnErrors& own) 
         carried = through_scale(carried, scale->scale);
       }
     } else if (const auto* shader = std::get_if<pass::ShaderPass>(&p)) {
-      FragmentErrors errors{shader->program, program.lookup_tables, own, carried,
+      FragmentErrors errors{shader->program,
+                            program.lookup_tables,
+                            own,
+                            carried,
                             std::vector<ChannelErrors>(static_cast<std::size_t>(shader->program.registers)),
                             texture_variables};
       errors.run(shader->program.body);

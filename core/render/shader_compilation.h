@@ -36,7 +36,7 @@ struct CompileSettings {
   pass::Colour ambient_light_sum{ir::infinite, ir::infinite, ir::infinite, ir::infinite};
   pass::Colour direct_light_sum{ir::infinite, ir::infinite, ir::infinite, ir::infinite};
   // The scene's direct lights (select::SelectionOptions::direct_light_count); nullopt without a scene.
-  std::optional<int> direct_light_count;
+  std::optional<int> direct_light_count = std::nullopt;
   // Lights coloured by light shaders (lowered by lower_light_shader; they must outlive the compilation).
   std::vector<ir::ShadedLight> shaded_lights;
   // A surface shader's lightVector before any setupLight (compile_settings_for: direct light 0's); unset, the

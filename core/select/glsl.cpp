@@ -153,8 +153,7 @@ class ProgramWriter {
 
 class GlslTarget final : public Target {
  public:
-  explicit GlslTarget(ProgramLimits limits = {})
-      : limits_(limits), name_(configured_target_name("glsl", limits)) {}
+  explicit GlslTarget(ProgramLimits limits = {}) : limits_(limits), name_(configured_target_name("glsl", limits)) {}
   std::string_view name() const override { return name_; }
   std::string_view summary() const override {
     return "one generated GLSL fragment program a surface shader: the single-pass baseline; with --limits, "

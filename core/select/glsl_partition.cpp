@@ -83,7 +83,7 @@ struct ProgramWalk {
   std::set<std::string> units;
   bool framebuffer_defined = false, reads_incoming_framebuffer = false;
   int position = 0;
-  std::map<int, int> first_save;                   // register → position
+  std::map<int, int> first_save;                    // register → position
   std::vector<std::pair<int, int>> register_reads;  // (register, position)
   struct Point {
     int position;
@@ -205,7 +205,8 @@ class Partitioner {
       const auto* assign = std::get_if<pass::FragmentAssign>(&statement);
       if (assign && has_cuts(plan, assign->node)) {
         emit_cut_statement(state, plan, *assign);
-      } else if (const auto* save = std::get_if<pass::FragmentSave>(&statement); save && textured.count(save->variable)) {
+      } else if (const auto* save = std::get_if<pass::FragmentSave>(&statement);
+                 save && textured.count(save->variable)) {
         // The framebuffer holds the saved value once the open pass is written.
         end_pass(state);
         const int variable = state.register_variable(save->variable);
@@ -253,8 +254,8 @@ class Partitioner {
       textured = std::move(needed);
     }
     Emission emission = emit(plan, textured, program_.body.size());
-    MPSHADE_ASSERT(emission.first_exceeded.empty(), "the greedy partition left a pass over the limits: " +
-                                                        emission.first_exceeded);
+    MPSHADE_ASSERT(emission.first_exceeded.empty(),
+                   "the greedy partition left a pass over the limits: " + emission.first_exceeded);
     check_saves_outside_control_flow(textured);
     PartitionedProgram result;
     result.passes = std::move(emission.passes);
@@ -357,10 +358,12 @@ class Partitioner {
     int current = 0;
     for (std::size_t i = 0; i < program_.body.size(); ++i) {
       bool starts = i > 0 && i < plan.break_before.size() && plan.break_before[i];
-      if (const auto* assign = std::get_if<pass::FragmentAssign>(&program_.body[i]); assign && has_cuts(plan, assign->node))
+      if (const auto* assign = std::get_if<pass::FragmentAssign>(&program_.body[i]);
+          assign && has_cuts(plan, assign->node))
         starts = starts || i > 0;
       if (i > 0)
-        if (const auto* save = std::get_if<pass::FragmentSave>(&program_.body[i - 1]); save && textured.count(save->variable))
+        if (const auto* save = std::get_if<pass::FragmentSave>(&program_.body[i - 1]);
+            save && textured.count(save->variable))
           starts = true;
       if (starts) ++current;
       segment[i] = current;
@@ -472,8 +475,8 @@ class Partitioner {
         framebuffer_variable = state.new_variable();
         state.out.passes.emplace_back(pass::CopyTexturePass{framebuffer_variable, assign.origin});
         state.out.description += "  pass " + std::to_string(state.out.passes.size() - 1) +
-                                 ": save FB into texture variable " + std::to_string(framebuffer_variable) +
-                                 " (line " + std::to_string(assign.origin.line) +
+                                 ": save FB into texture variable " + std::to_string(framebuffer_variable) + " (line " +
+                                 std::to_string(assign.origin.line) +
                                  " reads it after a piece overwrites the framebuffer)\n";
       }
     } else if (readers.size() == 1) {
@@ -496,16 +499,16 @@ class Partitioner {
       cut_variables[piece] = variable;
     }
     state.open_pass();
-    state.current.body.push_back(copy_statement(state, pass::FragmentStatement{assign}, cut_variables,
-                                                framebuffer_variable));
+    state.current.body.push_back(
+        copy_statement(state, pass::FragmentStatement{assign}, cut_variables, framebuffer_variable));
     for (const auto& [k, variable] : cut_variables) state.release_after_pass.push_back(variable);
     if (framebuffer_variable >= 0) state.release_after_pass.push_back(framebuffer_variable);
   }
 
   std::string operation_name(int k) const {
-    static constexpr const char* names[] = {"source", "framebuffer", "variable", "add",    "subtract", "multiply",
-                                            "minimum", "maximum",    "blend",    "over",   "under",    "masked",
-                                            "lookup", "transform",   "scale_bias", "clamp", "dependent_read"};
+    static constexpr const char* names[] = {
+        "source", "framebuffer", "variable", "add",    "subtract",  "multiply",   "minimum", "maximum",       "blend",
+        "over",   "under",       "masked",   "lookup", "transform", "scale_bias", "clamp",   "dependent_read"};
     const FragmentNode& node = program_.nodes[static_cast<std::size_t>(k)];
     if (node.operation == FragmentOperation::source) return source_name(node.source);
     std::string name = names[static_cast<int>(node.operation)];
@@ -561,13 +564,20 @@ class Partitioner {
         if (a.first.instructions != b.first.instructions) return a.first.instructions > b.first.instructions;
         return a.first.textures > b.first.textures;
       });
-      std::string exceeded;
+      // One cut where one suffices (the costliest such operand: it frees the most of the budget for what the
+      // node's pass goes on to hold), else every operand.
+      bool fitted = false;
       for (const auto& [resources, operand] : operands) {
         cuts.insert(operand);
-        exceeded = exceeded_limit(piece_resources(k, cuts, textured), limits_);
-        if (exceeded.empty()) break;
+        if (exceeded_limit(piece_resources(k, cuts, textured), limits_).empty()) {
+          fitted = true;
+          break;
+        }
+        cuts.erase(operand);
       }
-      exceeded = exceeded_limit(piece_resources(k, cuts, textured), limits_);
+      if (!fitted)
+        for (const auto& [resources, operand] : operands) cuts.insert(operand);
+      const std::string exceeded = exceeded_limit(piece_resources(k, cuts, textured), limits_);
       if (!exceeded.empty())
         throw SelectionError(assign.origin, "target glsl: the " + operation_name(k) + " needs" +
                                                 (program_.nodes[static_cast<std::size_t>(k)].operands[0] >= 0
@@ -597,11 +607,12 @@ class Partitioner {
         pass::SourceOrigin origin;
         std::visit([&](const auto& s) { origin = s.origin; }, statement);
         const std::string exceeded = emit(plan, textured, i + 1).first_exceeded;
-        throw SelectionError(origin, std::string("target glsl: this varying ") +
-                                         (std::holds_alternative<pass::FragmentLoop>(statement) ? "loop" : "conditional") +
-                                         " needs, with its whole body, " + exceeded +
-                                         "; a conditional or loop is not split across passes: shorten its body or "
-                                         "raise --limits");
+        throw SelectionError(origin,
+                             std::string("target glsl: this varying ") +
+                                 (std::holds_alternative<pass::FragmentLoop>(statement) ? "loop" : "conditional") +
+                                 " needs, with its whole body, " + exceeded +
+                                 "; a conditional or loop is not split across passes: shorten its body or "
+                                 "raise --limits");
       }
       cut_tree(*assign, textured, plan.cuts);
       const std::string exceeded = emit(plan, textured, i + 1).first_exceeded;
@@ -616,9 +627,10 @@ class Partitioner {
         if (textured.count(r)) {
           pass::SourceOrigin origin;
           std::visit([&](const auto& s) { origin = s.origin; }, program_.body[i]);
-          throw SelectionError(origin, "target glsl: a variable set inside this varying conditional or loop is "
-                                       "read in a later pass of the partition, which cannot save it from inside "
-                                       "the branch: raise --limits");
+          throw SelectionError(origin,
+                               "target glsl: a variable set inside this varying conditional or loop is "
+                               "read in a later pass of the partition, which cannot save it from inside "
+                               "the branch: raise --limits");
         }
   }
 
@@ -627,6 +639,54 @@ class Partitioner {
   const ResourceContext& context_;
   std::vector<std::set<int>> reads_, saves_, nested_saves_;
 };
+
+// A lighting term over several lights that alone exceeds the instruction limit becomes the sum of its lights'
+// terms (each a node the partition may put in a pass of its own), with alpha 1 as the term has it: the sum
+// keeps its order ((l0 + l1) + l2, the generated program's loop order from 0), and under isl the clamp stays
+// where it was, on the whole sum (each term is ≥ 0, so a partial sum stored and clamped by an rgba8 framebuffer
+// clamps the same total: clamp(clamp(a) + b) = clamp(a + b) for a, b ≥ 0).
+FragmentProgram split_lighting_terms(const FragmentProgram& program, const ProgramLimits& limits,
+                                     const ResourceContext& context) {
+  FragmentProgram split = program;
+  if (limits.instructions == 0) return split;
+  for (std::size_t k = 0; k < program.nodes.size(); ++k) {
+    const FragmentNode& node = program.nodes[k];
+    const auto* lighting =
+        node.operation == FragmentOperation::source ? std::get_if<pass::Lighting>(&node.source) : nullptr;
+    if (!lighting || lighting->term == pass::LightingTerm::ambient) continue;
+    const int lights = lights_summed(*lighting, context);
+    if (lights < 2 || node_instructions(node, context) <= limits.instructions) continue;
+    auto append = [&](FragmentNode added) {
+      split.nodes.push_back(std::move(added));
+      return static_cast<int>(split.nodes.size() - 1);
+    };
+    int sum = -1;
+    for (int i = 0; i < lights; ++i) {
+      FragmentNode one = node;
+      pass::Lighting term = *lighting;
+      term.selection.lights = std::vector<int>{
+          lighting->selection.lights ? lighting->selection.lights->at(static_cast<std::size_t>(i)) : i};
+      one.source = term;
+      const int added = append(std::move(one));
+      if (sum < 0) {
+        sum = added;
+        continue;
+      }
+      FragmentNode add;
+      add.operation = FragmentOperation::add;
+      add.operands = {sum, added};
+      sum = append(std::move(add));
+    }
+    FragmentNode unit_alpha;
+    unit_alpha.source = pass::ConstantColour{{0, 0, 0, 1}, -1};
+    FragmentNode masked;
+    masked.operation = FragmentOperation::masked;
+    masked.mask = 0x8;
+    masked.operands = {sum, append(std::move(unit_alpha))};
+    split.nodes[k] = std::move(masked);
+  }
+  return split;
+}
 
 }  // namespace
 
@@ -695,12 +755,14 @@ std::string exceeded_limit(const ProgramResources& resources, const ProgramLimit
 
 PartitionedProgram partition_program(const pass::FragmentProgram& program, const ProgramLimits& limits,
                                      const ResourceContext& context) {
-  return Partitioner(program, limits, context).greedy();
+  const FragmentProgram split = split_lighting_terms(program, limits, context);
+  return Partitioner(split, limits, context).greedy();
 }
 
 std::optional<int> optimal_pass_count(const pass::FragmentProgram& program, const ProgramLimits& limits,
                                       const ResourceContext& context, int max_cut_candidates) {
-  return Partitioner(program, limits, context).optimal(max_cut_candidates);
+  const FragmentProgram split = split_lighting_terms(program, limits, context);
+  return Partitioner(split, limits, context).optimal(max_cut_candidates);
 }
 
 }  // namespace mpshade::select

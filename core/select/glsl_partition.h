@@ -42,9 +42,9 @@ std::string exceeded_limit(const ProgramResources& resources, const ProgramLimit
 struct PartitionedProgram {
   std::vector<pass::Pass> passes;  // ShaderPasses, and the CopyTexturePasses that save their results
   int texture_variables = 0;
-  int cuts = 0;                    // subtrees evaluated in passes of their own
+  int cuts = 0;                      // subtrees evaluated in passes of their own
   std::vector<int> saved_registers;  // registers kept in texture variables across passes
-  std::string description;         // for --explain: every pass, what it computes and what it costs
+  std::string description;           // for --explain: every pass, what it computes and what it costs
 };
 
 // `program` (one pass's worth, as select_glsl writes it) as passes that each fit `limits`: statements are packed

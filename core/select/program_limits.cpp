@@ -16,8 +16,9 @@ constexpr std::array<Key, 3> keys = {Key{"instructions", &ProgramLimits::instruc
                                      Key{"textures", &ProgramLimits::textures},
                                      Key{"temporaries", &ProgramLimits::temporaries}};
 constexpr int largest_limit = 1000000;
-constexpr std::string_view keys_hint = "the keys are instructions, textures and temporaries, e.g. "
-                                       "instructions=8,textures=2,temporaries=4";
+constexpr std::string_view keys_hint =
+    "the keys are instructions, textures and temporaries, e.g. "
+    "instructions=8,textures=2,temporaries=4";
 
 }  // namespace
 

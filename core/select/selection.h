@@ -35,7 +35,7 @@ struct SelectionOptions {
   pass::Colour direct_light_sum{ir::infinite, ir::infinite, ir::infinite, ir::infinite};
   // The scene's direct (distant and point) lights, for what a lighting term over every light costs under target
   // glsl's --limits (glsl_partition.h); nullopt when the scene is unknown (mpshade compile).
-  std::optional<int> direct_light_count;
+  std::optional<int> direct_light_count = std::nullopt;
   // The value ranges of the textures the shader reads (ir::RangeInputs::texture_ranges).
   ir::TextureRanges texture_ranges{};
 };

@@ -1,0 +1,374 @@
+// Target glsl under --limits: the resource counts on hand-made programs, fit and no fit, the greedy partition's
+// passes, the exhaustive search's optimum, the errors, and partitioned programs rendering as the one-pass
+// program does on the pass simulator and on GL.
+#include "core/select/glsl_partition.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "conformance/support/gl_test_environment.h"
+#include "core/gl/gbuffer.h"
+#include "core/gl/pass_executor.h"
+#include "core/ir/shader_builder.h"
+#include "core/pass/pass_text.h"
+#include "core/select/glsl.h"
+#include "core/select/target.h"
+#include "refrender/pass_simulator.h"
+
+namespace mpshade::select {
+namespace {
+
+using pass::FragmentNode;
+using pass::FragmentOperation;
+
+pass::SourceOrigin line(int n) { return {"test.isl", n}; }
+
+// A hand-made fragment program, node by node.
+struct ProgramBuilder {
+  pass::FragmentProgram program;
+  int push(FragmentNode node) {
+    program.nodes.push_back(std::move(node));
+    return static_cast<int>(program.nodes.size() - 1);
+  }
+  int source(pass::FragmentSource from) {
+    FragmentNode node;
+    node.source = std::move(from);
+    return push(node);
+  }
+  int texture(const std::string& name) { return source(pass::TextureLookup{name}); }
+  int constant(double value) { return source(pass::ConstantColour{{value, value, value, value}, -1}); }
+  int operation(FragmentOperation operation, int a, int b = -1, int index = 0) {
+    FragmentNode node;
+    node.operation = operation;
+    node.operands = {a, b};
+    node.index = index;
+    return push(node);
+  }
+  int framebuffer() { return operation(FragmentOperation::framebuffer, -1); }
+  int reg(int r) { return operation(FragmentOperation::variable, -1, -1, r); }
+  void assign(int node, int at) { program.body.emplace_back(pass::FragmentAssign{node, line(at)}); }
+  void save(int r, int at) {
+    program.body.emplace_back(pass::FragmentSave{r, line(at)});
+    program.registers = std::max(program.registers, r + 1);
+  }
+};
+
+TEST(GlslLimits, LimitsParseAndNameTheConfiguredTarget) {
+  auto parsed = parse_program_limits("instructions=8,temporaries=4");
+  ASSERT_TRUE(std::holds_alternative<ProgramLimits>(parsed));
+  EXPECT_EQ(std::get<ProgramLimits>(parsed), (ProgramLimits{8, 0, 4}));
+  EXPECT_EQ(program_limits_text({8, 0, 4}, ':'), "instructions=8:temporaries=4");
+  for (const char* bad : {"", "foo=3", "textures=0", "textures=-1", "textures=2x", "textures", "textures=2,textures=3",
+                          "instructions=8,"}) {
+    auto problem = parse_program_limits(bad);
+    EXPECT_TRUE(std::holds_alternative<std::string>(problem)) << bad;
+  }
+  EXPECT_NE(std::get<std::string>(parse_program_limits("foo=3")).find("unknown limit 'foo'"), std::string::npos);
+
+  const Target* limited = find_target("glsl:instructions=8:textures=2");
+  ASSERT_NE(limited, nullptr);
+  EXPECT_EQ(limited->name(), "glsl:instructions=8:textures=2");
+  EXPECT_FALSE(limited->capabilities().whole_shader_in_one_pass);
+  EXPECT_EQ(find_target("glsl:textures=2:instructions=8"), find_target("glsl:instructions=8:textures=2"));
+  EXPECT_EQ(find_target("gl12:instructions=8"), nullptr);  // gl12 takes no limits
+  EXPECT_EQ(find_target("glsl:colours=3"), nullptr);
+  EXPECT_EQ(target_options_text("glsl:instructions=8:textures=2"), " --target glsl --limits instructions=8,textures=2");
+  EXPECT_EQ(target_options_text("gl12"), "");
+}
+
+TEST(GlslLimits, CountsOfAHandMadeProgram) {
+  // FB = ramp + checker · 0.5: texture reads 1 each, the multiply and the add 1 each, the constant 0: 4
+  // instructions; two images; Sethi–Ullman: the product needs 1 (constant operands need none), the sum of two
+  // 1-register operands 2.
+  ProgramBuilder b;
+  const int sum = b.operation(FragmentOperation::add, b.texture("ramp"),
+                              b.operation(FragmentOperation::multiply, b.texture("checker"), b.constant(0.5)));
+  b.assign(sum, 1);
+  EXPECT_EQ(measure_program(b.program, {}), (ProgramResources{4, 2, 2}));
+}
+
+TEST(GlslLimits, CountsOfFramebufferRegistersLightingAndTables) {
+  // FB = FB · diffuse(lights 0 and 1); v = FB; FB = v + lookup(FB, table 0).
+  // Instructions: the incoming FB read 1; diffuse 3 + 6 per light = 15, the multiply 1; the save's MOV 1; the
+  // lookup 5 and the add 1: 24. Texture units: the framebuffer copy and table 0: 2. Temporaries: FB · diffuse
+  // needs 2; at the last statement v is live (1) and v + lookup(FB) needs max(0, 1) = 1 more: 2.
+  ProgramBuilder b;
+  const int lit = b.source(pass::Lighting{pass::LightingTerm::diffuse, 0, {std::vector<int>{0, 1}, std::nullopt}});
+  b.assign(b.operation(FragmentOperation::multiply, b.framebuffer(), lit), 1);
+  b.save(0, 2);
+  b.assign(b.operation(FragmentOperation::add, b.reg(0), b.operation(FragmentOperation::lookup, b.framebuffer())), 3);
+  EXPECT_EQ(measure_program(b.program, {}), (ProgramResources{24, 2, 2}));
+
+  // A term over every light costs what the scene has: specular 6 + 13 per light; one light when it is unknown.
+  FragmentNode specular;
+  specular.source = pass::Lighting{pass::LightingTerm::specular, 20, {}};
+  EXPECT_EQ(node_instructions(specular, {}), 19);
+  EXPECT_EQ(node_instructions(specular, {3}), 45);
+  FragmentNode node;
+  node.source = pass::EnvironmentLookup{"sky"};
+  EXPECT_EQ(node_instructions(node, {}), 10);
+  node.source = pass::TextureLookup{"ramp", scene::Matrix4::identity(), {0.5, 0.5, 0.5, 1}};
+  EXPECT_EQ(node_instructions(node, {}), 2);  // TEX and the modulation's MUL
+  node.source = pass::RestoreVariable{0};
+  EXPECT_EQ(node_instructions(node, {}), 1);
+  node.operation = FragmentOperation::clamp;  // a saturate modifier: free
+  EXPECT_EQ(node_instructions(node, {}), 0);
+}
+
+TEST(GlslLimits, TemporariesCountTheDeepestBalancedTree) {
+  // (t1 · t2) + (t3 · t4): each product needs 2 registers, their sum 3 (Sethi–Ullman).
+  ProgramBuilder b;
+  const int left = b.operation(FragmentOperation::multiply, b.texture("ramp"), b.texture("checker"));
+  const int right = b.operation(FragmentOperation::multiply, b.texture("grid"), b.texture("noise"));
+  b.assign(b.operation(FragmentOperation::add, left, right), 1);
+  EXPECT_EQ(measure_program(b.program, {}).temporaries, 3);
+  EXPECT_EQ(exceeded_limit(measure_program(b.program, {}), {0, 0, 2}), "temporaries=3 over the limit temporaries=2");
+  EXPECT_EQ(exceeded_limit(measure_program(b.program, {}), {0, 0, 3}), "");
+}
+
+// isl+: FB = ramp + checker · grid.
+ir::Shader three_textures() {
+  ir::ShaderBuilder b(false);
+  b.assign_framebuffer(b.add(b.texture("ramp"), b.multiply(b.texture("checker"), b.texture("grid"))), line(1));
+  return b.finish();
+}
+
+// FB = ramp; FB = FB + checker · grid, as a fragment program (the IR's partial evaluation would fold the two
+// statements into one).
+pass::FragmentProgram framebuffer_then_product() {
+  ProgramBuilder b;
+  b.assign(b.texture("ramp"), 1);
+  b.assign(b.operation(FragmentOperation::add, b.framebuffer(),
+                       b.operation(FragmentOperation::multiply, b.texture("checker"), b.texture("grid"))),
+           2);
+  return b.program;
+}
+
+pass::PassProgram one_pass(const pass::FragmentProgram& program) {
+  pass::PassProgram result;
+  pass::ShaderPass shader{program, {}, line(1)};
+  shader.state.depth = {true, pass::Comparison::equal, false};
+  result.passes.emplace_back(std::move(shader));
+  return result;
+}
+
+pass::PassProgram partitioned(const pass::FragmentProgram& program, const ProgramLimits& limits) {
+  PartitionedProgram parts = partition_program(program, limits, {});
+  pass::PassProgram result;
+  result.passes = std::move(parts.passes);
+  result.texture_variable_count = parts.texture_variables;
+  return result;
+}
+
+std::string kinds(const pass::PassProgram& program) {  // S: a fragment program, C: a save to a texture
+  std::string text;
+  for (const pass::Pass& p : program.passes)
+    text += std::holds_alternative<pass::ShaderPass>(p)        ? "S"
+            : std::holds_alternative<pass::CopyTexturePass>(p) ? "C"
+                                                               : "?";
+  return text;
+}
+
+TEST(GlslLimits, AProgramThatFitsStaysOnePass) {
+  // Three texture units: textures=3 fits, and so does no limit at all.
+  for (const ProgramLimits& limits : {ProgramLimits{}, ProgramLimits{0, 3, 0}}) {
+    SelectionResult r = select_glsl(three_textures(), {}, limits);
+    EXPECT_EQ(kinds(r.program), "S");
+    EXPECT_EQ(r.program.texture_variable_count, 0);
+  }
+}
+
+TEST(GlslLimits, ATreeOverTheTextureLimitIsCutWhereOneCutSuffices) {
+  // textures=2: the sum reads three images. Bottom-up, the product fits (2 units) and the sum does not; cutting
+  // the product (the costlier operand, 3 instructions against the ramp's 1) leaves ramp + variable: 2 units. The
+  // product's pass, its save, the sum's pass.
+  SelectionResult r = select_glsl(three_textures(), {}, {0, 2, 0});
+  EXPECT_EQ(kinds(r.program), "SCS") << pass::format_pass_program(r.program);
+  EXPECT_EQ(r.program.texture_variable_count, 1);
+  EXPECT_NE(r.explanation.find("partitioned into 3 passes"), std::string::npos) << r.explanation;
+  for (const pass::Pass& p : r.program.passes) {
+    if (const auto* shader = std::get_if<pass::ShaderPass>(&p)) {
+      EXPECT_EQ(exceeded_limit(measure_program(shader->program, {}), {0, 2, 0}), "");
+    }
+  }
+}
+
+TEST(GlslLimits, TheIncomingFramebufferIsSavedBeforeAPieceOverwritesIt) {
+  // textures=2: FB = ramp fits; FB + checker · grid then needs the framebuffer copy and two images, so it starts
+  // a pass and its product is cut. The product's pass overwrites the framebuffer the sum reads, so FB is saved
+  // first: ramp's pass, save FB, product's pass, save it, the sum's pass.
+  const pass::PassProgram r = partitioned(framebuffer_then_product(), {0, 2, 0});
+  EXPECT_EQ(kinds(r), "SCSCS") << pass::format_pass_program(r);
+  EXPECT_EQ(r.texture_variable_count, 2);
+}
+
+TEST(GlslLimits, TheExhaustiveSearchFindsTheOptimum) {
+  // FB = ramp + checker · grid under textures=2: one pass cannot hold three images, and two passes cannot pass a
+  // value within one statement without a save between them, so 3 (pass, save, pass) is the fewest; the greedy
+  // finds the same.
+  ProgramBuilder b;
+  b.assign(b.operation(FragmentOperation::add, b.texture("ramp"),
+                       b.operation(FragmentOperation::multiply, b.texture("checker"), b.texture("grid"))),
+           1);
+  EXPECT_EQ(optimal_pass_count(b.program, {0, 2, 0}, {}), 3);
+  EXPECT_EQ(partition_program(b.program, {0, 2, 0}, {}).passes.size(), 3u);
+
+  // (t1 + t2) + (t3 + t4) under instructions=3: a pass computes at most one sum of two reads (1 + 1 + 1), so
+  // the three sums take three fragment programs, and the two whose values the last one reads need a save each:
+  // 5 at the fewest.
+  ProgramBuilder c;
+  const int left = c.operation(FragmentOperation::add, c.texture("ramp"), c.texture("checker"));
+  const int right = c.operation(FragmentOperation::add, c.texture("grid"), c.texture("noise"));
+  c.assign(c.operation(FragmentOperation::add, left, right), 1);
+  EXPECT_EQ(optimal_pass_count(c.program, {3, 0, 0}, {}), 5);
+  EXPECT_EQ(partition_program(c.program, {3, 0, 0}, {}).passes.size(), 5u);
+  // Six nodes could be cut: over a bound of 2 the search declines rather than answer slowly.
+  EXPECT_EQ(optimal_pass_count(c.program, {3, 0, 0}, {}, 2), std::nullopt);
+  // A node no budget lets one pass compute: no partition fits.
+  EXPECT_EQ(optimal_pass_count(c.program, {2, 0, 0}, {}), std::nullopt);
+}
+
+TEST(GlslLimits, AVariableReadInALaterPassIsSavedToATexture) {
+  // FB = ramp; v = FB; FB = checker · grid; FB = FB + v under instructions=3, textures=2. ramp and the save fit
+  // one pass (2 instructions); the product (3) starts a second; the sum does not fit beside it (3 + 1 + 1), so it
+  // is a third, which reads v: v is kept in a texture variable, copied once after the first pass (which then
+  // ends at the save), and the sum's pass (FB read 1, v's restore 1, the add 1; two units) fits.
+  ProgramBuilder b;
+  b.assign(b.texture("ramp"), 1);
+  b.save(0, 2);
+  b.assign(b.operation(FragmentOperation::multiply, b.texture("checker"), b.texture("grid")), 3);
+  b.assign(b.operation(FragmentOperation::add, b.framebuffer(), b.reg(0)), 4);
+  PartitionedProgram parts = partition_program(b.program, {3, 2, 0}, {});
+  pass::PassProgram r;
+  r.passes = parts.passes;
+  EXPECT_EQ(kinds(r), "SCSS") << pass::format_pass_program(r) << parts.description;
+  EXPECT_EQ(parts.saved_registers, std::vector<int>{0});
+  EXPECT_EQ(parts.cuts, 0);
+}
+
+// isl+: FB = diffuse (every light) at line 7, and selection options for a scene of two direct lights.
+ir::Shader diffuse_shader() {
+  ir::ShaderBuilder b(false);
+  b.assign_framebuffer(b.diffuse(), line(7));
+  return b.finish();
+}
+SelectionOptions two_lights() {
+  SelectionOptions options;
+  options.direct_light_count = 2;
+  return options;
+}
+
+TEST(GlslLimits, ANodeThatAloneExceedsALimitIsAnErrorNamingItsLine) {
+  // diffuse over every light of a 2-light scene (3 + 6·2 = 15 instructions) is split into its lights (9 each):
+  // at instructions=12 the second light's term, the restored first, their sum and alpha 1 (9 + 1 + 1 + 1) fit
+  // one pass; a single light's 9 cannot fit 8.
+  const ir::Shader shader = diffuse_shader();
+  SelectionResult split = select_glsl(shader, two_lights(), {12, 0, 0});
+  EXPECT_EQ(kinds(split.program), "SCS") << pass::format_pass_program(split.program);
+  try {
+    select_glsl(shader, two_lights(), {8, 0, 0});
+    ADD_FAILURE() << "no error";
+  } catch (const SelectionError& error) {
+    EXPECT_EQ(error.origin().line, 7);
+    EXPECT_NE(std::string(error.what())
+                  .find("diffuse term over 1 light needs instructions=9 over the limit "
+                        "instructions=8"),
+              std::string::npos)
+        << error.what();
+  }
+  // A binary operation on two varying values needs two units when both are restored: textures=1 cannot.
+  EXPECT_THROW(select_glsl(three_textures(), {}, {0, 1, 0}), SelectionError);
+}
+
+TEST(GlslLimits, AConditionalThatDoesNotFitIsAnError) {
+  ir::ShaderBuilder b(false);
+  b.assign_framebuffer(b.texture("ramp"), line(1));
+  b.begin_if({0, pass::Comparison::greater, 0.5, -1}, line(2));
+  b.assign_framebuffer(b.multiply(b.texture("checker"), b.texture("grid")), line(3));
+  b.end_if();
+  try {
+    select_glsl(b.finish(), {}, {0, 2, 0});
+    ADD_FAILURE() << "no error";
+  } catch (const SelectionError& error) {
+    EXPECT_EQ(error.origin().line, 2);
+    EXPECT_NE(std::string(error.what()).find("not split across passes"), std::string::npos) << error.what();
+  }
+}
+
+// A 16 × 16 quad, fp32 or rgba8.
+scene::Scene quad_scene() {
+  scene::Scene scene;
+  scene.width = 16;
+  scene.height = 16;
+  scene.objects.push_back({scene::GeometryKind::quad, scene::Matrix4::identity(), {}, {}});
+  return scene;
+}
+
+std::vector<std::array<double, 4>> simulate(const scene::Scene& scene, const pass::PassProgram& program,
+                                            reference::SimulationMode mode, Precision precision) {
+  testing::gl_context();  // the G-buffer is rasterised on GL
+  gl::AttributeSet all;
+  all.position = all.normal = all.texcoord = all.depth = true;
+  gl::GBuffer g = gl::rasterize_gbuffer(scene, all, 0);
+  reference::SimulationOptions options;
+  options.mode = mode;
+  options.precision = precision;
+  return reference::simulate_passes(scene, {g}, {pass::ObjectProgram{0, &program, {}}}, scene::builtin_texture, options)
+      .pixels;
+}
+
+std::vector<gl::Rgba> run_on_gl(const scene::Scene& scene, const pass::PassProgram& program, Precision precision) {
+  gl::PassExecutor executor(scene, scene::builtin_texture);
+  gl::ExecutionOptions options;
+  options.precision = precision;
+  return executor.run({pass::ObjectProgram{0, &program, {}}}, options).pixels;
+}
+
+TEST(GlslLimits, APartitionedProgramRendersAsTheOnePassProgram) {
+  // The partition changes only where values are kept: in exact simulation nothing is rounded, so the 5-pass
+  // partition of FB = ramp; FB = FB + checker · grid gives the one-pass program's values exactly. At fp32 on GL
+  // every intermediate is a binary32 value and an fp32 store keeps it exactly, so the images are bit-identical;
+  // at rgba8 each of the two intermediates rounds to 1/255 (at most 1/510 off), which moves the final sum by at
+  // most 1/255 before its own rounding: at most one step of 1/255 apart.
+  const pass::PassProgram one = one_pass(framebuffer_then_product());
+  const pass::PassProgram parts = partitioned(framebuffer_then_product(), {0, 2, 0});
+  ASSERT_EQ(kinds(parts), "SCSCS");
+  const scene::Scene scene = quad_scene();
+  const auto exact_one = simulate(scene, one, reference::SimulationMode::exact, Precision::fp32);
+  const auto exact_parts = simulate(scene, parts, reference::SimulationMode::exact, Precision::fp32);
+  ASSERT_EQ(exact_one.size(), exact_parts.size());
+  for (std::size_t p = 0; p < exact_one.size(); ++p)
+    for (std::size_t c = 0; c < 4; ++c) EXPECT_EQ(exact_one[p][c], exact_parts[p][c]) << p;
+
+  const auto gl_one = run_on_gl(scene, one, Precision::fp32);
+  const auto gl_parts = run_on_gl(scene, parts, Precision::fp32);
+  for (std::size_t p = 0; p < gl_one.size(); ++p) {
+    EXPECT_EQ(gl_one[p].r, gl_parts[p].r) << p;
+    EXPECT_EQ(gl_one[p].a, gl_parts[p].a) << p;
+  }
+  const auto byte_one = run_on_gl(scene, one, Precision::rgba8);
+  const auto byte_parts = run_on_gl(scene, parts, Precision::rgba8);
+  for (std::size_t p = 0; p < byte_one.size(); ++p)
+    EXPECT_LE(std::fabs(byte_one[p].g - byte_parts[p].g), 1.0 / 255 + 1e-6) << p;
+}
+
+TEST(GlslLimits, ALightingTermSplitPerLightRendersAsTheWholeTerm) {
+  // diffuse over two lights at instructions=12: the first light in a pass of its own, summed through a texture
+  // variable with alpha 1. In exact simulation the sum (l0 + l1) is the term's own sum (the lighting formulas add
+  // the lights in the same order, from 0), so the images agree to fp64 rounding of the geometry (1e-12).
+  const ir::Shader shader = diffuse_shader();
+  const SelectionResult one = select_glsl(shader, two_lights());
+  const SelectionResult parts = select_glsl(shader, two_lights(), {12, 0, 0});
+  ASSERT_EQ(kinds(parts.program), "SCS");
+  scene::Scene scene = quad_scene();
+  scene.lights.push_back(scene::distant_light_toward({1, 1, 2}, {0.6, 0.5, 0.4}));
+  scene.lights.push_back(scene::distant_light_toward({-1, 0.5, 1}, {0.3, 0.4, 0.2}));
+  const auto whole = simulate(scene, one.program, reference::SimulationMode::exact, Precision::fp32);
+  const auto split = simulate(scene, parts.program, reference::SimulationMode::exact, Precision::fp32);
+  for (std::size_t p = 0; p < whole.size(); ++p)
+    for (std::size_t c = 0; c < 4; ++c) EXPECT_NEAR(whole[p][c], split[p][c], 1e-12) << p << " " << c;
+}
+
+}  // namespace
+}  // namespace mpshade::select
