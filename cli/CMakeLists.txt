@@ -13,6 +13,7 @@ add_executable(mpshade
   command_sweep.cpp
   command_perf.cpp
   command_perf_passcount.cpp
+  command_perf_partition.cpp
   command_perf_record.cpp
   command_perf_check.cpp
   command_perf_dashboard.cpp

@@ -62,7 +62,7 @@ Command add_perf_command(CLI::App& parent) {
       "Run 'mpshade perf SUBCOMMAND --help' for the options of one; perf/README.md documents it all.");
   auto subcommands = std::make_shared<std::vector<Command>>(std::vector<Command>{
       add_perf_passcount_command(*app), add_perf_record_command(*app), add_perf_check_command(*app),
-      add_perf_compare_command(*app), add_perf_dashboard_command(*app)});
+      add_perf_compare_command(*app), add_perf_dashboard_command(*app), add_perf_partition_command(*app)});
   return {app, [subcommands] {
             for (const Command& command : *subcommands)
               if (command.app->parsed()) return command.run();

@@ -5,6 +5,22 @@
 
 namespace mpshade::cli {
 
+CLI::Option* add_limits_option(CLI::App& app, std::string& limits, const std::string& help_tail) {
+  return app
+      .add_option("--limits", limits,
+                  "Resource budgets of each pass, as ARB_fragment_program had them: any of instructions=N, "
+                  "textures=T (texture units), temporaries=R, comma-separated" +
+                      help_tail)
+      ->type_name("KEY=N,...")
+      ->check(CLI::Validator(
+          [](const std::string& text) -> std::string {
+            auto parsed = select::parse_program_limits(text);
+            if (const auto* problem = std::get_if<std::string>(&parsed)) return *problem;
+            return "";
+          },
+          ""));
+}
+
 void add_target_option(CLI::App& app, std::string& target) {
   std::string help = "What the shaders compile for:";
   for (const select::Target* each : select::all_targets())
@@ -16,25 +32,16 @@ void add_target_option(CLI::App& app, std::string& target) {
   // of --target and --limits on the command line does not matter): "glsl" with instructions=8 becomes
   // "glsl:instructions=8", the configured target every later stage finds by that name.
   auto limits = std::make_shared<std::string>();
-  app.add_option("--limits", *limits,
-                 "Resource budgets of each pass, as ARB_fragment_program had them: any of instructions=N, "
-                 "textures=T (texture units), temporaries=R, comma-separated; a shader that does not fit is "
-                 "partitioned into several passes through textures (target glsl only; core/select/README.md)")
-      ->type_name("KEY=N,...")
-      ->check(CLI::Validator(
-          [](const std::string& text) -> std::string {
-            auto parsed = select::parse_program_limits(text);
-            if (const auto* problem = std::get_if<std::string>(&parsed)) return *problem;
-            return "";
-          },
-          "KEY=N,..."));
+  add_limits_option(app, *limits,
+                    "; a shader that does not fit is partitioned into several passes through textures (target "
+                    "glsl only; core/select/README.md)");
   app.parse_complete_callback([&target, limits] {
     if (limits->empty()) return;
     const select::Target* chosen = select::find_target(target);
     if (!chosen || !chosen->capabilities().takes_limits)
       throw CLI::ValidationError("--limits", "target " + target +
-                                                 " takes no resource limits (each of its passes is one fixed-function "
-                                                 "operation); use it with --target glsl");
+                                                 " takes no resource limits (its passes are fixed-function "
+                                                 "operations); --limits is for --target glsl");
     target =
         select::configured_target_name(target, std::get<select::ProgramLimits>(select::parse_program_limits(*limits)));
   });

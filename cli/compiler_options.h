@@ -22,6 +22,9 @@ struct CompilerOptions {
 // `target` into the configured name ("glsl:instructions=8", select::configured_target_name). Bad limits, or
 // limits for a target that takes none (gl12), are usage errors naming --limits.
 void add_target_option(CLI::App& app, std::string& target);
+// Declares --limits alone (checked by select::parse_program_limits), its help ending in `help_tail`: what
+// add_target_option adds, and what `mpshade perf partition` takes.
+CLI::Option* add_limits_option(CLI::App& app, std::string& limits, const std::string& help_tail);
 
 // Declares --lut-size and --cost-model on `app`, checked by CLI11 (bad values are usage errors, exit 2).
 void add_compiler_options(CLI::App& app, CompilerOptions& options);

@@ -10,6 +10,7 @@
 namespace mpshade::cli {
 
 Command add_perf_passcount_command(CLI::App& perf);
+Command add_perf_partition_command(CLI::App& perf);
 Command add_perf_record_command(CLI::App& perf);
 Command add_perf_check_command(CLI::App& perf);
 Command add_perf_compare_command(CLI::App& perf);

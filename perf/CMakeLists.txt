@@ -15,7 +15,8 @@ add_custom_command(
   COMMENT "Embedding the perf dashboard's page, script and styles"
   VERBATIM)
 mpshade_add_library(mpshade_perf
-  SOURCES mann_whitney.cpp run_inputs.cpp pass_count_gate.cpp history_database.cpp regression_check.cpp dashboard.cpp
+  SOURCES mann_whitney.cpp run_inputs.cpp pass_count_gate.cpp partition_gap.cpp history_database.cpp regression_check.cpp
+          dashboard.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/dashboard_assets.cpp
   DEPENDS mpshade_support nlohmann_json::nlohmann_json
   PRIVATE_DEPENDS mpshade_render mpshade_testfile mpshade_conformance_runner mpshade_reports SQLite::SQLite3 fmt::fmt)
@@ -25,6 +26,11 @@ add_test(NAME perf.passcount
          COMMAND mpshade perf passcount --corpus corpus --baseline perf/baselines/passcounts.txt
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(perf.passcount PROPERTIES LABELS "unit;perf")
+# The partition gap of target glsl under --limits (issue 19): compiles the whole corpus (about 30 s), so nightly.
+add_test(NAME perf.partition_gap
+         COMMAND mpshade perf partition --corpus corpus --limits instructions=20,textures=2,temporaries=4
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(perf.partition_gap PROPERTIES LABELS "perf;nightly")
 add_executable(flip_benchmark flip_benchmark.cpp)
 mpshade_target_defaults(flip_benchmark)
 target_link_libraries(flip_benchmark PRIVATE mpshade_metrics benchmark::benchmark)
