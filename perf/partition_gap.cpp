@@ -47,8 +47,9 @@ std::variant<PartitionGap, std::string> measure_partition_gap(const std::string&
       int greedy = 0;
       try {
         greedy = static_cast<int>(select::partition_program(program, limits, context).passes.size());
-      } catch (const select::SelectionError&) {
+      } catch (const select::SelectionError& error) {
         ++gap.unpartitionable;
+        gap.refused.push_back(entry.id + ":" + std::to_string(error.origin().line) + ": " + error.what());
         continue;
       }
       const std::optional<int> optimal = select::optimal_pass_count(program, limits, context);
@@ -86,6 +87,7 @@ std::string format_partition_gap(const PartitionGap& gap, const select::ProgramL
     if (g.greedy != g.optimal)
       text += "\n" + g.test + " shader " + std::to_string(g.shader) + ": greedy " + std::to_string(g.greedy) +
               ", optimal " + std::to_string(g.optimal);
+  for (const std::string& refused : gap.refused) text += "\nrefused: " + refused;
   return text + "\n";
 }
 

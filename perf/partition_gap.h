@@ -20,13 +20,14 @@ struct ShaderGap {
 };
 
 struct PartitionGap {
-  int tests = 0;                    // corpus tests compiled
-  int shaders = 0;                  // their surface shaders
-  int partitioned = 0;              // shaders whose program exceeds a limit
-  int unpartitionable = 0;          // shaders the greedy partition refuses (a node alone over a limit, a conditional)
-  int searched = 0;                 // partitioned shaders small enough for the exhaustive search
-  std::vector<ShaderGap> gaps;      // every searched shader
-  std::vector<std::string> errors;  // tests that did not compile unlimited
+  int tests = 0;                     // corpus tests compiled
+  int shaders = 0;                   // their surface shaders
+  int partitioned = 0;               // shaders whose program exceeds a limit
+  int unpartitionable = 0;           // shaders the greedy partition refuses (a node alone over a limit, a conditional)
+  int searched = 0;                  // partitioned shaders small enough for the exhaustive search
+  std::vector<ShaderGap> gaps;       // every searched shader
+  std::vector<std::string> refused;  // "TEST:LINE: the partition's error" for each refused shader
+  std::vector<std::string> errors;   // tests that did not compile unlimited
 };
 
 // Compiles every test of `corpus` for target glsl (unlimited) at `precision` and partitions each surface shader's
