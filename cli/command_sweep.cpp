@@ -228,6 +228,11 @@ int run_sweep(const SweepOptions& options) {
   }
   std::vector<std::string> targets;
   if (!options.target_list.empty()) {
+    // --limits configures --target; a list names each configured target itself.
+    if (options.corpus.target.find(':') != std::string::npos)
+      return usage(
+          "--limits configures --target, not --targets: name a limited target in the list, e.g. "
+          "--targets gl12,glsl:instructions=20:textures=2");
     auto parsed = reports::parse_target_list(options.target_list);
     if (const auto* problem = std::get_if<std::string>(&parsed)) return usage("--targets: " + *problem);
     targets = std::get<std::vector<std::string>>(parsed);
@@ -396,7 +401,8 @@ Command add_sweep_command(CLI::App& parent) {
                   "Comma-separated cost models: passes, time (default passes)")
       ->type_name("LIST");
   app->add_option("--targets", options->target_list,
-                  "Comma-separated targets (" + select::target_names_text() + "); every configuration runs on each")
+                  "Comma-separated targets (" + select::target_names_text() +
+                      ", or glsl with limits as glsl:instructions=20:textures=2); every configuration runs on each")
       ->type_name("LIST");
   app->add_option("--budget", options->budget,
                   "What is adequate: METRIC=VALUE,... over max-abs, mean-abs, rmse, flip-mean, stored-max-abs "

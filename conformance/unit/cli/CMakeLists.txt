@@ -1,16 +1,15 @@
-#Command - line behaviour tests : each case runs the real mpshade binary.
-foreach (case help - lists - subcommands version - names - commit subcommand - help unknown - option - is - usage -
-         error unknown - subcommand - is - usage - error no - subcommand - is - usage - error info - reports - gl -
-         and-precisions check - valid - shaders - exit - 0 check - three - errors - all - reported check - usage -
-         errors - exit - 2 check - missing - file - exit - 1 check - dump - ast - shows - data - classes check -
-         dialect - by - extension - and-option check - include - directory check - warnings - exit - 0 check - dump -
-         folded - and-builtins)
+# Command-line behaviour tests: each case runs the real mpshade binary.
+foreach(case help-lists-subcommands version-names-commit subcommand-help unknown-option-is-usage-error
+             unknown-subcommand-is-usage-error no-subcommand-is-usage-error info-reports-gl-and-precisions
+             check-valid-shaders-exit-0 check-three-errors-all-reported check-usage-errors-exit-2
+             check-missing-file-exit-1 check-dump-ast-shows-data-classes check-dialect-by-extension-and-option
+             check-include-directory check-warnings-exit-0 check-dump-folded-and-builtins)
   add_test(NAME cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:mpshade> ${case}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.${case} PROPERTIES LABELS "unit;cli")
 endforeach()
 
-#mpshade diff(issue 6) : images are made by the script itself with oiiotool.
+# mpshade diff (issue 6): images are made by the script itself with oiiotool.
 foreach(case diff-identical-images-give-zero diff-constant-greys-hand-derived diff-png-is-srgb-decoded
              diff-fail-above-gates-on-the-mean diff-nan-in-test-always-fails diff-bad-inputs-exit-1
              diff-bad-options-are-usage-errors diff-heatmap-is-a-magma-png diff-swapping-changes-only-hdr-exposures
@@ -19,7 +18,7 @@ foreach(case diff-identical-images-give-zero diff-constant-greys-hand-derived di
   set_tests_properties(cli.${case} PROPERTIES LABELS "unit;cli;metrics")
 endforeach()
 
-#mpshade ref(issue 4) : the reference interpreter from the command line.
+# mpshade ref (issue 4): the reference interpreter from the command line.
 foreach(case ref-constant-shader-is-exact ref-ramp-on-quad-gives-pixel-centres ref-param-and-light-reach-the-shader
              ref-light-shader-sets-colour-and-direction
              ref-png-is-written-beside-the-exr ref-bad-inputs-exit-1-and-leave-nothing ref-usage-errors-exit-2)
@@ -28,7 +27,7 @@ foreach(case ref-constant-shader-is-exact ref-ramp-on-quad-gives-pixel-centres r
   set_tests_properties(cli.${case} PROPERTIES LABELS "unit;cli;refrender")
 endforeach()
 
-#mpshade compile and render(issue 5).
+# mpshade compile and render (issue 5).
 foreach(case compile-paper-shaders-match-golden compile-precision-decides-the-clamps compile-explain-shows-ir-and-covers
              compile-uniform-inputs-and-parameters compile-errors-name-the-line compile-lut-size-sets-the-tables
              compile-usage-errors-exit-2 compile-cost-model-time-saves-a-lighting-value-used-twice
@@ -41,7 +40,7 @@ foreach(case compile-paper-shaders-match-golden compile-precision-decides-the-cl
   set_tests_properties(cli.${case} PROPERTIES LABELS "unit;cli")
 endforeach()
 
-#mpshade conform and test files given to ref and render(issue 7).
+# mpshade conform and test files given to ref and render (issue 7).
 foreach(case conform-passing-corpus-exit-0-with-json-and-junit conform-failing-bound-exit-1-with-images-and-reproduce
              conform-divergence-is-reported-not-failed conform-bad-inputs-exit-1-naming-file-and-option
              conform-workers-give-the-same-results ref-and-render-take-a-test-file
@@ -53,7 +52,7 @@ foreach(case conform-passing-corpus-exit-0-with-json-and-junit conform-failing-b
   set_tests_properties(cli.${case} PROPERTIES LABELS "unit;cli;runner")
 endforeach()
 
-#mpshade perf(issue 13) : the pass - count gate, the history, the regression check, the dashboard.
+# mpshade perf (issue 13): the pass-count gate, the history, the regression check, the dashboard.
 foreach(case perf-check-twenty-percent-slowdown-exit-1-naming-it perf-check-identical-and-two-percent-shift-exit-0
              perf-check-window-and-against perf-compare-two-files-and-too-few-repetitions
              perf-record-malformed-file-stores-nothing perf-record-concurrent-records-all-land
@@ -64,12 +63,12 @@ foreach(case perf-check-twenty-percent-slowdown-exit-1-naming-it perf-check-iden
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.${case} PROPERTIES LABELS "unit;cli;perf")
 endforeach()
-#Headless Chromium takes seconds and depends on the browser : nightly.
+# Headless Chromium takes seconds and depends on the browser: nightly.
 add_test(NAME perf.dashboard_in_chromium
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/perf_test.sh $<TARGET_FILE:mpshade> perf-dashboard-draws-every-chart-in-chromium
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(perf.dashboard_in_chromium PROPERTIES LABELS "nightly;perf")
-#Pass - list files and mpshade triage(issue 15).
+# Pass-list files and mpshade triage (issue 15).
 foreach(case compile-o-writes-a-list-render-passes-runs-it malformed-pass-list-is-an-error-at-its-line-and-column
              triage-edited-blend-blames-the-compiler-and-its-line conform-reports-the-three-oracles-of-every-case
              triage-usage-errors-exit-2)
@@ -77,25 +76,25 @@ foreach(case compile-o-writes-a-list-render-passes-runs-it malformed-pass-list-i
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.${case} PROPERTIES LABELS "unit;cli;runner")
 endforeach()
-#Eighteen triages(six paper shaders at three precisions) take about half a minute : nightly.
+# Eighteen triages (six paper shaders at three precisions) take about half a minute: nightly.
 add_test(NAME cli.triage-paper-shaders-hold-at-every-precision
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/triage_test.sh $<TARGET_FILE:mpshade>
                  triage-paper-shaders-hold-at-every-precision
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.triage-paper-shaders-hold-at-every-precision PROPERTIES LABELS "nightly;cli;runner")
-#mpshade sweep(issue 20) : configurations, folding, the advisor, the report folder, reproducibility, errors.
+# mpshade sweep (issue 20): configurations, folding, the advisor, the report folder, reproducibility, errors.
 foreach(case sweep-configurations-fold-and-advise sweep-same-command-same-numbers sweep-usage-errors-exit-2-with-hint
              sweep-input-errors-exit-1-naming-the-input)
   add_test(NAME cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:mpshade> ${case}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.${case} PROPERTIES LABELS "unit;cli;sweep")
 endforeach()
-#Headless Chromium takes seconds and depends on the browser : nightly.
+# Headless Chromium takes seconds and depends on the browser: nightly.
 add_test(NAME sweep.report_in_chromium
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:mpshade> sweep-page-draws-every-chart-in-chromium
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(sweep.report_in_chromium PROPERTIES LABELS "nightly;sweep")
-#-- limits, target glsl's resource budgets (issue 19).
+# --limits, target glsl's resource budgets (issue 19).
 foreach(case limits-usage-errors-exit-2 limits-partition-is-explained limits-node-over-a-limit-is-an-input-error)
   add_test(NAME cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/limits_test.sh $<TARGET_FILE:mpshade> ${case}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
