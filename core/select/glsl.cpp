@@ -159,7 +159,13 @@ class GlslTarget final : public Target {
     return "one generated GLSL fragment program a surface shader: the single-pass baseline; with --limits, "
            "partitioned into passes that fit";
   }
-  TargetCapabilities capabilities() const override { return {glsl_max_varying_nesting, limits_.unlimited(), true}; }
+  TargetCapabilities capabilities() const override {
+    TargetCapabilities capabilities;
+    capabilities.max_varying_nesting = glsl_max_varying_nesting;
+    capabilities.whole_shader_in_one_pass = limits_.unlimited();
+    capabilities.takes_limits = true;
+    return capabilities;
+  }
   // A saved variable is a register, never dearer than drawing the value again: nothing is redrawn.
   bool draws_in_one_pass(const ir::Expressions&, ir::NodeId) const override { return false; }
   std::set<int> variables_worth_saving(const ir::Shader&, const SelectionOptions&) const override { return {}; }
