@@ -98,3 +98,9 @@ add_test(NAME sweep.report_by_target_in_chromium
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:mpshade> sweep-page-counts-the-cheapest-target
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(sweep.report_by_target_in_chromium PROPERTIES LABELS "nightly;sweep")
+# --limits, target glsl's resource budgets (issue 19).
+foreach(case limits-usage-errors-exit-2 limits-partition-is-explained limits-node-over-a-limit-is-an-input-error)
+  add_test(NAME cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/limits_test.sh $<TARGET_FILE:mpshade> ${case}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.${case} PROPERTIES LABELS "unit;cli")
+endforeach()
