@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "conformance/support/gl_test_environment.h"
+#include "conformance/unit/select/ramp_scene.h"
 #include "core/gl/gbuffer.h"
 #include "core/gl/pass_executor.h"
 #include "core/ir/shader_builder.h"
@@ -290,10 +291,7 @@ TEST(Gl12, CompiledCelticStartMeansDiffuseTimesColourPlusSpecular) {
 
 TEST(Gl12, CompiledVaryingIfOnTheRampRunsOnGlAsOnTheSimulator) {
   testing::gl_context();
-  scene::Scene scene;
-  scene.width = 16;
-  scene.height = 4;
-  scene.objects.push_back({scene::GeometryKind::quad, scene::Matrix4::identity(), {}, {}});
+  const scene::Scene scene = testing_scenes::ramp_scene();
   ir::ShaderBuilder b(true);
   b.assign_framebuffer(b.texture("ramp"), line(1));
   b.begin_if({0, pass::Comparison::greater, 0.5, -1}, line(2));

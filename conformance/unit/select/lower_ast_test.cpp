@@ -8,6 +8,7 @@
 
 #include "conformance/support/gl_test_environment.h"
 #include "conformance/unit/select/compile_source.h"
+#include "conformance/unit/select/ramp_scene.h"
 #include "core/gl/gbuffer.h"
 #include "core/gl/pass_executor.h"
 #include "core/lang/frontend.h"
@@ -282,10 +283,7 @@ void expect_means(const Compiled& c, const ParameterValues& values,
   testing::gl_context();
   const pass::PassProgram& program = program_of(c);
   ASSERT_TRUE(c.lowered);
-  scene::Scene scene;
-  scene.width = 16;
-  scene.height = 4;
-  scene.objects.push_back({scene::GeometryKind::quad, scene::Matrix4::identity(), {}, {}});
+  const scene::Scene scene = select::testing_scenes::ramp_scene();
   gl::AttributeSet all;
   all.position = all.normal = all.texcoord = all.depth = true;
   gl::GBuffer g = gl::rasterize_gbuffer(scene, all, 0);
