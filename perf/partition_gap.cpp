@@ -46,7 +46,12 @@ std::variant<PartitionGap, std::string> measure_partition_gap(const std::string&
       ++gap.partitioned;
       int greedy = 0;
       try {
-        greedy = static_cast<int>(select::partition_program(program, limits, context).passes.size());
+        const select::PartitionedProgram partition = select::partition_program(program, limits, context);
+        greedy = static_cast<int>(partition.passes.size());
+        if (partition.split_control_flow > 0) {
+          ++gap.split_control_flow;
+          gap.split_passes += greedy;
+        }
       } catch (const select::SelectionError& error) {
         ++gap.unpartitionable;
         gap.refused.push_back(entry.id + ":" + std::to_string(error.origin().line) + ": " + error.what());
@@ -73,8 +78,10 @@ std::string format_partition_gap(const PartitionGap& gap, const select::ProgramL
   }
   std::string text = "limits " + select::program_limits_text(limits) + ": " + std::to_string(gap.tests) + " tests, " +
                      std::to_string(gap.shaders) + " surface shaders, " + std::to_string(gap.partitioned) +
-                     " over a limit (" + std::to_string(gap.unpartitionable) + " refused), " +
-                     std::to_string(gap.searched) + " small enough for the exhaustive search (at most " +
+                     " over a limit (" + std::to_string(gap.unpartitionable) + " refused; " +
+                     std::to_string(gap.split_control_flow) + " with varying control flow split under stencil bits, " +
+                     std::to_string(gap.split_passes) + " passes in all), " + std::to_string(gap.searched) +
+                     " small enough for the exhaustive search (at most " +
                      std::to_string(select::exhaustive_max_cut_candidates) + " cut candidates)\n\n";
   text += "| searched shaders | greedy passes | optimal passes | greedy above optimal | largest gap |\n";
   text += "| --- | --- | --- | --- | --- |\n";

@@ -23,7 +23,9 @@ struct PartitionGap {
   int tests = 0;                     // corpus tests compiled
   int shaders = 0;                   // their surface shaders
   int partitioned = 0;               // shaders whose program exceeds a limit
-  int unpartitionable = 0;           // shaders the greedy partition refuses (a node alone over a limit, a conditional)
+  int unpartitionable = 0;           // shaders the greedy partition refuses (a node alone over a limit, …)
+  int split_control_flow = 0;        // partitioned shaders with a varying conditional or loop split under stencil
+  int split_passes = 0;              // the passes of those shaders' partitions
   int searched = 0;                  // partitioned shaders small enough for the exhaustive search
   std::vector<ShaderGap> gaps;       // every searched shader
   std::vector<std::string> refused;  // "TEST:LINE: the partition's error" for each refused shader

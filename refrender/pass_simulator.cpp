@@ -246,7 +246,7 @@ struct FragmentInterpreter {
 
   bool holds(const pass::FragmentComparison& c) const {
     const double value =
-        c.parameter_slot >= 0 ? 0.5 - m.gpu(hidden_parameters.at(static_cast<size_t>(c.parameter_slot))[3]) : c.value;
+        c.parameter_slot >= 0 ? hidden_parameters.at(static_cast<size_t>(c.parameter_slot))[3] : c.value;
     return compare(c.comparison, framebuffer.at(static_cast<size_t>(c.channel)), m.gpu(value));
   }
   bool holds(const pass::FragmentRelation& r) const {
@@ -438,9 +438,10 @@ SimulatedImage simulate_passes(const scene::Scene& scene, const std::vector<gl::
             Pixel out = in;
             if (const auto* cm = std::get_if<pass::ColourMatrix>(&copy->operation)) {
               scene::Vec4 v = scene::Vec4{in[0], in[1], in[2], in[3]} * cm->matrix;
-              const Colour& bias = cm->bias_parameter_slot >= 0
-                                       ? object.hidden_parameters.at(static_cast<size_t>(cm->bias_parameter_slot))
-                                       : cm->bias;
+              Colour bias = cm->bias;
+              if (cm->bias_parameter_slot >= 0)
+                for (size_t c = 0; c < 4; ++c)
+                  bias[c] -= object.hidden_parameters.at(static_cast<size_t>(cm->bias_parameter_slot))[c];
               out = {v.x + bias[0], v.y + bias[1], v.z + bias[2], v.w + bias[3]};
             } else if (const auto* lk = std::get_if<pass::ChannelLookup>(&copy->operation)) {
               const scene::TextureImage& table = tables.at(static_cast<size_t>(lk->table));

@@ -91,14 +91,24 @@ foreach(target glsl combiners)
   endforeach()
 endforeach()
 # Target glsl under ARB_fragment_program-era limits (issue 19, --limits): the categories the limits partition most
-# (published, lights, varying_floats: 171 of their 234 cases at instructions=20, textures=2, temporaries=4), at
-# every precision, a few seconds each. Left out: published/mp_material_map_if_quad, whose varying conditional does
-# not fit one pass (conditionals are not split across passes: core/select/README.md, "glsl limits").
+# (published, lights, varying_floats, at instructions=20, textures=2, temporaries=4: 80 cases a precision), at
+# every precision, a few seconds each; and a tight budget (instructions=6, textures=2, temporaries=3) over the
+# control flow, language and extremes tests, where most varying conditionals and loops are split under stencil
+# bits (core/select/README.md, "glsl limits"): 1191 cases a precision, about 14 s each.
 foreach(precision rgba8 fp16 fp32)
   set(name conformance.glsl_limits.${precision})
   add_test(NAME ${name}
            COMMAND mpshade conform --corpus ${corpus_root} --target glsl --limits instructions=20,textures=2,temporaries=4
-                   --precision ${precision} --filter "^(published/(?!mp_material_map_if_quad)|lights/|varying_floats/)"
+                   --precision ${precision} --filter "^(published|lights|varying_floats)/"
+                   -j1 --timeout 120 --junit ${results_dir}/${name}.xml --json ${results_dir}/${name}.json
+                   --artifacts ${CMAKE_BINARY_DIR}/conformance-failures
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(${name} PROPERTIES LABELS "conformance;conformance.glsl;conformance.glsl_limits"
+                                          FIXTURES_REQUIRED conformance_results)
+  set(name conformance.glsl_limits_tight.${precision})
+  add_test(NAME ${name}
+           COMMAND mpshade conform --corpus ${corpus_root} --target glsl --limits instructions=6,textures=2,temporaries=3
+                   --precision ${precision} --filter "^(control|language|extremes)/"
                    -j1 --timeout 120 --junit ${results_dir}/${name}.xml --json ${results_dir}/${name}.json
                    --artifacts ${CMAKE_BINARY_DIR}/conformance-failures
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

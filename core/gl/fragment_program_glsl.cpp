@@ -266,7 +266,7 @@ class Writer {
       case pass::Comparison::greater: op = " > "; break;
       case pass::Comparison::not_equal: op = " != "; break;
     }
-    const std::string value = c.parameter_slot >= 0 ? "(0.5 - " + hidden(c.parameter_slot) + ".a)" : literal(c.value);
+    const std::string value = c.parameter_slot >= 0 ? hidden(c.parameter_slot) + ".a" : literal(c.value);
     return std::string("(FB.") + "rgba"[c.channel] + op + value + ")";
   }
   std::string relation(const pass::FragmentRelation& r) {

@@ -838,7 +838,10 @@ FrameResult PassExecutor::run(const std::vector<pass::ObjectProgram>& objects, c
           if (m->bias_parameter_slot >= 0) {
             MPSHADE_ASSERT(static_cast<size_t>(m->bias_parameter_slot) < object.hidden_parameters.size(),
                            "hidden parameter slot without a value");
-            upload_colour(*p, "bias", object.hidden_parameters[static_cast<size_t>(m->bias_parameter_slot)]);
+            const pass::Colour& parameter = object.hidden_parameters[static_cast<size_t>(m->bias_parameter_slot)];
+            upload_colour(*p, "bias",
+                          {m->bias[0] - parameter[0], m->bias[1] - parameter[1], m->bias[2] - parameter[2],
+                           m->bias[3] - parameter[3]});
           } else {
             upload_colour(*p, "bias", m->bias);
           }

@@ -76,7 +76,7 @@ struct Expressions {
 };
 
 // FB[channel] op value, with value a constant or (parameter_slot ≥ 0) a shader parameter: that hidden parameter's
-// alpha then holds ½ − value (the bias of gl12's relation pass, a gl12 form the lowering still computes), then the
+// alpha then holds the value (each target makes its own form of it: gl12's relation pass shifts by ½ − it), then the
 // `combined` relations (isl+ && and ||) applied left to right to the result so far: (a && b) || c is a,
 // then && b, then || c. core/select keeps the result in one stencil bit, one pass per combined relation.
 enum class Connective { all_of /* && */, any_of /* || */ };

@@ -264,8 +264,8 @@ Relation Lowerer::single_relation(const Expr& condition, std::string* restore) {
   if (value.is_parameter()) {
     auto compute = value.compute;
     result.parameter_slot =
-        hidden_parameter("relation bias 0.5 - value", condition.range, [compute](const ParameterValues& values) {
-          return pass::Colour{0, 0, 0, 0.5 - compute(values).scalar()};
+        hidden_parameter("relation value", condition.range, [compute](const ParameterValues& values) {
+          return pass::Colour{0, 0, 0, compute(values).scalar()};
         });
   }
   return result;

@@ -184,8 +184,8 @@ struct GeomPass {
 // ---- Copy passes: framebuffer → framebuffer through one pixel operation ------------------------------
 
 // out = in · matrix + bias, with the pixel as the row vector (r, g, b, a) (ISL's transform()). With
-// `bias_parameter_slot` ≥ 0 the bias is that hidden parameter's current value (a relation against a
-// shader parameter: the host recomputes the bias when the parameter changes).
+// `bias_parameter_slot` ≥ 0 the bias is `bias` minus that hidden parameter's current value (gl12's relation
+// against a shader parameter p shifts by ½ − p: the host recomputes p when the parameter changes).
 struct ColourMatrix {
   scene::Matrix4 matrix = scene::Matrix4::identity();
   Colour bias{0, 0, 0, 0};
@@ -280,7 +280,7 @@ struct FragmentNode {
   friend bool operator==(const FragmentNode&, const FragmentNode&) = default;
 };
 
-// FB[channel] op value (value: a constant, or ½ − the alpha of hidden parameter `parameter_slot` ≥ 0, as
+// FB[channel] op value (value: a constant, or the alpha of hidden parameter `parameter_slot` ≥ 0, as
 // ir::Relation has it), then the
 // `combined` relations folded in left to right with && (all_of true) or ||, as ir::Relation.
 struct FragmentComparison {

@@ -311,12 +311,11 @@ PixelOperation pixel_operation(Cursor& in) {
     ColourMatrix m;
     m.matrix = matrix(in);
     in.expect("bias");
+    m.bias = colour(in);
     in.skip_spaces();
-    if (in.accept("(parameter")) {
+    if (in.accept("minus(parameter")) {
       m.bias_parameter_slot = static_cast<int>(in.integer());
       in.expect(")");
-    } else {
-      m.bias = colour(in);
     }
     in.expect(")");
     return m;

@@ -139,7 +139,8 @@ struct SourceText {
 struct OperationText {
   std::string operator()(const ColourMatrix& m) const {
     if (m.bias_parameter_slot >= 0)
-      return "matrix(" + matrix(m.matrix) + " bias(parameter " + std::to_string(m.bias_parameter_slot) + "))";
+      return "matrix(" + matrix(m.matrix) + " bias" + colour(m.bias) + " minus(parameter " +
+             std::to_string(m.bias_parameter_slot) + "))";
     return "matrix(" + matrix(m.matrix) + " bias" + colour(m.bias) + ")";
   }
   std::string operator()(const ChannelLookup& l) const { return "lookup(table " + std::to_string(l.table) + ")"; }

@@ -11,6 +11,7 @@
 #include "core/select/gl12_rules.h"
 #include "core/select/math_tables.h"
 #include "core/select/rule_mutation.h"
+#include "core/select/stencil_conditions.h"
 #include "core/support/internal_error.h"
 
 namespace mpshade::select {
@@ -61,20 +62,6 @@ double framebuffer_cost(const RuleTable& table, const ir::Expressions& expressio
   SubjectTree tree;
   tree.root = flatten_subject(expressions, root, tree);
   return label_tree(table, tree).cost.at(static_cast<size_t>(tree.root)).at(gl12::fb);
-}
-
-constexpr unsigned coverage_bit = 0x80;  // core/gl/pass_executor.h: set by the pre-pass
-
-// The stencil condition under which the current statements run: EQUAL reference under read mask.
-struct Condition {
-  unsigned reference = coverage_bit;
-  unsigned mask = coverage_bit;
-  int depth = 0;  // nesting level of varying conditionals and loops
-};
-
-pass::Stencil test_only(const Condition& condition) {
-  return {true, pass::Comparison::equal,      condition.reference,          condition.mask,
-          0,    pass::StencilOperation::keep, pass::StencilOperation::keep, pass::StencilOperation::keep};
 }
 
 // Texture variables by live range: user variables from their save to their last use, temporaries
@@ -153,14 +140,14 @@ class Emitter {
   SelectionResult run() {
     result_.program.lookup_tables = shader_.lookup_tables;
     result_.program.clamp_fragment_colours = shader_.clamp_to_unit_range;
-    emit_block(shader_.body, Condition{});
+    emit_block(shader_.body, StencilCondition{});
     result_.program.texture_variable_count = variables_.count();
     return std::move(result_);
   }
 
  private:
   // ---- statements ----
-  void emit_block(const std::vector<ir::Statement>& block, const Condition& condition) {
+  void emit_block(const std::vector<ir::Statement>& block, const StencilCondition& condition) {
     for (const ir::Statement& statement : block) {
       const RuleEmission emission(control_flow_emission, passes());  // rule_mutation.h
       int position = position_++;
@@ -176,17 +163,13 @@ class Emitter {
       } else if (const auto* conditional = std::get_if<ir::Conditional>(&statement)) {
         unsigned bit = nesting_bit(condition, conditional->origin);
         evaluate_relation(conditional->relation, condition, bit, conditional->origin);
-        Condition inside{condition.reference | bit, condition.mask | bit, condition.depth + 1};
-        emit_block(conditional->then_branch, inside);
-        if (!conditional->else_branch.empty()) {
-          Condition otherwise{condition.reference, condition.mask | bit, condition.depth + 1};
-          emit_block(conditional->else_branch, otherwise);
-        }
+        emit_block(conditional->then_branch, condition.where_set(bit));
+        if (!conditional->else_branch.empty()) emit_block(conditional->else_branch, condition.where_clear(bit));
       } else if (const auto* loop = std::get_if<ir::Loop>(&statement)) {
         unsigned bit = nesting_bit(condition, loop->origin);
         int start = static_cast<int>(passes().size());
         evaluate_relation(loop->relation, condition, bit, loop->origin);
-        Condition inside{condition.reference | bit, condition.mask | bit, condition.depth + 1};
+        const StencilCondition inside = condition.where_set(bit);
         emit_block(loop->body, inside);
         pass::PassState counting;
         counting.stencil = test_only(inside);
@@ -196,77 +179,35 @@ class Emitter {
     }
   }
 
-  unsigned nesting_bit(const Condition& condition, const pass::SourceOrigin& origin) {
-    if (condition.depth >= gl12_max_varying_nesting)
-      throw SelectionError(origin, "varying conditionals and loops nested " + std::to_string(condition.depth + 1) +
-                                       " deep need " + std::to_string(condition.depth + 1) +
-                                       " stencil bits; gl12 has " + std::to_string(gl12_max_varying_nesting) +
-                                       " (8 stencil bits, one marks the object): nest at most " +
-                                       std::to_string(gl12_max_varying_nesting) + " deep");
-    unsigned bit = 1u << condition.depth;
-    result_.program.stencil_bits_used |= bit | coverage_bit;
+  unsigned nesting_bit(const StencilCondition& condition, const pass::SourceOrigin& origin) {
+    const unsigned bit = select::nesting_bit(condition, origin, "gl12");
+    result_.program.stencil_bits_used |= bit | coverage_stencil_bit;
     return bit;
   }
 
-  // Sets `bit` where the relation holds (and `condition` does), clears it elsewhere: a clear, then one
-  // copy pass that moves FB[channel] − value + ½ into alpha, alpha-tests it against ½ and inverts the
-  // (cleared) bit where the test passes. The shift keeps the alpha test's reference inside [0, 1],
-  // where glAlphaFunc clamps it, for any value. Each combined relation (isl+ && and ||) is one more such
-  // pass on the same bit: `&& b` runs where the bit is set and clears it where b fails (the negated
-  // comparison passes); `|| b` runs where the bit is clear and sets it where b holds.
-  void evaluate_relation(const ir::Relation& relation, const Condition& condition, unsigned bit,
+  // Sets `bit` where the relation holds (and `condition` does), clears it elsewhere: a clear, then one copy pass
+  // per test (stencil_conditions.h relation_tests) that moves FB[channel] − value + ½ into alpha, alpha-tests it
+  // against ½ and inverts the bit where the test passes. The shift keeps the alpha test's reference inside
+  // [0, 1], where glAlphaFunc clamps it, for any value.
+  void evaluate_relation(const ir::Relation& relation, const StencilCondition& condition, unsigned bit,
                          const pass::SourceOrigin& origin) {
     passes().emplace_back(pass::ClearPass{bit, origin});
-    passes().emplace_back(relation_pass(relation.channel, relation.value, relation.parameter_slot, relation.comparison,
-                                        condition.reference, condition.mask, bit, origin));
-    for (const ir::CombinedRelation& next : relation.combined) {
-      const bool all_of = next.connective == ir::Connective::all_of;
-      passes().emplace_back(relation_pass(
-          next.channel, next.value, next.parameter_slot, all_of ? negated(next.comparison) : next.comparison,
-          all_of ? condition.reference | bit : condition.reference, condition.mask | bit, bit, origin));
-    }
+    for (const RelationTest& test : relation_tests(fragment_relation(relation), condition, bit))
+      passes().emplace_back(relation_pass(test, origin));
   }
 
-  // The copy pass that inverts `bit` where FB[channel] `comparison` value (the hidden parameter's value when
-  // parameter_slot ≥ 0), at the pixels whose stencil is `reference` under `read_mask`.
-  static pass::CopyPass relation_pass(int channel, double value, int parameter_slot, pass::Comparison comparison,
-                                      unsigned reference, unsigned read_mask, unsigned bit,
-                                      const pass::SourceOrigin& origin) {
+  static pass::CopyPass relation_pass(const RelationTest& test, const pass::SourceOrigin& origin) {
+    const pass::FragmentComparison& c = test.comparison;
     pass::ColourMatrix shift;
     shift.matrix = scene::Matrix4::identity();
-    for (int row = 0; row < 4; ++row) shift.matrix[row][3] = row == channel ? 1 : 0;
-    if (parameter_slot >= 0)
-      shift.bias_parameter_slot = parameter_slot;
-    else
-      shift.bias = {0, 0, 0, 0.5 - value};
+    for (int row = 0; row < 4; ++row) shift.matrix[row][3] = row == c.channel ? 1 : 0;
+    shift.bias = {0, 0, 0, 0.5 - (c.parameter_slot >= 0 ? 0 : c.value)};
+    shift.bias_parameter_slot = c.parameter_slot;  // ½ − the parameter's value (pass.h ColourMatrix)
     pass::PassState state;
     state.mask = {false, false, false, false};
-    state.alpha_test = {true, comparison, 0.5};
-    state.stencil = {true,
-                     pass::Comparison::equal,
-                     reference,
-                     read_mask,
-                     bit,
-                     pass::StencilOperation::keep,
-                     pass::StencilOperation::keep,
-                     pass::StencilOperation::invert};
+    state.alpha_test = {true, c.comparison, 0.5};
+    state.stencil = test.stencil;
     return pass::CopyPass{shift, state, origin};
-  }
-
-  // The comparison that passes exactly where `comparison` fails (for values that are not NaN).
-  static pass::Comparison negated(pass::Comparison comparison) {
-    using C = pass::Comparison;
-    switch (comparison) {
-      case C::never: return C::always;
-      case C::less: return C::greater_equal;
-      case C::less_equal: return C::greater;
-      case C::equal: return C::not_equal;
-      case C::greater_equal: return C::less;
-      case C::greater: return C::less_equal;
-      case C::not_equal: return C::equal;
-      case C::always: return C::never;
-    }
-    MPSHADE_UNREACHABLE("pass::Comparison");
   }
 
   void release_user_variable(int variable) {
@@ -284,7 +225,7 @@ class Emitter {
   }
 
   // ---- one framebuffer statement ----
-  void emit_region(const ir::FramebufferWrite& write, const Condition& condition) {
+  void emit_region(const ir::FramebufferWrite& write, const StencilCondition& condition) {
     SubjectTree tree;
     std::map<int, ir::NodeId> node_of;  // subject index → IR node
     tree.root = flatten_subject(shader_.expressions, write.tree, tree, &node_of);
@@ -493,7 +434,7 @@ class Emitter {
     const SubjectTree* tree = nullptr;
     const std::map<int, ir::NodeId>* node_of = nullptr;
     const pass::SourceOrigin* origin = nullptr;
-    const Condition* condition = nullptr;
+    const StencilCondition* condition = nullptr;
   } region_;
   bool holds_incoming_ = true;
   bool needs_saved_incoming_ = false;
@@ -550,7 +491,7 @@ class Gl12Target final : public Target {
     return "OpenGL 1.2 with the imaging subset: one operation a pass (blend, copy, colour matrix, lookup "
            "table), varying control flow in the stencil bits";
   }
-  TargetCapabilities capabilities() const override { return {gl12_max_varying_nesting, false}; }
+  TargetCapabilities capabilities() const override { return {stencil_max_varying_nesting, false}; }
   bool draws_in_one_pass(const ir::Expressions& expressions, ir::NodeId root) const override {
     return gl12_draws_in_one_pass(expressions, root);
   }

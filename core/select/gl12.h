@@ -44,7 +44,4 @@ std::set<int> variables_worth_saving(const ir::Shader& shader, const SelectionOp
 // gl12 behind the Target interface (target.h): what every tool compiles through.
 const Target& gl12_target();
 
-// Stencil bits available to varying conditionals and loops: 8 minus the executor's coverage bit.
-inline constexpr int gl12_max_varying_nesting = 7;
-
 }  // namespace mpshade::select

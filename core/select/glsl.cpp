@@ -8,24 +8,12 @@
 
 #include "core/select/glsl_partition.h"
 #include "core/select/math_tables.h"
+#include "core/select/stencil_conditions.h"
 #include "core/support/internal_error.h"
 
 namespace mpshade::select {
 
 namespace {
-
-pass::FragmentComparison comparison_of(int channel, pass::Comparison comparison, double value, int parameter_slot) {
-  return {channel, comparison, value, parameter_slot};
-}
-
-pass::FragmentRelation relation_of(const ir::Relation& relation) {
-  pass::FragmentRelation result{
-      comparison_of(relation.channel, relation.comparison, relation.value, relation.parameter_slot), {}};
-  for (const ir::CombinedRelation& more : relation.combined)
-    result.combined.emplace_back(more.connective == ir::Connective::all_of,
-                                 comparison_of(more.channel, more.comparison, more.value, more.parameter_slot));
-  return result;
-}
 
 class ProgramWriter {
  public:
@@ -51,12 +39,12 @@ class ProgramWriter {
         result.emplace_back(pass::FragmentSave{save->variable, save->origin});
       } else if (const auto* conditional = std::get_if<ir::Conditional>(&statement)) {
         check_depth(depth, conditional->origin);
-        result.emplace_back(pass::FragmentIf{relation_of(conditional->relation),
+        result.emplace_back(pass::FragmentIf{fragment_relation(conditional->relation),
                                              block(conditional->then_branch, depth + 1),
                                              block(conditional->else_branch, depth + 1), conditional->origin});
       } else if (const auto* loop = std::get_if<ir::Loop>(&statement)) {
         check_depth(depth, loop->origin);
-        result.emplace_back(pass::FragmentLoop{relation_of(loop->relation), block(loop->body, depth + 1),
+        result.emplace_back(pass::FragmentLoop{fragment_relation(loop->relation), block(loop->body, depth + 1),
                                                loop->max_iterations, loop->origin});
       }
     }
@@ -230,16 +218,21 @@ SelectionResult select_glsl(const ir::Shader& shader, const SelectionOptions& op
   PartitionedProgram partitioned = partition_program(whole.program, limits, context);
   program.passes = std::move(partitioned.passes);
   program.texture_variable_count = partitioned.texture_variables;
+  program.stencil_bits_used = partitioned.stencil_bits_used;
   int shader_passes = 0;
   for (const pass::Pass& p : program.passes) shader_passes += std::holds_alternative<pass::ShaderPass>(p) ? 1 : 0;
   std::string saved;
   for (int reg : partitioned.saved_registers)
     saved += (saved.empty() ? "" : ", ") + shader.variable_names.at(static_cast<std::size_t>(reg));
-  result.explanation = "target " + target_name + ": the whole shader as one fragment program (" + cost + ") has " +
-                       exceeded + "; partitioned into " + std::to_string(program.passes.size()) + " passes (" +
-                       std::to_string(shader_passes) + " fragment programs, " + std::to_string(partitioned.cuts) +
-                       " cut subtrees" + (saved.empty() ? "" : ", variables kept in textures: " + saved) + "):\n" +
-                       partitioned.description + ir::format_shader(expressible);
+  result.explanation =
+      "target " + target_name + ": the whole shader as one fragment program (" + cost + ") has " + exceeded +
+      "; partitioned into " + std::to_string(program.passes.size()) + " passes (" + std::to_string(shader_passes) +
+      " fragment programs, " + std::to_string(partitioned.cuts) + " cut subtrees" +
+      (partitioned.split_control_flow > 0 ? ", " + std::to_string(partitioned.split_control_flow) +
+                                                " varying conditionals and loops split under stencil bits"
+                                          : "") +
+      (saved.empty() ? "" : ", variables kept in textures: " + saved) + "):\n" + partitioned.description +
+      ir::format_shader(expressible);
   return result;
 }
 

@@ -7,6 +7,8 @@
 #include <set>
 
 #include "core/select/selection.h"
+#include "core/select/stencil_conditions.h"
+#include "core/select/target.h"
 #include "core/support/internal_error.h"
 
 namespace mpshade::select {
@@ -19,6 +21,22 @@ using pass::FragmentProgram;
 using pass::FragmentStatement;
 
 // ---- Counting ---------------------------------------------------------------------------------------------
+
+// Every column of `matrix` (an output channel) picks one input channel with coefficient 1.
+bool moves_channels_only(const scene::Matrix4& matrix) {
+  for (int column = 0; column < 4; ++column) {
+    int ones = 0;
+    for (int row = 0; row < 4; ++row) {
+      if (matrix[row][column] == 1) {
+        ++ones;
+      } else if (matrix[row][column] != 0) {
+        return false;
+      }
+    }
+    if (ones != 1) return false;
+  }
+  return true;
+}
 
 int lights_summed(const pass::Lighting& lighting, const ResourceContext& context) {
   if (lighting.selection.lights) return static_cast<int>(lighting.selection.lights->size());
@@ -142,18 +160,29 @@ struct ProgramWalk {
 
 // ---- Partitioning -----------------------------------------------------------------------------------------
 
+using Block = std::vector<FragmentStatement>;
+
 // Which passes a partition makes: a pass starts before each statement marked in `break_before` (and before
 // each statement with cuts, and after each save of a register kept in a texture); each node in `cuts` is
-// evaluated in a pass of its own and saved to a texture variable, and read back where the tree used it.
+// evaluated in a pass of its own and saved to a texture variable, and read back where the tree used it; each
+// varying conditional or loop in `split` runs as passes of its own under a stencil bit (its relation sets the
+// bit, each branch's statements are partitioned as a block of their own, a loop repeats while any pixel is in
+// it), as gl12 runs every one.
 struct Plan {
-  std::vector<bool> break_before;
+  std::map<const Block*, std::set<std::size_t>> break_before;
   std::set<int> cuts;
+  std::set<const FragmentStatement*> split;
+
+  bool breaks_before(const Block& block, std::size_t i) const {
+    auto found = break_before.find(&block);
+    return found != break_before.end() && found->second.count(i) > 0;
+  }
 };
 
 // Registers read and saved by a statement (nested statements included).
 void statement_registers(const FragmentProgram& program, const FragmentStatement& statement, std::set<int>& reads,
                          std::set<int>& saves) {
-  std::function<void(const std::vector<FragmentStatement>&)> block = [&](const auto& statements) {
+  std::function<void(const Block&)> block = [&](const auto& statements) {
     for (const FragmentStatement& s : statements) statement_registers(program, s, reads, saves);
   };
   if (const auto* assign = std::get_if<pass::FragmentAssign>(&statement)) {
@@ -172,95 +201,127 @@ void statement_registers(const FragmentProgram& program, const FragmentStatement
   }
 }
 
+bool is_control_flow(const FragmentStatement& statement) {
+  return std::holds_alternative<pass::FragmentIf>(statement) || std::holds_alternative<pass::FragmentLoop>(statement);
+}
+
+pass::SourceOrigin origin_of(const FragmentStatement& statement) {
+  pass::SourceOrigin origin;
+  std::visit([&](const auto& s) { origin = s.origin; }, statement);
+  return origin;
+}
+
+std::string hex_bits(unsigned bits) {
+  static constexpr char digits[] = "0123456789abcdef";
+  return std::string("0x") + digits[(bits >> 4) & 0xf] + digits[bits & 0xf];
+}
+
+// What an emission did with registers, in program order, for finding the registers that must live in textures:
+// a register held in a fragment program's variables lives for one pass only.
+struct RegisterEvent {
+  enum class Kind { save, read, loop_begin, loop_end } kind;
+  int reg = -1;
+  int pass_serial = -1;  // the pass (numbered as opened) the save or read is in
+};
+
+// The registers some read takes from a different pass than the save it reads (the last save before it in program
+// order). A split loop's body is walked twice, its second iteration's passes counted as other passes: a register
+// read before its save in the body reads the previous iteration's value, which the previous run of the pass held.
+std::set<int> registers_read_across_passes(const std::vector<RegisterEvent>& log) {
+  std::set<int> across;
+  std::map<int, std::pair<int, int>> last_save;  // register → (pass serial, iteration)
+  int iterations = 0;
+  std::function<std::size_t(std::size_t, int)> walk = [&](std::size_t i, int iteration) {
+    while (i < log.size()) {
+      const RegisterEvent& event = log[i];
+      if (event.kind == RegisterEvent::Kind::loop_end) return i + 1;
+      if (event.kind == RegisterEvent::Kind::loop_begin) {
+        const std::size_t after = walk(i + 1, iteration);
+        walk(i + 1, ++iterations);
+        i = after;
+        continue;
+      }
+      const std::pair<int, int> here{event.pass_serial, iteration};
+      if (event.kind == RegisterEvent::Kind::save) {
+        last_save[event.reg] = here;
+      } else if (auto saved = last_save.find(event.reg); saved != last_save.end() && saved->second != here) {
+        across.insert(event.reg);
+      }
+      ++i;
+    }
+    return i;
+  };
+  walk(0, 0);
+  return across;
+}
+
 class Partitioner {
  public:
   Partitioner(const FragmentProgram& program, const ProgramLimits& limits, const ResourceContext& context)
-      : program_(program), limits_(limits), context_(context) {
-    for (std::size_t i = 0; i < program.body.size(); ++i) {
-      std::set<int> reads, saves;
-      statement_registers(program, program.body[i], reads, saves);
-      reads_.push_back(reads);
-      saves_.push_back(saves);
-      nested_saves_.push_back(std::holds_alternative<pass::FragmentSave>(program.body[i]) ? std::set<int>{} : saves);
-    }
-  }
+      : program_(program), limits_(limits), context_(context), target_name_(configured_target_name("glsl", limits)) {}
 
   struct Emission {
     std::vector<pass::Pass> passes;
     std::vector<ProgramResources> resources;  // per ShaderPass, in order
     std::string first_exceeded;               // empty when every pass fits
     int texture_variables = 0;
+    unsigned stencil_bits_used = 0;
+    std::vector<RegisterEvent> log;
     std::string description;
   };
 
-  // The passes `plan` makes for the first `statement_count` statements, with the registers in `textured` kept
-  // in texture variables.
-  Emission emit(const Plan& plan, const std::set<int>& textured, std::size_t statement_count) const {
+  // The passes `plan` makes for the first `statement_count` statements of `block`, with the registers in
+  // `textured` kept in texture variables; `depth` is the split nesting `block` is at (the stencil bits taken).
+  Emission emit(const Plan& plan, const std::set<int>& textured, const Block& block, std::size_t statement_count,
+                int depth = 0) const {
     Emission out;
     EmitState state{out, textured};
-    std::vector<int> segment = segments(plan, textured);
-    for (std::size_t i = 0; i < statement_count; ++i) {
-      if (i > 0 && segment[i] != segment[i - 1]) end_pass(state);
-      const FragmentStatement& statement = program_.body[i];
-      const auto* assign = std::get_if<pass::FragmentAssign>(&statement);
-      if (assign && has_cuts(plan, assign->node)) {
-        emit_cut_statement(state, plan, *assign);
-      } else if (const auto* save = std::get_if<pass::FragmentSave>(&statement);
-                 save && textured.count(save->variable)) {
-        // The framebuffer holds the saved value once the open pass is written.
-        end_pass(state);
-        const int variable = state.register_variable(save->variable);
-        out.passes.emplace_back(pass::CopyTexturePass{variable, save->origin});
-        out.description += "  pass " + std::to_string(out.passes.size() - 1) + ": save FB into texture variable " +
-                           std::to_string(variable) + " (register " + std::to_string(save->variable) +
-                           ", read in a later pass; line " + std::to_string(save->origin.line) + ")\n";
-      } else {
-        state.open_pass();
-        state.current.body.push_back(copy_statement(state, statement, {}, -1));
-      }
-    }
+    state.condition.depth = depth;
+    emit_block(state, plan, block, statement_count);
     end_pass(state);
     out.texture_variables = state.variables_used;
     return out;
   }
+  Emission emit_all(const Plan& plan, const std::set<int>& textured) const {
+    return emit(plan, textured, program_.body, program_.body.size());
+  }
 
-  // Which registers a plan needs in texture variables: those read in a later pass than the one that saved them,
+  // Which registers a plan needs in texture variables: those read in another pass than the one that saved them,
   // found by growing the set until the passes it implies move no further read.
   std::set<int> textured_registers(const Plan& plan, std::set<int> textured = {}) const {
     for (;;) {
-      std::vector<int> segment = segments(plan, textured);
       std::set<int> more = textured;
-      std::map<int, int> last_save_segment;
-      for (std::size_t i = 0; i < program_.body.size(); ++i) {
-        for (int r : reads_[i]) {
-          auto saved = last_save_segment.find(r);
-          if (saved != last_save_segment.end() && saved->second != segment[i]) more.insert(r);
-        }
-        for (int r : saves_[i]) last_save_segment[r] = segment[i];
-      }
+      for (int r : registers_read_across_passes(emit_all(plan, textured).log)) more.insert(r);
       if (more == textured) return textured;
       textured = std::move(more);
     }
   }
 
-  // The greedy partition (glsl_partition.h).
+  // The greedy partition (glsl_partition.h): plan, find the registers that must live in textures and the
+  // conditionals and loops that save one (a save inside a pass cannot reach a texture, so they are split too),
+  // and plan again until neither grows.
   PartitionedProgram greedy() const {
     std::set<int> textured;
+    std::set<const FragmentStatement*> forced_splits;
     Plan plan;
     for (;;) {
-      plan = greedy_plan(textured);
-      std::set<int> needed = textured_registers(plan, textured);
-      if (needed == textured) break;
-      textured = std::move(needed);
+      plan = greedy_plan(textured, forced_splits);
+      const std::set<int> needed = textured_registers(plan, textured);
+      std::set<const FragmentStatement*> forced = forced_splits;
+      control_flow_saving_textured(plan, needed, program_.body, forced);
+      if (needed == textured && forced == forced_splits) break;
+      textured = needed;
+      forced_splits = std::move(forced);
     }
-    Emission emission = emit(plan, textured, program_.body.size());
+    Emission emission = emit_all(plan, textured);
     MPSHADE_ASSERT(emission.first_exceeded.empty(),
                    "the greedy partition left a pass over the limits: " + emission.first_exceeded);
-    check_saves_outside_control_flow(textured);
     PartitionedProgram result;
     result.passes = std::move(emission.passes);
     result.texture_variables = emission.texture_variables;
+    result.stencil_bits_used = emission.stencil_bits_used;
     result.cuts = static_cast<int>(plan.cuts.size());
+    result.split_control_flow = static_cast<int>(plan.split.size());
     result.saved_registers.assign(textured.begin(), textured.end());
     result.description = std::move(emission.description);
     return result;
@@ -269,8 +330,7 @@ class Partitioner {
   // The exhaustive search (optimal_pass_count).
   std::optional<int> optimal(int max_cut_candidates) const {
     for (const FragmentStatement& statement : program_.body)
-      if (std::holds_alternative<pass::FragmentIf>(statement) || std::holds_alternative<pass::FragmentLoop>(statement))
-        return std::nullopt;
+      if (is_control_flow(statement)) return std::nullopt;
     std::vector<int> candidates;
     for (std::size_t i = 0; i < program_.body.size(); ++i)
       if (const auto* assign = std::get_if<pass::FragmentAssign>(&program_.body[i])) {
@@ -285,14 +345,13 @@ class Partitioner {
     std::optional<int> best;
     for (unsigned mask = 0; mask < (1u << choices); ++mask) {
       Plan plan;
-      plan.break_before.assign(program_.body.size(), false);
       for (int c = 0; c < static_cast<int>(candidates.size()); ++c)
         if (mask >> c & 1u) plan.cuts.insert(candidates[static_cast<std::size_t>(c)]);
       for (int b = 0; b < boundaries; ++b)
         if (mask >> (candidates.size() + static_cast<std::size_t>(b)) & 1u)
-          plan.break_before[static_cast<std::size_t>(b + 1)] = true;
+          plan.break_before[&program_.body].insert(static_cast<std::size_t>(b + 1));
       const std::set<int> textured = textured_registers(plan);
-      Emission emission = emit(plan, textured, program_.body.size());
+      Emission emission = emit_all(plan, textured);
       if (!emission.first_exceeded.empty()) continue;
       const int passes = static_cast<int>(emission.passes.size());
       if (!best || passes < *best) best = passes;
@@ -307,13 +366,19 @@ class Partitioner {
     const std::set<int>& textured;
     FragmentProgram current;
     bool open = false;
+    int pass_serial = 0;
     std::string current_lines;
     int variables_used = 0;
     std::vector<int> free_variables;
     std::vector<int> release_after_pass;  // intermediates read by the open pass only
     std::map<int, int> register_variables;
+    StencilCondition condition;  // the pixels the statements being emitted run at
+    int split_loops = 0;         // split loops the statements being emitted are inside
 
-    void open_pass() { open = true; }
+    void open_pass() {
+      if (!open) ++pass_serial;
+      open = true;
+    }
     int new_variable() {
       if (!free_variables.empty()) {
         const int variable = free_variables.back();
@@ -322,10 +387,12 @@ class Partitioner {
       }
       return variables_used++;
     }
+    // A register's texture variable lives to the program's end. Inside a split loop it is a fresh one: a variable
+    // an intermediate of the body had (and released) is written again by the body's next iteration.
     int register_variable(int reg) {
       auto found = register_variables.find(reg);
       if (found != register_variables.end()) return found->second;
-      return register_variables[reg] = new_variable();
+      return register_variables[reg] = split_loops > 0 ? variables_used++ : new_variable();
     }
   };
 
@@ -351,24 +418,125 @@ class Partitioner {
     return true;
   }
 
-  // The pass (segment) number of each statement: a new one before each marked statement, each statement with
-  // cuts (its pieces end the open pass) and after each save of a register kept in a texture.
-  std::vector<int> segments(const Plan& plan, const std::set<int>& textured) const {
-    std::vector<int> segment(program_.body.size(), 0);
-    int current = 0;
-    for (std::size_t i = 0; i < program_.body.size(); ++i) {
-      bool starts = i > 0 && i < plan.break_before.size() && plan.break_before[i];
-      if (const auto* assign = std::get_if<pass::FragmentAssign>(&program_.body[i]);
-          assign && has_cuts(plan, assign->node))
-        starts = starts || i > 0;
-      if (i > 0)
-        if (const auto* save = std::get_if<pass::FragmentSave>(&program_.body[i - 1]);
-            save && textured.count(save->variable))
-          starts = true;
-      if (starts) ++current;
-      segment[i] = current;
+  void emit_block(EmitState& state, const Plan& plan, const Block& block, std::size_t statement_count) const {
+    for (std::size_t i = 0; i < statement_count; ++i) {
+      if (plan.breaks_before(block, i)) end_pass(state);
+      const FragmentStatement& statement = block[i];
+      const auto* assign = std::get_if<pass::FragmentAssign>(&statement);
+      const auto* save = std::get_if<pass::FragmentSave>(&statement);
+      if (plan.split.count(&statement)) {
+        emit_split(state, plan, statement);
+      } else if (assign && has_cuts(plan, assign->node)) {
+        emit_cut_statement(state, plan, *assign);
+      } else if (save && state.textured.count(save->variable)) {
+        // The framebuffer holds the saved value once the open pass is written; the statements after the save
+        // open a new pass.
+        end_pass(state);
+        const int variable = state.register_variable(save->variable);
+        state.out.passes.emplace_back(pass::CopyTexturePass{variable, save->origin});
+        state.out.description += "  pass " + std::to_string(state.out.passes.size() - 1) +
+                                 ": save FB into texture variable " + std::to_string(variable) + " (register " +
+                                 std::to_string(save->variable) + ", read in a later pass; line " +
+                                 std::to_string(save->origin.line) + ")\n";
+      } else {
+        state.open_pass();
+        state.current.body.push_back(copy_statement(state, statement, {}, -1));
+      }
     }
-    return segment;
+  }
+
+  // A varying conditional or loop as passes of its own (Plan::split), its bit the next free one under the
+  // stencil condition it runs at.
+  void emit_split(EmitState& state, const Plan& plan, const FragmentStatement& statement) const {
+    end_pass(state);
+    const pass::SourceOrigin origin = origin_of(statement);
+    const unsigned bit = nesting_bit(state.condition, origin, target_name_);
+    state.out.stencil_bits_used |= bit | coverage_stencil_bit;
+    const StencilCondition outside = state.condition;
+    const std::string line = std::to_string(origin.line);
+    if (const auto* branch = std::get_if<pass::FragmentIf>(&statement)) {
+      emit_relation(state, branch->relation, bit, origin, "the varying conditional of line " + line);
+      state.condition = outside.where_set(bit);
+      emit_block(state, plan, branch->then_branch, branch->then_branch.size());
+      end_pass(state);
+      if (!branch->else_branch.empty()) {
+        state.condition = outside.where_clear(bit);
+        emit_block(state, plan, branch->else_branch, branch->else_branch.size());
+        end_pass(state);
+      }
+    } else {
+      const auto& loop = std::get<pass::FragmentLoop>(statement);
+      const int start = static_cast<int>(state.out.passes.size());
+      state.out.log.push_back({RegisterEvent::Kind::loop_begin});
+      emit_relation(state, loop.relation, bit, origin, "the varying loop of line " + line);
+      state.condition = outside.where_set(bit);
+      ++state.split_loops;
+      emit_block(state, plan, loop.body, loop.body.size());
+      end_pass(state);
+      --state.split_loops;
+      pass::PassState counting;
+      counting.stencil = test_only(state.condition);
+      state.out.passes.emplace_back(pass::QueryPass{counting, start, loop.max_iterations, origin});
+      state.out.description += "  pass " + std::to_string(state.out.passes.size() - 1) + ": back to pass " +
+                               std::to_string(start) + " while a pixel has stencil bit " + hex_bits(bit) +
+                               " (the loop of line " + line + ", at most " + std::to_string(loop.max_iterations) +
+                               " times)\n";
+      state.out.log.push_back({RegisterEvent::Kind::loop_end});
+    }
+    state.condition = outside;
+  }
+
+  // Clears `bit` and sets it where `relation` holds of FB, at the pixels of the state's condition: one pass per
+  // test (stencil_conditions.h), each a fragment program that moves FB[channel] − value + ½ into alpha for the
+  // alpha test against ½ (the shift keeps the reference inside [0, 1], where glAlphaFunc clamps it), writing no
+  // colour and inverting the bit where the test passes.
+  void emit_relation(EmitState& state, const pass::FragmentRelation& relation, unsigned bit,
+                     const pass::SourceOrigin& origin, const std::string& what) const {
+    state.out.passes.emplace_back(pass::ClearPass{bit, origin});
+    state.out.description += "  pass " + std::to_string(state.out.passes.size() - 1) + ": clear stencil bit " +
+                             hex_bits(bit) + " (" + what + ")\n";
+    for (const RelationTest& test : relation_tests(relation, state.condition, bit)) {
+      pass::ShaderPass shader{relation_program(test.comparison), {}, origin};
+      shader.state.depth = {true, pass::Comparison::equal, false};
+      shader.state.mask = {false, false, false, false};
+      shader.state.alpha_test = {true, test.comparison.comparison, 0.5};
+      shader.state.stencil = test.stencil;
+      const ProgramResources resources = measure_program(shader.program, context_);
+      MPSHADE_ASSERT(exceeded_limit(resources, limits_).empty(), "a relation's pass over the limits was split");
+      state.out.resources.push_back(resources);
+      state.out.passes.emplace_back(std::move(shader));
+      state.out.description += "  pass " + std::to_string(state.out.passes.size() - 1) + ": stencil bit " +
+                               hex_bits(bit) + " where its relation holds (" + what + "; instructions " +
+                               std::to_string(resources.instructions) + ", textures " +
+                               std::to_string(resources.textures) + ")\n";
+    }
+  }
+
+  // FB.alpha = FB[channel] − value + ½ (the value a constant, or a hidden parameter's alpha).
+  static FragmentProgram relation_program(const pass::FragmentComparison& comparison) {
+    FragmentProgram program;
+    auto add = [&](FragmentNode node) {
+      program.nodes.push_back(std::move(node));
+      return static_cast<int>(program.nodes.size() - 1);
+    };
+    FragmentNode framebuffer;
+    framebuffer.operation = FragmentOperation::framebuffer;
+    FragmentNode shift;
+    shift.operation = FragmentOperation::transform;
+    shift.operands = {add(std::move(framebuffer)), -1};
+    for (int row = 0; row < 4; ++row) shift.matrix[row][3] = row == comparison.channel ? 1 : 0;
+    shift.bias = {0, 0, 0, 0.5 - (comparison.parameter_slot >= 0 ? 0 : comparison.value)};
+    int value = add(std::move(shift));
+    if (comparison.parameter_slot >= 0) {
+      FragmentNode parameter;
+      parameter.source = pass::ConstantColour{{0, 0, 0, 0}, comparison.parameter_slot};
+      FragmentNode minus;
+      minus.operation = FragmentOperation::subtract;
+      minus.operands = {value, add(std::move(parameter))};
+      value = add(std::move(minus));
+    }
+    program.body.emplace_back(pass::FragmentAssign{value, {}});
+    return program;
   }
 
   // Copies the tree at `k` into the open pass's program: cut nodes and registers kept in textures become
@@ -385,8 +553,10 @@ class Partitioner {
     const FragmentNode& node = program_.nodes[static_cast<std::size_t>(k)];
     if (node.operation == FragmentOperation::framebuffer && framebuffer_variable >= 0)
       return restore(framebuffer_variable);
-    if (node.operation == FragmentOperation::variable && state.textured.count(node.index))
-      return restore(state.register_variable(node.index));
+    if (node.operation == FragmentOperation::variable) {
+      if (state.textured.count(node.index)) return restore(state.register_variable(node.index));
+      state.out.log.push_back({RegisterEvent::Kind::read, node.index, state.pass_serial});
+    }
     FragmentNode copy = node;
     for (int& operand : copy.operands)
       if (operand >= 0) operand = copy_tree(state, operand, cut_variables, framebuffer_variable);
@@ -396,17 +566,19 @@ class Partitioner {
 
   FragmentStatement copy_statement(EmitState& state, const FragmentStatement& statement,
                                    const std::map<int, int>& cut_variables, int framebuffer_variable) const {
-    auto block = [&](const std::vector<FragmentStatement>& statements) {
-      std::vector<FragmentStatement> out;
+    auto block = [&](const Block& statements) {
+      Block out;
       for (const FragmentStatement& s : statements) out.push_back(copy_statement(state, s, {}, -1));
       return out;
     };
-    pass::SourceOrigin origin;
-    std::visit([&](const auto& s) { origin = s.origin; }, statement);
+    const pass::SourceOrigin origin = origin_of(statement);
     state.current_lines += (state.current_lines.empty() ? "" : ", ") + std::to_string(origin.line);
     if (const auto* assign = std::get_if<pass::FragmentAssign>(&statement))
       return pass::FragmentAssign{copy_tree(state, assign->node, cut_variables, framebuffer_variable), assign->origin};
-    if (const auto* save = std::get_if<pass::FragmentSave>(&statement)) return *save;
+    if (const auto* save = std::get_if<pass::FragmentSave>(&statement)) {
+      state.out.log.push_back({RegisterEvent::Kind::save, save->variable, state.pass_serial});
+      return *save;
+    }
     if (const auto* branch = std::get_if<pass::FragmentIf>(&statement))
       return pass::FragmentIf{branch->relation, block(branch->then_branch), block(branch->else_branch), branch->origin};
     const auto& loop = std::get<pass::FragmentLoop>(statement);
@@ -431,11 +603,17 @@ class Partitioner {
     pass::ShaderPass shader{std::move(finished), {}, {}};
     std::visit([&](const auto& first) { shader.origin = first.origin; }, shader.program.body.front());
     shader.state.depth = {true, pass::Comparison::equal, false};
+    std::string where;
+    if (state.condition.depth > 0) {
+      shader.state.stencil = test_only(state.condition);
+      where = ", where the stencil is " + hex_bits(state.condition.reference & ~coverage_stencil_bit) + " under " +
+              hex_bits(state.condition.mask & ~coverage_stencil_bit);
+    }
     state.out.description += "  pass " + std::to_string(state.out.passes.size()) + ": fragment program of line" +
                              (lines.find(',') == std::string::npos ? " " : "s ") + lines + " (instructions " +
                              std::to_string(resources.instructions) + ", textures " +
                              std::to_string(resources.textures) + ", temporaries " +
-                             std::to_string(resources.temporaries) + ")\n";
+                             std::to_string(resources.temporaries) + where + ")\n";
     state.out.passes.emplace_back(std::move(shader));
   }
 
@@ -592,52 +770,92 @@ class Partitioner {
     return !(node.operation == FragmentOperation::source && std::holds_alternative<pass::ConstantColour>(node.source));
   }
 
-  Plan greedy_plan(const std::set<int>& textured) const {
+  // Plans `program_`: statements packed into passes in order, a statement that does not fit a pass alone cut
+  // (RDS's rule, cut_tree) or, a varying conditional or loop, split; `forced_splits` are split whatever they cost.
+  Plan greedy_plan(const std::set<int>& textured, const std::set<const FragmentStatement*>& forced_splits) const {
     Plan plan;
-    plan.break_before.assign(program_.body.size(), false);
-    for (std::size_t i = 0; i < program_.body.size(); ++i) {
-      if (emit(plan, textured, i + 1).first_exceeded.empty()) continue;
-      if (i > 0 && !plan.break_before[i]) {
-        plan.break_before[i] = true;
-        if (emit(plan, textured, i + 1).first_exceeded.empty()) continue;
-      }
-      const FragmentStatement& statement = program_.body[i];
-      const auto* assign = std::get_if<pass::FragmentAssign>(&statement);
-      if (!assign) {
-        pass::SourceOrigin origin;
-        std::visit([&](const auto& s) { origin = s.origin; }, statement);
-        const std::string exceeded = emit(plan, textured, i + 1).first_exceeded;
-        throw SelectionError(origin,
-                             std::string("target glsl: this varying ") +
-                                 (std::holds_alternative<pass::FragmentLoop>(statement) ? "loop" : "conditional") +
-                                 " needs, with its whole body, " + exceeded +
-                                 "; a conditional or loop is not split across passes: shorten its body or "
-                                 "raise --limits");
-      }
-      cut_tree(*assign, textured, plan.cuts);
-      const std::string exceeded = emit(plan, textured, i + 1).first_exceeded;
-      MPSHADE_ASSERT(exceeded.empty(), "a cut statement still over the limits: " + exceeded);
-    }
+    plan_block(plan, program_.body, textured, forced_splits, 0);
     return plan;
   }
 
-  void check_saves_outside_control_flow(const std::set<int>& textured) const {
-    for (std::size_t i = 0; i < program_.body.size(); ++i)
-      for (int r : nested_saves_[i])
-        if (textured.count(r)) {
-          pass::SourceOrigin origin;
-          std::visit([&](const auto& s) { origin = s.origin; }, program_.body[i]);
-          throw SelectionError(origin,
-                               "target glsl: a variable set inside this varying conditional or loop is "
-                               "read in a later pass of the partition, which cannot save it from inside "
-                               "the branch: raise --limits");
+  void plan_block(Plan& plan, const Block& block, const std::set<int>& textured,
+                  const std::set<const FragmentStatement*>& forced_splits, int depth) const {
+    auto fits = [&](std::size_t count) { return emit(plan, textured, block, count, depth).first_exceeded.empty(); };
+    for (std::size_t i = 0; i < block.size(); ++i) {
+      const FragmentStatement& statement = block[i];
+      if (is_control_flow(statement) && forced_splits.count(&statement)) {
+        split(plan, statement, textured, forced_splits, depth);
+        continue;
+      }
+      if (fits(i + 1)) continue;
+      if (i > 0 && !plan.breaks_before(block, i)) {
+        plan.break_before[&block].insert(i);
+        if (fits(i + 1)) continue;
+      }
+      if (const auto* assign = std::get_if<pass::FragmentAssign>(&statement)) {
+        cut_tree(*assign, textured, plan.cuts);
+      } else if (is_control_flow(statement)) {
+        split(plan, statement, textured, forced_splits, depth);
+      } else {
+        throw SelectionError(origin_of(statement), "target " + target_name_ + ": saving FB here needs, alone, " +
+                                                       emit(plan, textured, block, i + 1, depth).first_exceeded +
+                                                       ": raise --limits");
+      }
+      const std::string exceeded = emit(plan, textured, block, i + 1, depth).first_exceeded;
+      MPSHADE_ASSERT(exceeded.empty(), "a cut or split statement still over the limits: " + exceeded);
+    }
+  }
+
+  void split(Plan& plan, const FragmentStatement& statement, const std::set<int>& textured,
+             const std::set<const FragmentStatement*>& forced_splits, int depth) const {
+    const auto* branch = std::get_if<pass::FragmentIf>(&statement);
+    const pass::FragmentRelation& relation =
+        branch ? branch->relation : std::get<pass::FragmentLoop>(statement).relation;
+    const pass::SourceOrigin origin = origin_of(statement);
+    // Each of the relation's tests costs the same pass (relation_program): each must fit.
+    for (const RelationTest& test : relation_tests(relation, {}, 1))
+      if (const std::string exceeded =
+              exceeded_limit(measure_program(relation_program(test.comparison), context_), limits_);
+          !exceeded.empty())
+        throw SelectionError(origin, "target " + target_name_ + ": the relation of the varying " +
+                                         (branch ? "conditional" : "loop") + " of line " + std::to_string(origin.line) +
+                                         ", as the pass that sets its stencil bit, needs " + exceeded +
+                                         ": raise --limits");
+    plan.split.insert(&statement);
+    if (branch) {
+      plan_block(plan, branch->then_branch, textured, forced_splits, depth + 1);
+      plan_block(plan, branch->else_branch, textured, forced_splits, depth + 1);
+    } else {
+      plan_block(plan, std::get<pass::FragmentLoop>(statement).body, textured, forced_splits, depth + 1);
+    }
+  }
+
+  // Adds to `forced` each varying conditional or loop that `plan` keeps inside one pass but that saves a register
+  // kept in a texture: the save must be a pass of its own (CopyTexturePass), so the statement must be split.
+  void control_flow_saving_textured(const Plan& plan, const std::set<int>& textured, const Block& block,
+                                    std::set<const FragmentStatement*>& forced) const {
+    for (const FragmentStatement& statement : block) {
+      if (!is_control_flow(statement)) continue;
+      if (plan.split.count(&statement)) {
+        if (const auto* branch = std::get_if<pass::FragmentIf>(&statement)) {
+          control_flow_saving_textured(plan, textured, branch->then_branch, forced);
+          control_flow_saving_textured(plan, textured, branch->else_branch, forced);
+        } else {
+          control_flow_saving_textured(plan, textured, std::get<pass::FragmentLoop>(statement).body, forced);
         }
+        continue;
+      }
+      std::set<int> reads, saves;
+      statement_registers(program_, statement, reads, saves);
+      for (int r : saves)
+        if (textured.count(r)) forced.insert(&statement);
+    }
   }
 
   const FragmentProgram& program_;
   const ProgramLimits& limits_;
   const ResourceContext& context_;
-  std::vector<std::set<int>> reads_, saves_, nested_saves_;
+  const std::string target_name_;
 };
 
 // A lighting term over several lights that alone exceeds the instruction limit becomes the sum of its lights'
@@ -714,7 +932,10 @@ int node_instructions(const pass::FragmentNode& node, const ResourceContext& con
     case FragmentOperation::variable:
     case FragmentOperation::clamp: return 0;
     case FragmentOperation::lookup: return 5;
-    case FragmentOperation::transform: return node.bias == pass::Colour{0, 0, 0, 0} ? 4 : 5;
+    case FragmentOperation::transform:
+      // A matrix that only moves channels is a swizzle of the operand: one MOV, or one ADD with the bias.
+      if (moves_channels_only(node.matrix)) return 1;
+      return node.bias == pass::Colour{0, 0, 0, 0} ? 4 : 5;
     default: return 1;
   }
 }

@@ -40,9 +40,12 @@ ProgramResources measure_program(const pass::FragmentProgram& program, const Res
 std::string exceeded_limit(const ProgramResources& resources, const ProgramLimits& limits);
 
 struct PartitionedProgram {
-  std::vector<pass::Pass> passes;  // ShaderPasses, and the CopyTexturePasses that save their results
+  std::vector<pass::Pass> passes;  // ShaderPasses, the CopyTexturePasses that save their results, and for split
+                                   // control flow the ClearPasses and QueryPasses of its stencil bits
   int texture_variables = 0;
   int cuts = 0;                      // subtrees evaluated in passes of their own
+  int split_control_flow = 0;        // varying conditionals and loops run as passes under a stencil bit
+  unsigned stencil_bits_used = 0;    // their bits, and the coverage bit (pass::PassProgram::stencil_bits_used)
   std::vector<int> saved_registers;  // registers kept in texture variables across passes
   std::string description;           // for --explain: every pass, what it computes and what it costs
 };
@@ -50,10 +53,13 @@ struct PartitionedProgram {
 // `program` (one pass's worth, as select_glsl writes it) as passes that each fit `limits`: statements are packed
 // greedily into passes in order; a statement that does not fit a pass alone has subtrees cut bottom-up (RDS's
 // rule: at a node over the budget, its costliest operands become passes of their own, saved to texture variables
-// and read back window-aligned); a register read in a later pass than its save is saved to a texture variable.
-// Throws SelectionError, naming the statement's line and the limit, for a node that alone exceeds a limit (a
-// lighting term with too many lights, an operation needing more texture units than there are) and for a varying
-// conditional or loop that does not fit one pass (control flow is not split across passes).
+// and read back window-aligned); a varying conditional or loop that does not fit one pass (or that saves a
+// register a later pass reads) is split as gl12 runs it: its relation sets a stencil bit, its branches (or body)
+// are partitioned in turn as passes under that bit, and a loop repeats while an occlusion query counts a pixel
+// still in it; a register read in another pass than its save is saved to a texture variable. Throws
+// SelectionError, naming the statement's line and the limit, for a node that alone exceeds a limit (a lighting
+// term with too many lights, an operation needing more texture units than there are), for a relation whose pass
+// exceeds one, and for split control flow nested deeper than the 7 stencil bits.
 PartitionedProgram partition_program(const pass::FragmentProgram& program, const ProgramLimits& limits,
                                      const ResourceContext& context);
 

@@ -158,15 +158,23 @@ pass::PassProgram partitioned(const pass::FragmentProgram& program, const Progra
   pass::PassProgram result;
   result.passes = std::move(parts.passes);
   result.texture_variable_count = parts.texture_variables;
+  result.stencil_bits_used = parts.stencil_bits_used;
   return result;
 }
 
-std::string kinds(const pass::PassProgram& program) {  // S: a fragment program, C: a save to a texture
+// S: a fragment program, C: a save to a texture, K: a stencil clear, R: a relation's fragment program (it writes
+// no colour), Q: a loop's occlusion query.
+std::string kinds(const pass::PassProgram& program) {
   std::string text;
-  for (const pass::Pass& p : program.passes)
-    text += std::holds_alternative<pass::ShaderPass>(p)        ? "S"
-            : std::holds_alternative<pass::CopyTexturePass>(p) ? "C"
+  for (const pass::Pass& p : program.passes) {
+    if (const auto* shader = std::get_if<pass::ShaderPass>(&p))
+      text += shader->state.mask == pass::ChannelMask{false, false, false, false} ? "R" : "S";
+    else
+      text += std::holds_alternative<pass::CopyTexturePass>(p) ? "C"
+              : std::holds_alternative<pass::ClearPass>(p)     ? "K"
+              : std::holds_alternative<pass::QueryPass>(p)     ? "Q"
                                                                : "?";
+  }
   return text;
 }
 
@@ -281,21 +289,6 @@ TEST(GlslLimits, ANodeThatAloneExceedsALimitIsAnErrorNamingItsLine) {
   EXPECT_THROW(select_glsl(three_textures(), {}, {0, 1, 0}), SelectionError);
 }
 
-TEST(GlslLimits, AConditionalThatDoesNotFitIsAnError) {
-  ir::ShaderBuilder b(false);
-  b.assign_framebuffer(b.texture("ramp"), line(1));
-  b.begin_if({0, pass::Comparison::greater, 0.5, -1}, line(2));
-  b.assign_framebuffer(b.multiply(b.texture("checker"), b.texture("grid")), line(3));
-  b.end_if();
-  try {
-    select_glsl(b.finish(), {}, {0, 2, 0});
-    ADD_FAILURE() << "no error";
-  } catch (const SelectionError& error) {
-    EXPECT_EQ(error.origin().line, 2);
-    EXPECT_NE(std::string(error.what()).find("not split across passes"), std::string::npos) << error.what();
-  }
-}
-
 // A 16 × 16 quad, fp32 or rgba8.
 scene::Scene quad_scene() {
   scene::Scene scene;
@@ -368,6 +361,147 @@ TEST(GlslLimits, ALightingTermSplitPerLightRendersAsTheWholeTerm) {
   const auto split = simulate(scene, parts.program, reference::SimulationMode::exact, Precision::fp32);
   for (std::size_t p = 0; p < whole.size(); ++p)
     for (std::size_t c = 0; c < 4; ++c) EXPECT_NEAR(whole[p][c], split[p][c], 1e-12) << p << " " << c;
+}
+
+// isl+: FB = ramp; if (FB.r > 0.5) FB = checker · grid; else FB = FB · noise. Under textures=2 the conditional
+// cannot be one pass (the framebuffer copy and three images), each branch can.
+ir::Shader conditional_over_three_images() {
+  ir::ShaderBuilder b(false);
+  b.assign_framebuffer(b.texture("ramp"), line(1));
+  b.begin_if({0, pass::Comparison::greater, 0.5, -1}, line(2));
+  b.assign_framebuffer(b.multiply(b.texture("checker"), b.texture("grid")), line(3));
+  b.begin_else();
+  b.assign_framebuffer(b.multiply(b.framebuffer(), b.texture("noise")), line(5));
+  b.end_if();
+  return b.finish();
+}
+
+// Every pixel of two images the same, channel by channel.
+void expect_same_pixels(const std::vector<std::array<double, 4>>& a, const std::vector<std::array<double, 4>>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t p = 0; p < a.size(); ++p)
+    for (std::size_t c = 0; c < 4; ++c) ASSERT_EQ(a[p][c], b[p][c]) << "pixel " << p << " channel " << c;
+}
+void expect_same_pixels(const std::vector<gl::Rgba>& a, const std::vector<gl::Rgba>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t p = 0; p < a.size(); ++p) {
+    ASSERT_EQ(a[p].r, b[p].r) << "pixel " << p;
+    ASSERT_EQ(a[p].g, b[p].g) << "pixel " << p;
+    ASSERT_EQ(a[p].b, b[p].b) << "pixel " << p;
+    ASSERT_EQ(a[p].a, b[p].a) << "pixel " << p;
+  }
+}
+
+// The split program renders as the one-pass program: in exact simulation nothing rounds, and at fp32 on GL every
+// value a split stores is the binary32 register value the one-pass program held, and the relation compares the
+// same value (FB.r − v + ½ against ½ flips only for a value within rounding of v, and the ramp at the 16 pixel
+// centres reads about (i + ½)/16, none near 0.25, 0.5 or 0.75), so the images are bit-identical.
+void expect_renders_as_one_pass(const pass::PassProgram& one, const pass::PassProgram& split) {
+  const scene::Scene scene = quad_scene();
+  expect_same_pixels(simulate(scene, one, reference::SimulationMode::exact, Precision::fp32),
+                     simulate(scene, split, reference::SimulationMode::exact, Precision::fp32));
+  expect_same_pixels(run_on_gl(scene, one, Precision::fp32), run_on_gl(scene, split, Precision::fp32));
+}
+
+TEST(GlslLimits, AConditionalThatDoesNotFitIsSplitUnderAStencilBit) {
+  const ir::Shader shader = conditional_over_three_images();
+  const SelectionResult one = select_glsl(shader, {});
+  const SelectionResult split = select_glsl(shader, {}, {0, 2, 0});
+  // ramp's pass; clear bit 0; the relation's pass; the then branch where the bit is set, the else where clear.
+  ASSERT_EQ(kinds(split.program), "SKRSS") << pass::format_pass_program(split.program) << split.explanation;
+  EXPECT_EQ(split.program.stencil_bits_used, 0x81u);
+  const auto& relation = std::get<pass::ShaderPass>(split.program.passes[2]);
+  EXPECT_EQ(relation.state.alpha_test.comparison, pass::Comparison::greater);
+  EXPECT_EQ(relation.state.stencil.on_pass, pass::StencilOperation::invert);
+  EXPECT_EQ(std::get<pass::ShaderPass>(split.program.passes[3]).state.stencil.reference, 0x81u);
+  EXPECT_EQ(std::get<pass::ShaderPass>(split.program.passes[4]).state.stencil.reference, 0x80u);
+  EXPECT_EQ(std::get<pass::ShaderPass>(split.program.passes[4]).state.stencil.read_mask, 0x81u);
+  for (const pass::Pass& p : split.program.passes) {
+    if (const auto* shader_pass = std::get_if<pass::ShaderPass>(&p)) {
+      EXPECT_EQ(exceeded_limit(measure_program(shader_pass->program, {}), {0, 2, 0}), "");
+    }
+  }
+  EXPECT_NE(split.explanation.find("1 varying conditionals and loops split"), std::string::npos) << split.explanation;
+  expect_renders_as_one_pass(one.program, split.program);
+}
+
+// isl+: FB = ramp; while (FB.r < 0.75) FB = FB + 0.125 (at most 16 times). Under instructions=2 the loop cannot be
+// one pass (its relation, the add and the framebuffer read are 3), its body can (2), and so can its relation's pass
+// (the framebuffer read and the channel move: 2).
+ir::Shader counting_loop() {
+  ir::ShaderBuilder b(false);
+  b.assign_framebuffer(b.texture("ramp"), line(1));
+  b.begin_while({0, pass::Comparison::less, 0.75, -1}, 16, line(2));
+  b.assign_framebuffer(b.add(b.framebuffer(), b.constant({0.125, 0.125, 0.125, 0.125})), line(3));
+  b.end_while();
+  return b.finish();
+}
+
+TEST(GlslLimits, ALoopThatDoesNotFitRepeatsItsPassesWhileAPixelIsInIt) {
+  const ir::Shader shader = counting_loop();
+  const SelectionResult one = select_glsl(shader, {});
+  const SelectionResult split = select_glsl(shader, {}, {2, 0, 0});
+  ASSERT_EQ(kinds(split.program), "SKRSQ") << pass::format_pass_program(split.program) << split.explanation;
+  const auto& query = std::get<pass::QueryPass>(split.program.passes[4]);
+  EXPECT_EQ(query.jump_to, 1);  // back to the clear: the relation is evaluated again before each iteration
+  EXPECT_EQ(query.max_iterations, 16);
+  EXPECT_EQ(query.state.stencil.reference, 0x81u);
+  // The ramp is linear between its texel centres, so column 0's pixels read s = 1/32 exactly; r climbs by 1/8
+  // until it is ≥ 0.75: 6 steps, to 25/32.
+  expect_renders_as_one_pass(one.program, split.program);
+  const auto pixels = simulate(quad_scene(), split.program, reference::SimulationMode::exact, Precision::fp32);
+  EXPECT_DOUBLE_EQ(pixels[0][0], 1.0 / 32 + 6 * 0.125);
+}
+
+// FB = ramp; v = FB; while (FB.r < 0.75) { FB = v + 0.125; v = FB; } as a fragment program (the IR would redraw v,
+// a texture read, rather than keep it). Under instructions=2 the loop is split; v, saved before it and in each
+// iteration's last pass, is read in the body's first, so it lives in one texture variable across the passes and
+// the iterations.
+TEST(GlslLimits, ARegisterCarriedAcrossASplitLoopLivesInATexture) {
+  ProgramBuilder b;
+  b.assign(b.texture("ramp"), 1);
+  b.save(0, 2);
+  pass::FragmentLoop loop{{{0, pass::Comparison::less, 0.75, -1}, {}}, {}, 16, line(3)};
+  loop.body.emplace_back(
+      pass::FragmentAssign{b.operation(FragmentOperation::add, b.reg(0), b.constant(0.125)), line(4)});
+  loop.body.emplace_back(pass::FragmentSave{0, line(5)});
+  b.program.body.emplace_back(std::move(loop));
+  const pass::PassProgram split = partitioned(b.program, {2, 0, 0});
+  // ramp and its save; clear, relation; the body's sum and its save; the query.
+  ASSERT_EQ(kinds(split), "SCKRSCQ") << pass::format_pass_program(split);
+  EXPECT_EQ(std::get<pass::CopyTexturePass>(split.passes[1]).texture_variable,
+            std::get<pass::CopyTexturePass>(split.passes[5]).texture_variable);
+  expect_renders_as_one_pass(one_pass(b.program), split);
+}
+
+TEST(GlslLimits, NestedSplitConditionalsTakeABitALevel) {
+  // if (FB.r > 0.25) { if (FB.r < 0.75) FB = checker · grid; } under textures=2: both levels are split, the
+  // inner one's passes under bits 0 and 1.
+  ir::ShaderBuilder b(false);
+  b.assign_framebuffer(b.texture("ramp"), line(1));
+  b.begin_if({0, pass::Comparison::greater, 0.25, -1}, line(2));
+  b.begin_if({0, pass::Comparison::less, 0.75, -1}, line(3));
+  b.assign_framebuffer(b.multiply(b.texture("checker"), b.texture("grid")), line(4));
+  b.end_if();
+  b.end_if();
+  const ir::Shader shader = b.finish();
+  const SelectionResult split = select_glsl(shader, {}, {0, 2, 0});
+  ASSERT_EQ(kinds(split.program), "SKRKRS") << pass::format_pass_program(split.program) << split.explanation;
+  EXPECT_EQ(split.program.stencil_bits_used, 0x83u);
+  EXPECT_EQ(std::get<pass::ShaderPass>(split.program.passes[5]).state.stencil.reference, 0x83u);
+  expect_renders_as_one_pass(select_glsl(shader, {}).program, split.program);
+}
+
+TEST(GlslLimits, ARelationThatDoesNotFitAPassIsAnErrorNamingItsLine) {
+  // instructions=1: the relation's pass needs the framebuffer read and the channel move.
+  try {
+    select_glsl(counting_loop(), {}, {1, 0, 0});
+    ADD_FAILURE() << "no error";
+  } catch (const SelectionError& error) {
+    EXPECT_EQ(error.origin().line, 2);
+    EXPECT_NE(std::string(error.what()).find("the relation of the varying loop of line 2"), std::string::npos)
+        << error.what();
+  }
 }
 
 }  // namespace

@@ -166,14 +166,17 @@ TEST(LowerAst, ParametersThatShapeThePassListAreListed) {
   EXPECT_TRUE(constant_only.lowered->fixed_parameter_uses.empty());  // a hidden parameter covers it
 }
 
-TEST(LowerAst, ParameterRelationBiasIsAHiddenParameter) {
+TEST(LowerAst, ParameterRelationValueIsAHiddenParameter) {
   Compiled c = compile("surface s(parameter float t = .3) { FB = texture(\"noise\"); if (FB[0] > t * 2) FB = 0; }");
   ASSERT_TRUE(c.lowered) << c.errors;
   ASSERT_EQ(c.lowered->hidden_parameters.size(), 1u);
-  EXPECT_DOUBLE_EQ(c.lowered->hidden_parameter_values()[0][3], 0.5 - 0.6);
-  EXPECT_DOUBLE_EQ(c.lowered->hidden_parameter_values({{"t", lang::Value::of_float(.1)}})[0][3], 0.5 - 0.2);
-  const auto& relation = std::get<pass::CopyPass>(program_of(c).passes[2]);
-  EXPECT_EQ(std::get<pass::ColourMatrix>(relation.operation).bias_parameter_slot, 0);
+  // The hidden parameter is the relation's value, t · 2, whatever the target; gl12's relation pass shifts by
+  // ½ − it (its bias ½ minus the parameter).
+  EXPECT_DOUBLE_EQ(c.lowered->hidden_parameter_values()[0][3], 0.6);
+  EXPECT_DOUBLE_EQ(c.lowered->hidden_parameter_values({{"t", lang::Value::of_float(.1)}})[0][3], 0.2);
+  const auto& relation = std::get<pass::ColourMatrix>(std::get<pass::CopyPass>(program_of(c).passes[2]).operation);
+  EXPECT_EQ(relation.bias_parameter_slot, 0);
+  EXPECT_EQ(relation.bias, (pass::Colour{0, 0, 0, 0.5}));
 }
 
 TEST(LowerAst, ChannelMaskWritesOnlyItsChannels) {
