@@ -97,8 +97,9 @@ Command add_perf_passcount_command(CLI::App& perf) {
   auto options = std::make_shared<PasscountOptions>();
   CLI::App* app = perf.add_subcommand("passcount", "Fail when a corpus test's pass count rises above the baseline");
   app->footer(
-      "Compiles every test of the corpus at rgba8, fp16 and fp32 for every target (compile only, no OpenGL)\n"
-      "and compares each pass count with the baseline, one line 'TEST TARGET PRECISION PASSES' per count.\n"
+      "Compiles every test of the corpus at rgba8, fp16 and fp32 for every target, and for glsl under\n"
+      "--limits instructions=20,textures=2,temporaries=4 (compile only, no OpenGL), and compares each pass\n"
+      "count with the baseline, one line 'TEST TARGET PRECISION PASSES' per count.\n"
       "A count above its line fails (ROSE); a lower one passes and prints the line to update (fell); a test\n"
       "not in the baseline fails (NEW: no test escapes the gate); a baseline line whose test is gone is\n"
       "reported (gone). --update rewrites the baseline with the counts. --json writes the counts for\n"

@@ -35,7 +35,20 @@ bool is_name(const std::string& text) {
   });
 }
 
+// A target name, configured ones included ("glsl:instructions=20:textures=2").
+bool is_target_name(const std::string& text) {
+  return !text.empty() && std::all_of(text.begin(), text.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == ':' || c == '=';
+  });
+}
+
 }  // namespace
+
+std::vector<std::string> gated_targets() {
+  std::vector<std::string> targets = select::target_names();
+  targets.emplace_back(gated_limited_glsl);
+  return targets;
+}
 
 std::variant<CorpusPassCounts, std::string> count_corpus_passes(const std::string& corpus) {
   conformance::CorpusListing listing = conformance::list_corpus(corpus);
@@ -54,7 +67,7 @@ std::variant<CorpusPassCounts, std::string> count_corpus_passes(const std::strin
     }
     const scene::SceneRequest request = testfile::scene_request(std::get<testfile::TestFile>(read));
     std::map<Precision, int> gl12_passes;  // the default target comes first in target_names()
-    for (const std::string& target : select::target_names())
+    for (const std::string& target : gated_targets())
       for (Precision precision : all_precisions) {
         render::MultipassSettings settings;
         settings.target = target;
@@ -127,7 +140,7 @@ std::variant<std::vector<PassCount>, std::string> parse_baseline(const std::stri
       return error(first, "expected four fields, TEST TARGET PRECISION PASSES; found " + std::to_string(fields.size()));
     PassCount count{fields[0].second, fields[1].second, fields[2].second, 0};
     if (!is_name(count.test)) return error(fields[0].first, "'" + count.test + "' is not a corpus test id");
-    if (!is_name(count.target)) return error(fields[1].first, "'" + count.target + "' is not a target name");
+    if (!is_target_name(count.target)) return error(fields[1].first, "'" + count.target + "' is not a target name");
     if (!parse_precision(count.precision))
       return error(fields[2].first, "'" + count.precision + "' is not a precision (rgba8, fp16 or fp32)");
     const std::string& passes = fields[3].second;

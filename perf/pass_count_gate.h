@@ -17,8 +17,15 @@ struct CorpusPassCounts {
   std::vector<std::string> errors;  // tests that could not be read or compiled, with the compiler's messages
 };
 
-// Compiles every test of `corpus` at rgba8, fp16 and fp32 (render::compile_request, the pipeline render and
-// conform use) and counts its passes as `mpshade render` does (summed over the test's surface shaders).
+// The configurations the gate counts: every target, and target glsl under the ARB_fragment_program-era budget the
+// partition is measured at (perf/README.md, "glsl partition gap"), so that the partition's pass counts are gated
+// as the targets' are.
+inline constexpr const char* gated_limited_glsl = "glsl:instructions=20:textures=2:temporaries=4";
+std::vector<std::string> gated_targets();
+
+// Compiles every test of `corpus` at rgba8, fp16 and fp32 for every gated target (render::compile_request, the
+// pipeline render and conform use) and counts its passes as `mpshade render` does (summed over the test's
+// surface shaders).
 // A corpus that cannot be listed is an error string.
 std::variant<CorpusPassCounts, std::string> count_corpus_passes(const std::string& corpus);
 

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 namespace mpshade::perf {
 namespace {
 
@@ -28,6 +30,17 @@ TEST(PassCountGate, MalformedLinesNameLineAndColumn) {
   expect_error("a/y gl12 fp16 two\n", "base.txt:1:15: error: 'two' is not a pass count");
   expect_error("a/y gl12 fp16\n", "base.txt:1:1: error: expected four fields");
   expect_error("a/y gl12 fp16 2\na/y gl12 fp16 3\n", "base.txt:2:1: error: a second line for a/y gl12 fp16");
+  expect_error("a/y GL12 fp16 2\n", "base.txt:1:5: error: 'GL12' is not a target name");
+}
+
+TEST(PassCountGate, ConfiguredTargetsAreGatedAndTheirLinesRead) {
+  // The gate counts the limited glsl configuration beside the targets, under the name the CLI gives it.
+  const std::vector<std::string> targets = gated_targets();
+  EXPECT_NE(std::find(targets.begin(), targets.end(), "gl12"), targets.end());
+  EXPECT_NE(std::find(targets.begin(), targets.end(), "glsl:instructions=20:textures=2:temporaries=4"), targets.end());
+  auto parsed = parse_baseline("base.txt", "a/y glsl:instructions=20:textures=2:temporaries=4 fp16 7\n");
+  ASSERT_TRUE(std::holds_alternative<std::vector<PassCount>>(parsed)) << std::get<std::string>(parsed);
+  EXPECT_EQ(std::get<std::vector<PassCount>>(parsed).front().target, "glsl:instructions=20:textures=2:temporaries=4");
 }
 
 TEST(PassCountGate, RisesAndNewTestsFailDropsAndGoneTestsPass) {
