@@ -781,21 +781,42 @@ class Partitioner {
   void plan_block(Plan& plan, const Block& block, const std::set<int>& textured,
                   const std::set<const FragmentStatement*>& forced_splits, int depth) const {
     auto fits = [&](std::size_t count) { return emit(plan, textured, block, count, depth).first_exceeded.empty(); };
+    std::size_t pass_start = 0;  // the first statement of the block's open pass
     for (std::size_t i = 0; i < block.size(); ++i) {
       const FragmentStatement& statement = block[i];
       if (is_control_flow(statement) && forced_splits.count(&statement)) {
         split(plan, statement, textured, forced_splits, depth);
+        pass_start = i + 1;
         continue;
       }
-      if (fits(i + 1)) continue;
-      if (i > 0 && !plan.breaks_before(block, i)) {
-        plan.break_before[&block].insert(i);
-        if (fits(i + 1)) continue;
+      if (fits(i + 1)) {
+        if (const auto* save = std::get_if<pass::FragmentSave>(&statement); save && textured.count(save->variable))
+          pass_start = i + 1;  // the pass ends at the save
+        continue;
       }
+      if (i > 0 && !plan.breaks_before(block, i)) {
+        // The pass ends before statement i, or earlier where fewer of the registers it saved are read after it.
+        const std::size_t at = pass_break(block, pass_start, i, textured);
+        plan.break_before[&block].insert(at);
+        if (fits(i + 1)) {
+          pass_start = at;
+          continue;
+        }
+        if (at != i) {
+          plan.break_before[&block].erase(at);
+          plan.break_before[&block].insert(i);
+          if (fits(i + 1)) {
+            pass_start = i;
+            continue;
+          }
+        }
+      }
+      pass_start = i;
       if (const auto* assign = std::get_if<pass::FragmentAssign>(&statement)) {
         cut_tree(*assign, textured, plan.cuts);
       } else if (is_control_flow(statement)) {
         split(plan, statement, textured, forced_splits, depth);
+        pass_start = i + 1;
       } else {
         throw SelectionError(origin_of(statement), "target " + target_name_ + ": saving FB here needs, alone, " +
                                                        emit(plan, textured, block, i + 1, depth).first_exceeded +
@@ -804,6 +825,37 @@ class Partitioner {
       const std::string exceeded = emit(plan, textured, block, i + 1, depth).first_exceeded;
       MPSHADE_ASSERT(exceeded.empty(), "a cut or split statement still over the limits: " + exceeded);
     }
+  }
+
+  // Where a pass that opened at `pass_start` ends, given that statement `full` does not fit in it: the boundary
+  // in (pass_start, full] that leaves the fewest registers saved in the pass and read after it (each would cost
+  // a texture variable, a copy and a pass that ends at its save), the latest among those (it fills the pass). A
+  // boundary right before a save moves the save into the next pass, which reads FB from the framebuffer: so
+  // `FB = …; a = FB; … (a read later)` breaks before `a = FB` and keeps a in a register.
+  std::size_t pass_break(const Block& block, std::size_t pass_start, std::size_t full,
+                         const std::set<int>& textured) const {
+    std::vector<std::set<int>> reads(block.size()), saves(block.size());
+    for (std::size_t k = pass_start; k < block.size(); ++k) statement_registers(program_, block[k], reads[k], saves[k]);
+    auto crossing = [&](std::size_t boundary) {
+      std::set<int> saved, crossed;
+      for (std::size_t k = pass_start; k < boundary; ++k)
+        for (int r : saves[k])
+          if (!textured.count(r)) saved.insert(r);
+      for (std::size_t k = boundary; k < block.size(); ++k) {
+        for (int r : reads[k])
+          if (saved.count(r)) crossed.insert(r);
+        for (int r : saves[k]) saved.erase(r);  // a later save supplies the reads after it
+      }
+      return crossed.size();
+    };
+    std::size_t best = full;
+    std::size_t fewest = crossing(full);
+    for (std::size_t boundary = full; boundary-- > pass_start + 1 && fewest > 0;)
+      if (const std::size_t count = crossing(boundary); count < fewest) {
+        fewest = count;
+        best = boundary;
+      }
+    return best;
   }
 
   void split(Plan& plan, const FragmentStatement& statement, const std::set<int>& textured,

@@ -504,5 +504,29 @@ TEST(GlslLimits, ARelationThatDoesNotFitAPassIsAnErrorNamingItsLine) {
   }
 }
 
+TEST(GlslLimits, APassEndsBeforeASaveRatherThanSendTheRegisterThroughATexture) {
+  // FB = ramp·½ + ¼ (3 instructions); v = FB (1); FB = checker (1); FB = FB·grid (2); FB = FB + v (1) under
+  // instructions=6. The first four statements are 7: a pass must end before FB·grid. Ending it there leaves v,
+  // saved in it and read after it, to cross in a texture (its save then ends the pass: ramp and v, a copy, the
+  // rest: 3 passes). Ending it before `v = FB` moves the save into the second pass, which reads FB (the first
+  // pass's result) from the framebuffer: v, checker, FB·grid and the sum are 1 + 1 + 1 + 2 + 1 = 6, and v never
+  // leaves a register: 2 passes, no copy.
+  ProgramBuilder b;
+  b.assign(b.operation(FragmentOperation::add,
+                       b.operation(FragmentOperation::multiply, b.texture("ramp"), b.constant(0.5)), b.constant(0.25)),
+           1);
+  b.save(0, 2);
+  b.assign(b.texture("checker"), 3);
+  b.assign(b.operation(FragmentOperation::multiply, b.framebuffer(), b.texture("grid")), 4);
+  b.assign(b.operation(FragmentOperation::add, b.framebuffer(), b.reg(0)), 5);
+  const PartitionedProgram parts = partition_program(b.program, {6, 0, 0}, {});
+  pass::PassProgram split;
+  split.passes = parts.passes;
+  ASSERT_EQ(kinds(split), "SS") << parts.description;
+  EXPECT_TRUE(parts.saved_registers.empty());
+  EXPECT_EQ(optimal_pass_count(b.program, {6, 0, 0}, {}), 2);
+  expect_renders_as_one_pass(one_pass(b.program), split);
+}
+
 }  // namespace
 }  // namespace mpshade::select
