@@ -9,6 +9,7 @@
 
 #include "conformance/runner/corpus_index.h"
 #include "core/render/multipass_render.h"
+#include "core/select/target.h"
 #include "core/support/precision.h"
 #include "core/testfile/test_file.h"
 
@@ -46,7 +47,7 @@ bool is_target_name(const std::string& text) {
 
 std::vector<std::string> gated_targets() {
   std::vector<std::string> targets = select::target_names();
-  targets.emplace_back(gated_limited_glsl);
+  targets.push_back(select::configured_target_name("glsl", select::perf_reference_limits));
   return targets;
 }
 

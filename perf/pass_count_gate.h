@@ -17,10 +17,9 @@ struct CorpusPassCounts {
   std::vector<std::string> errors;  // tests that could not be read or compiled, with the compiler's messages
 };
 
-// The configurations the gate counts: every target, and target glsl under the ARB_fragment_program-era budget the
-// partition is measured at (perf/README.md, "glsl partition gap"), so that the partition's pass counts are gated
-// as the targets' are.
-inline constexpr const char* gated_limited_glsl = "glsl:instructions=20:textures=2:temporaries=4";
+// The configurations the gate counts: every target, and target glsl under select::perf_reference_limits
+// ("glsl:instructions=20:textures=2:temporaries=4", perf/README.md "glsl partition gap"), so that the partition's
+// pass counts are gated as the targets' are.
 std::vector<std::string> gated_targets();
 
 // Compiles every test of `corpus` at rgba8, fp16 and fp32 for every gated target (render::compile_request, the

@@ -7,9 +7,10 @@
 // passes, occlusion queries), texture_MiB (texture variables, tables and the copy scratch), fps and
 // MPix_per_s from the wall time, gpu_ms (GL_TIME_ELAPSED of the frame). Timed frames run without queries; the
 // counts and the GPU time come from one untimed warm frame with them. ci/main prints the Table 1 rows.
-// targets/SHADER/PRECISION/512: the Table 1 shaders compiled for every target, one warm frame of each target in
-// turn per iteration, so that `TARGET_vs_gl12` (TARGET's median frame time over gl12's) is a ratio measured in
-// the same run under the same load; the iteration time is the sum of one frame of each.
+// targets/SHADER/PRECISION/512: the Table 1 shaders compiled for every target (and for glsl under
+// select::perf_reference_limits, counters "glsl_limited_…"), one warm frame of each in turn per iteration, so that
+// `TARGET_vs_gl12` (TARGET's median frame time over gl12's) is a ratio measured in the same run under the same load;
+// the iteration time is the sum of one frame of each.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -131,7 +132,9 @@ void target_frames(benchmark::State& state, std::string test, Precision precisio
   gl::ExecutionOptions options;
   options.precision = precision;
   options.statistics = gl::StatisticsLevel::none;
-  for (const std::string& target : select::target_names()) {
+  std::vector<std::string> names = select::target_names();
+  names.push_back(select::configured_target_name("glsl", select::perf_reference_limits));
+  for (const std::string& target : names) {
     auto compiled = perf::compile_case(std::get<perf::LoadedCase>(loaded), precision, target);
     if (const auto* error = std::get_if<std::string>(&compiled)) {
       state.SkipWithError((target + ": " + *error).c_str());
@@ -156,10 +159,13 @@ void target_frames(benchmark::State& state, std::string test, Precision precisio
     int passes = 0;
     for (const pass::ObjectProgram& object : c.shader->objects)
       passes += static_cast<int>(object.program->passes.size());
-    state.counters[c.target + "_ms"] = median(c.seconds) * 1e3;
-    state.counters[c.target + "_passes"] = passes;
+    // A configured target's counters are named for its kind: glsl under limits is "glsl_limited".
+    const std::string label =
+        c.target.find(':') == std::string::npos ? c.target : c.target.substr(0, c.target.find(':')) + "_limited";
+    state.counters[label + "_ms"] = median(c.seconds) * 1e3;
+    state.counters[label + "_passes"] = passes;
     if (c.target != targets.front().target && gl12_median > 0)
-      state.counters[c.target + "_vs_" + targets.front().target] = median(c.seconds) / gl12_median;
+      state.counters[label + "_vs_" + targets.front().target] = median(c.seconds) / gl12_median;
   }
 }
 

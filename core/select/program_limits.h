@@ -18,6 +18,11 @@ struct ProgramLimits {
   friend bool operator==(const ProgramLimits&, const ProgramLimits&) = default;
 };
 
+// The budget the perf tools hold target glsl to beside the unlimited targets (the pass-count gate's baseline, the
+// frame benchmark's targets, the partition gap): small enough that most corpus shaders with lighting, tables or
+// control flow are partitioned.
+inline constexpr ProgramLimits perf_reference_limits{20, 2, 4};
+
 // "instructions=8,textures=2" (any subset of the three keys, each at most once, each a whole number from 1 to
 // 1000000) into limits; else a message saying what is wrong and what the keys are. `separator` is ',' on the
 // command line and ':' inside a configured target's name.
