@@ -44,14 +44,6 @@ int run_compile(const CompileOptions& options) {
     std::fprintf(stderr, "mpshade compile: error: --frame %d: frames count from 0\n", options.frame);
     return exit_failure;
   }
-  // The pass-list reader knows gl12's passes only: a file it could not read back is not written.
-  if (!options.output.empty() && options.target != select::default_target_name) {
-    std::fprintf(stderr,
-                 "mpshade compile: error: -o %s: pass-list files hold gl12 passes; target %s's passes cannot "
-                 "be read back yet, so none is written (leave out -o to print the listing)\n",
-                 options.output.c_str(), options.target.c_str());
-    return exit_failure;
-  }
   if (!options.output.empty())
     if (std::optional<std::string> problem = check_outputs({{"-o", options.output}}, {options.file})) {
       std::fprintf(stderr, "mpshade compile: error: %s\n", problem->c_str());
@@ -114,8 +106,9 @@ Command add_compile_command(CLI::App& parent) {
   app->footer(
       "Prints one line per pass (core/pass/pass_text.h), stable and diffable. Uniform inputs: --frame (time =\n"
       "frame / 24) and --param NAME=VALUE for the shader's arguments; the scene has no lights here.\n"
-      "-o FILE.passes writes the runnable pass-list file instead (the listing plus table entries and parameter\n"
-      "values), which render --passes and triage --passes run, e.g. after editing a pass by hand.\n"
+      "-o FILE.passes writes the runnable pass-list file instead, for any target (the listing plus table entries\n"
+      "and parameter values, every number exact), which render --passes and triage --passes run, e.g. after\n"
+      "editing a pass by hand (core/pass/README.md describes the format).\n"
       "Exit status: 0 compiled, 1 the shader has an error or the target cannot express it, 2 usage errors.");
   app->add_option("FILE", options->file, "ISL shader file")->required()->type_name("FILE");
   add_target_option(*app, options->target);

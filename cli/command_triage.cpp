@@ -199,8 +199,8 @@ Command add_triage_command(CLI::App& parent) {
       "units per pass); (c) precision loss, GL against the reference (judged by a test file's bounds).\n"
       "When (a) is over, the first shader line after which the reference's FB and the simulator's differ;\n"
       "when (b) is over, the first pass whose GL output differs (index, kind, state, line), with the images\n"
-      "after it in --artifacts DIR. --passes FILE runs a pass list (mpshade compile -o) instead of the\n"
-      "compiler's; the shader still gives the reference.\n"
+      "after it in --artifacts DIR. --passes FILE runs a pass list (mpshade compile -o, any target) instead\n"
+      "of the compiler's; the shader still gives the reference.\n"
       "Exit status: 0 (a) and (b) hold, 1 one of them does not or an input error, 2 usage errors.");
   add_scene_options(*app, options->scene);
   app->add_option("--precision", options->precision, "Framebuffer precision: rgba8, fp16 or fp32")

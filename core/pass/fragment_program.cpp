@@ -1,5 +1,6 @@
-// Walks of a fragment program (pass.h, target glsl).
+// Walks of a fragment program and the arity of its operations (pass.h, target glsl).
 #include "core/pass/pass.h"
+#include "core/support/internal_error.h"
 
 namespace mpshade::pass {
 
@@ -28,6 +29,29 @@ void collect_block(const FragmentProgram& program, const std::vector<FragmentSta
 }
 
 }  // namespace
+
+int operand_count(FragmentOperation operation) {
+  switch (operation) {
+    case FragmentOperation::source:
+    case FragmentOperation::framebuffer:
+    case FragmentOperation::variable: return 0;
+    case FragmentOperation::lookup:
+    case FragmentOperation::transform:
+    case FragmentOperation::scale_bias:
+    case FragmentOperation::clamp:
+    case FragmentOperation::dependent_read: return 1;
+    case FragmentOperation::add:
+    case FragmentOperation::subtract:
+    case FragmentOperation::multiply:
+    case FragmentOperation::minimum:
+    case FragmentOperation::maximum:
+    case FragmentOperation::blend:
+    case FragmentOperation::over:
+    case FragmentOperation::under:
+    case FragmentOperation::masked: return 2;
+  }
+  MPSHADE_UNREACHABLE("FragmentOperation");
+}
 
 std::vector<std::pair<const FragmentNode*, SourceOrigin>> nodes_with_origins(const FragmentProgram& program) {
   std::vector<std::pair<const FragmentNode*, SourceOrigin>> out;

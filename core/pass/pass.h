@@ -266,6 +266,9 @@ enum class FragmentOperation {
   clamp,           // clamp(a, 0, 1)
   dependent_read,  // texture `texture` at (a.r, a.g)
 };
+// The operands `operation` reads: none for source, framebuffer and variable; one (a) for lookup, transform,
+// scale_bias, clamp and dependent_read; two (a, b) for the others.
+int operand_count(FragmentOperation operation);
 
 struct FragmentNode {
   FragmentOperation operation = FragmentOperation::source;
@@ -326,6 +329,11 @@ struct FragmentLoop {  // the body runs while the relation holds, at most max_it
   SourceOrigin origin;
   friend bool operator==(const FragmentLoop&, const FragmentLoop&) = default;
 };
+
+// Varying conditionals and loops nest at most this deep in one fragment program (a limit of ours, far below what
+// GLSL compilers take, so that a generated program cannot exhaust one): target glsl compiles to it and the
+// pass-list reader holds hand-written programs to it.
+inline constexpr int max_fragment_nesting = 64;
 
 // One fragment program: FB starts as the framebuffer's value, the statements run in order, and FB is written
 // once, through the pass's state (isl's clamps are explicit `clamp` nodes; the format rounds the one write).

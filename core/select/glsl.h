@@ -20,8 +20,8 @@ const Target& glsl_target();
 SelectionResult select_glsl(const ir::Shader& shader, const SelectionOptions& options,
                             const ProgramLimits& limits = {});
 
-// Varying conditionals and loops nest at most this deep in one fragment program (a limit of ours, far below
-// what GLSL compilers take, so that a generated program cannot exhaust one).
-inline constexpr int glsl_max_varying_nesting = 64;
+// Varying conditionals and loops nest at most this deep in one fragment program (pass.h: the pass-list reader
+// holds hand-written programs to the same limit).
+inline constexpr int glsl_max_varying_nesting = pass::max_fragment_nesting;
 
 }  // namespace mpshade::select

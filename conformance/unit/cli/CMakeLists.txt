@@ -69,7 +69,8 @@ add_test(NAME perf.dashboard_in_chromium
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(perf.dashboard_in_chromium PROPERTIES LABELS "nightly;perf")
 # Pass-list files and mpshade triage (issue 15).
-foreach(case compile-o-writes-a-list-render-passes-runs-it malformed-pass-list-is-an-error-at-its-line-and-column
+foreach(case compile-o-writes-a-list-render-passes-runs-it compile-o-every-target-renders-as-compiled
+             malformed-pass-list-is-an-error-at-its-line-and-column
              triage-edited-blend-blames-the-compiler-and-its-line conform-reports-the-three-oracles-of-every-case
              triage-usage-errors-exit-2)
   add_test(NAME cli.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/triage_test.sh $<TARGET_FILE:mpshade> ${case}

@@ -30,6 +30,40 @@ case "$case_name" in
     run diff "$work/compiled.exr" "$work/given.exr" --json
     python3 -c "import json,sys; m=json.load(open(sys.argv[1])); sys.exit(0 if m['maxabs']['value'] == 0 else 1)" "$out" \
       || fail "render --passes differs from render" ;;
+  compile-o-every-target-renders-as-compiled)
+    make_textures
+    # Four stages of one pass at rgba8: texture lookups, a constant and the previous stage.
+    printf 'surface s() { FB = texture("checker"); FB *= texture("noise"); FB *= color(0.5, 0.25, 1, 1); FB += texture("ramp"); }\n' \
+      >"$work/stages.isl"
+    # Each target's list, read back, is the program compiled (its numbers are exact), so render --passes draws
+    # render --target's image bit for bit: glsl's one shader pass (marble: a binary32 table, an environment read,
+    # lighting), combiners' stages passes (shipRockRot's reads a texture variable) and a partitioned glsl (shader
+    # passes saving into texture variables and reading them back).
+    for config in "glsl fp32 $paper/marble.isl shader" "combiners rgba8 $paper/shiprockrot.isl stages" \
+                  "combiners rgba8 $work/stages.isl stages" \
+                  "glsl fp16 $paper/marble.isl copytex --limits instructions=20,textures=2"; do
+      read -r target precision shader kind limits <<<"$config"
+      read -ra limit_options <<<"$limits"
+      label="$target $precision $shader $limits"
+      run compile "$shader" --target "$target" "${limit_options[@]}" --precision "$precision" -o "$work/$target.passes"
+      [[ $status -eq 0 && ! -s "$out" ]] || fail "compile -o ($label) exited $status or printed the listing"
+      grep -qE "^ +[0-9]+ $kind " "$work/$target.passes" || fail "the list ($label) has no $kind pass"
+      run render --shader "$shader" --target "$target" "${limit_options[@]}" "${scene[@]}" --texture-dir "$work/tex" \
+        --precision "$precision" -o "$work/compiled.exr"
+      [[ $status -eq 0 ]] || fail "render ($label) exited $status"
+      run render --passes "$work/$target.passes" "${scene[@]}" --texture-dir "$work/tex" --precision "$precision" \
+        -o "$work/given.exr"
+      [[ $status -eq 0 ]] || fail "render --passes ($label) exited $status"
+      run diff "$work/compiled.exr" "$work/given.exr" --json
+      python3 -c "import json,sys; m=json.load(open(sys.argv[1])); sys.exit(0 if m['maxabs']['value'] == 0 else 1)" \
+        "$out" || fail "render --passes ($label) differs from render"
+      cmp -s "$work/compiled.exr" "$work/given.exr" || fail "the EXR files ($label) differ"
+    done
+    # The oracles run a glsl list too (the partitioned one, the last written): unedited, (a) and (b) hold.
+    run triage --passes "$work/glsl.passes" --shader "$paper/marble.isl" "${scene[@]}" --texture-dir "$work/tex" \
+      --precision fp16
+    [[ $status -eq 0 ]] || fail "triage of the glsl list exited $status"
+    grep -q '^(b) executor .*: holds' "$out" || fail "the executor bucket does not hold on the glsl list" ;;
   malformed-pass-list-is-an-error-at-its-line-and-column)
     run compile "$paper/toon.isl" -o "$work/toon.passes"
     [[ $status -eq 0 ]] || fail "compile -o exited $status"

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace mpshade::pass {
@@ -72,7 +73,7 @@ TEST(PassListReader, ReadsEverySourceAndOperation) {
       "  1 geom    cover=geometry source=specular(20) lights=[0 2] light_colour(1 0.5 0 1) blend=off mask=rgba "
       "stencil=off alpha=off depth=equal  @x:2\n"
       "  2 geom    cover=geometry source=project(\"sky\" [1 0 0 0; 0 1 0 0; 0 0 1 0; 0.5 0 0 1]) blend=off "
-      "mask=rgba stencil=off alpha=off depth=equal,write  @x:3\n"
+      "mask=rgba stencil=off alpha=off depth=equal  @x:3\n"
       "  3 geom    cover=geometry source=environment(\"sky\") blend=off mask=rgba stencil=off alpha=off "
       "depth=equal  @x:4\n"
       "  4 copy    op=matrix(identity bias(0 0 0 0.5)) blend=subtract(one,one) mask=rgba stencil=off alpha=off "
@@ -81,7 +82,7 @@ TEST(PassListReader, ReadsEverySourceAndOperation) {
       "depth=off  @x:6\n"
       "  6 copy    op=dependent_read(\"ramp\") blend=off mask=rgba stencil=off alpha=off depth=off  @x:7\n"
       "  7 query   blend=off mask=---- stencil=notequal(ref=0x00,read=0x02,write=0x00;keep,keep,keep) alpha=off "
-      "depth=off jump=1 max_iterations=64  @x:8\n"
+      "depth=less,write jump=1 max_iterations=64  @x:8\n"
       "  8 clear   stencil=0x02  @compiler\n";
   auto result = read(text);
   ASSERT_TRUE(std::holds_alternative<std::vector<RunnableProgram>>(result))
@@ -99,13 +100,15 @@ TEST(PassListReader, ReadsEverySourceAndOperation) {
   EXPECT_EQ(lighting.selection.lights, (std::vector<int>{0, 2}));
   EXPECT_EQ(lighting.selection.colour, (Colour{1, 0.5, 0, 1}));
   EXPECT_EQ(std::get<ProjectiveLookup>(std::get<GeomPass>(program.passes[2]).source).projection_matrix[3][0], 0.5);
-  EXPECT_TRUE(std::get<GeomPass>(program.passes[2]).state.depth.write);
+  EXPECT_FALSE(std::get<GeomPass>(program.passes[2]).state.depth.write);
   EXPECT_EQ(std::get<ColourMatrix>(std::get<CopyPass>(program.passes[4]).operation).bias, (Colour{0, 0, 0, 0.5}));
   EXPECT_EQ(std::get<ScaleBias>(std::get<CopyPass>(program.passes[5]).operation).bias, (Colour{-1, -1, -1, 0}));
   const auto& query = std::get<QueryPass>(program.passes[7]);
   EXPECT_EQ(query.jump_to, 1);
   EXPECT_EQ(query.max_iterations, 64);
   EXPECT_EQ(query.state.stencil.comparison, Comparison::not_equal);
+  // A query's depth test is read as written (the executor and the simulator count by the stencil alone).
+  EXPECT_EQ(query.state.depth, (DepthTest{true, Comparison::less, true}));
   EXPECT_EQ(std::get<ClearPass>(program.passes[8]).stencil_bits, 0x02u);
   EXPECT_EQ(format_pass_list(std::get<std::vector<RunnableProgram>>(result)), text);
 }
@@ -140,7 +143,7 @@ TEST(PassListReader, AnIndexBeyondWhatTheProgramHasIsAnError) {
   one_pass.replace(one_pass.find("3 passes"), 8, "1 passes");
   PassListError error = error_of(one_pass + table + line);
   EXPECT_EQ(error.line, 7);
-  EXPECT_EQ(error.column, 5);  // the pass body, after "  1 " (hand count)
+  EXPECT_EQ(error.column, 29);  // the index: "  0 copy    op=lookup(table " is 28 characters (hand count)
   EXPECT_NE(error.message.find("lookup table 4 does not exist (the program has 1)"), std::string::npos)
       << error.message;
 }
@@ -170,6 +173,320 @@ TEST(PassListReader, StencilValuesHaveEightBits) {
 TEST(PassListReader, TextBeforeTheHeaderAndEmptyInputAreErrors) {
   EXPECT_NE(error_of("  0 clear   stencil=0x01  @compiler\n").message.find("header"), std::string::npos);
   EXPECT_NE(error_of("").message.find("no pass program"), std::string::npos);
+}
+
+// ---- Target glsl's shader passes and target combiners' stages passes ----
+
+const std::string glsl_header =
+    "# mpshade passes: 2 passes, 1 texture variables, 1 lookup tables, stencil bits 0x00, clamped, binary32 tables\n"
+    "table 0 size=2 sqrt\n"
+    "  red 0 1\n  green 0 1\n  blue 0 1\n  alpha 1 1\n"
+    "parameter 0 (0.25 0.5 0.75 0.125)\n";
+const std::string shader_pass =
+    "  0 shader  nodes=12 registers=2 blend=off mask=rgba stencil=off alpha=off depth=equal  @s.isl:2\n"
+    "      n0 = texture(\"noise\" [2 0 0 0; 0 2 0 0; 0 0 1 0; 0 0 0 1] modulate(0.5 0.5 0.5 1))\n"
+    "      n1 = framebuffer\n"
+    "      n2 = multiply(n0, n1)\n"
+    "      n3 = clamp(n2)\n"
+    "      n4 = register(1)\n"
+    "      n5 = lookup(n4 table 0)\n"
+    "      n6 = masked(n3, n5 mask=0x05)\n"
+    "      n7 = transform(n6 [1 0 0 0; 0 1 0 0; 0 0 1 0; 0.5 0 0 1] bias(0 0 0 0.25))\n"
+    "      n8 = scale_bias(n7 scale(2 2 2 1) bias(-1 -1 -1 0))\n"
+    "      n9 = specular(20) lights=[0 2] light_colour(1 0.5 0 1)\n"
+    "      n10 = dependent_read(n9 \"ramp \\\"x\\\"\")\n"
+    "      n11 = constant(parameter 0)\n"
+    "      FB = n3  @s.isl:2\n"
+    "      register(1) = FB  @s.isl:3\n"
+    "      if FB[g] greater 0.5 && FB[a] less parameter 0 || FB[r] equal 1 {  @s.isl:4\n"
+    "        FB = n8  @s.isl:5\n"
+    "      } else {\n"
+    "        while FB[b] lequal 0.25 max_iterations=7 {  @s.isl:7\n"
+    "          FB = n10  @s.isl:8\n"
+    "        }\n"
+    "      }\n"
+    "      FB = n11  @s.isl:9\n";
+const std::string stages_pass =
+    "  1 stages  cover=geometry primary=constant(parameter 0) blend=add(one,one) mask=rgba stencil=off alpha=off "
+    "depth=equal  @s.isl:10\n"
+    "      unit 0: modulate(texture, 1-primary.a) scale=2,4 texture=texture(\"noise\" identity)\n"
+    "      unit 1: interpolate(constant, previous, texture.a) constant=constant(0.25 0.5 0.75 1) "
+    "texture=project(\"sky\" identity)\n"
+    "      unit 2: dot3_rgb(previous, 1-texture) texture=variable(0)\n"
+    "      unit 3: replace(previous) texture=none\n";
+
+TEST(PassListReader, ReadsEveryFieldOfAShaderAndAStagesPass) {
+  auto result = read(glsl_header + shader_pass + stages_pass);
+  ASSERT_TRUE(std::holds_alternative<std::vector<RunnableProgram>>(result))
+      << std::get<PassListError>(result).line << ":" << std::get<PassListError>(result).column << " "
+      << std::get<PassListError>(result).message;
+  const auto& programs = std::get<std::vector<RunnableProgram>>(result);
+  const PassProgram& program = programs[0].program;
+  EXPECT_TRUE(program.tables_in_binary32);
+  EXPECT_TRUE(program.clamp_fragment_colours);
+  ASSERT_EQ(program.passes.size(), 2u);
+
+  const auto& shader = std::get<ShaderPass>(program.passes[0]);
+  EXPECT_EQ(shader.origin, (SourceOrigin{"s.isl", 2}));
+  EXPECT_EQ(shader.state.depth, (DepthTest{true, Comparison::equal, false}));
+  const FragmentProgram& fragment = shader.program;
+  EXPECT_EQ(fragment.registers, 2);
+  ASSERT_EQ(fragment.nodes.size(), 12u);
+  const auto& texture = std::get<TextureLookup>(fragment.nodes[0].source);
+  EXPECT_EQ(texture.coordinate_matrix[0][0], 2);
+  EXPECT_EQ(texture.modulate, (Colour{0.5, 0.5, 0.5, 1}));
+  EXPECT_EQ(fragment.nodes[1].operation, FragmentOperation::framebuffer);
+  EXPECT_EQ(fragment.nodes[2].operation, FragmentOperation::multiply);
+  EXPECT_EQ(fragment.nodes[2].operands, (std::array<int, 2>{0, 1}));
+  EXPECT_EQ(fragment.nodes[3].operands, (std::array<int, 2>{2, -1}));
+  EXPECT_EQ(fragment.nodes[4].operation, FragmentOperation::variable);
+  EXPECT_EQ(fragment.nodes[4].index, 1);
+  EXPECT_EQ(fragment.nodes[5].index, 0);
+  EXPECT_EQ(fragment.nodes[6].mask, 0x5u);
+  EXPECT_EQ(fragment.nodes[7].matrix[3][0], 0.5);
+  EXPECT_EQ(fragment.nodes[7].bias, (Colour{0, 0, 0, 0.25}));
+  EXPECT_EQ(fragment.nodes[8].colour, (Colour{2, 2, 2, 1}));
+  EXPECT_EQ(fragment.nodes[8].bias, (Colour{-1, -1, -1, 0}));
+  const auto& specular = std::get<Lighting>(fragment.nodes[9].source);
+  EXPECT_EQ(specular.specular_exponent, 20);
+  EXPECT_EQ(specular.selection.lights, (std::vector<int>{0, 2}));
+  EXPECT_EQ(fragment.nodes[10].texture, "ramp \"x\"");  // the writer's escapes undone
+  EXPECT_EQ(std::get<ConstantColour>(fragment.nodes[11].source).parameter_slot, 0);
+
+  ASSERT_EQ(fragment.body.size(), 4u);
+  EXPECT_EQ(std::get<FragmentAssign>(fragment.body[0]), (FragmentAssign{3, {"s.isl", 2}}));
+  EXPECT_EQ(std::get<FragmentSave>(fragment.body[1]), (FragmentSave{1, {"s.isl", 3}}));
+  const auto& branch = std::get<FragmentIf>(fragment.body[2]);
+  EXPECT_EQ(branch.relation.first, (FragmentComparison{1, Comparison::greater, 0.5, -1}));
+  ASSERT_EQ(branch.relation.combined.size(), 2u);
+  EXPECT_TRUE(branch.relation.combined[0].first);  // &&
+  EXPECT_EQ(branch.relation.combined[0].second, (FragmentComparison{3, Comparison::less, 0, 0}));
+  EXPECT_FALSE(branch.relation.combined[1].first);  // ||
+  EXPECT_EQ(branch.then_branch, (std::vector<FragmentStatement>{FragmentAssign{8, {"s.isl", 5}}}));
+  ASSERT_EQ(branch.else_branch.size(), 1u);
+  const auto& loop = std::get<FragmentLoop>(branch.else_branch[0]);
+  EXPECT_EQ(loop.max_iterations, 7);
+  EXPECT_EQ(loop.relation.first, (FragmentComparison{2, Comparison::less_equal, 0.25, -1}));
+  EXPECT_EQ(loop.body, (std::vector<FragmentStatement>{FragmentAssign{10, {"s.isl", 8}}}));
+  EXPECT_EQ(loop.origin, (SourceOrigin{"s.isl", 7}));
+
+  const auto& stages = std::get<CombinerPass>(program.passes[1]);
+  EXPECT_EQ(stages.primary_colour.parameter_slot, 0);
+  EXPECT_EQ(stages.coverage, Coverage::object_geometry);
+  ASSERT_EQ(stages.stages.size(), 4u);
+  EXPECT_EQ(stages.stages[0].function, CombineFunction::modulate);
+  EXPECT_EQ(stages.stages[0].arguments[0], (CombineArgument{CombineSource::texture, CombineOperand::colour}));
+  EXPECT_EQ(stages.stages[0].arguments[1],
+            (CombineArgument{CombineSource::primary_colour, CombineOperand::one_minus_alpha}));
+  EXPECT_EQ(stages.stages[0].rgb_scale, 2);
+  EXPECT_EQ(stages.stages[0].alpha_scale, 4);
+  EXPECT_EQ(std::get<TextureLookup>(stages.stages[0].texture).texture, "noise");
+  EXPECT_EQ(stages.stages[1].arguments[2], (CombineArgument{CombineSource::texture, CombineOperand::alpha}));
+  EXPECT_EQ(stages.stages[1].constant.value, (Colour{0.25, 0.5, 0.75, 1}));
+  EXPECT_EQ(std::get<ProjectiveLookup>(stages.stages[1].texture).texture, "sky");
+  EXPECT_EQ(stages.stages[2].function, CombineFunction::dot3_rgb);
+  EXPECT_EQ(stages.stages[2].arguments[1], (CombineArgument{CombineSource::texture, CombineOperand::one_minus_colour}));
+  EXPECT_EQ(std::get<RestoreVariable>(stages.stages[2].texture).texture_variable, 0);
+  EXPECT_TRUE(std::holds_alternative<std::monostate>(stages.stages[3].texture));
+
+  // Written again, it is the text it was read from.
+  EXPECT_EQ(format_pass_list(programs), glsl_header + shader_pass + stages_pass);
+}
+
+TEST(PassListReader, AnEmptyShaderBodyAndAStagesPassWithoutStagesRoundTrip) {
+  // The writer ends a shader pass without statements with an empty line (its nodes' lines are followed by none).
+  const std::string text =
+      "# mpshade passes: 2 passes, 0 texture variables, 0 lookup tables, stencil bits 0x01\n"
+      "  0 shader  nodes=1 registers=0 blend=off mask=rgba stencil=off alpha=off depth=equal  @compiler\n"
+      "      n0 = framebuffer\n"
+      "\n"
+      "  1 stages  cover=bbox primary=constant(0.5 0.5 0.5 1) blend=off mask=rgba "
+      "stencil=equal(ref=0x01,read=0x01,write=0x00;keep,keep,keep) alpha=off depth=off  @x:1\n";
+  auto result = read(text);
+  ASSERT_TRUE(std::holds_alternative<std::vector<RunnableProgram>>(result)) << std::get<PassListError>(result).message;
+  const auto& programs = std::get<std::vector<RunnableProgram>>(result);
+  EXPECT_TRUE(std::get<ShaderPass>(programs[0].program.passes[0]).program.body.empty());
+  EXPECT_TRUE(std::get<CombinerPass>(programs[0].program.passes[1]).stages.empty());
+  EXPECT_EQ(format_pass_list(programs), text);
+}
+
+// Numbers in a pass-list file are exact: 0.1 + 0.2 is not 0.3 in binary64, and %.9g would print both as 0.3.
+TEST(PassListReader, FileNumbersReadBackAsTheSameDouble) {
+  PassProgram program;
+  ShaderPass shader;
+  FragmentNode constant;
+  constant.source = ConstantColour{{0.1 + 0.2, 1.0 / 3, 1e-300, 1}, -1};
+  shader.program.nodes.push_back(constant);
+  shader.program.body.emplace_back(FragmentAssign{0, {"x.isl", 1}});
+  shader.state.depth = {true, Comparison::equal, false};
+  program.passes.emplace_back(shader);
+  const std::string text = format_pass_list({{program, {}}});
+  // std::to_chars' shortest forms (hand-checked: 0.1 + 0.2 = 0.30000000000000004 in binary64).
+  EXPECT_NE(text.find("n0 = constant(0.30000000000000004 0.3333333333333333 1e-300 1)"), std::string::npos) << text;
+  auto result = read(text);
+  ASSERT_TRUE(std::holds_alternative<std::vector<RunnableProgram>>(result)) << std::get<PassListError>(result).message;
+  const auto& node = std::get<ShaderPass>(std::get<std::vector<RunnableProgram>>(result)[0].program.passes[0]);
+  EXPECT_EQ(std::get<ConstantColour>(node.program.nodes[0].source).value, (Colour{0.1 + 0.2, 1.0 / 3, 1e-300, 1}));
+  // The listing keeps its %.9g.
+  EXPECT_NE(format_pass_program(program).find("n0 = constant(0.3 0.333333333 1e-300 1)"), std::string::npos);
+}
+
+// The list of glsl_header and shader_pass with `from` replaced by `to` in shader_pass (the first occurrence).
+std::string edited_shader(const std::string& from, const std::string& to, std::string header = glsl_header) {
+  std::string pass = shader_pass;
+  std::size_t at = pass.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  pass.replace(at, from.size(), to);
+  header.replace(header.find("2 passes"), 8, "1 passes");
+  return header + pass;
+}
+
+// Line and column of `token` in `text` (1-based): where an error about it is expected.
+std::pair<int, int> position_of(const std::string& text, const std::string& token) {
+  std::size_t at = text.find(token);
+  EXPECT_NE(at, std::string::npos) << token;
+  std::size_t line_start = text.rfind('\n', at);
+  line_start = line_start == std::string::npos ? 0 : line_start + 1;
+  int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
+  return {line, static_cast<int>(at - line_start) + 1};
+}
+
+void expect_error_at(const std::string& text, const std::string& token, const std::string& message) {
+  PassListError error = error_of(text);
+  auto [line, column] = position_of(text, token);
+  EXPECT_EQ(error.line, line) << error.message;
+  EXPECT_EQ(error.column, column) << error.message;
+  EXPECT_NE(error.message.find(message), std::string::npos) << error.message;
+}
+
+TEST(PassListReader, AnOperandThatIsNotAnEarlierNodeIsAnErrorAtIt) {
+  // Line 11 (the header, the table and its 4 entry lines, the parameter, the pass line, n0, n1), column 25:
+  // "      n2 = multiply(n0, " is 24 characters (hand count).
+  std::string text = edited_shader("n2 = multiply(n0, n1)", "n2 = multiply(n0, n2)");
+  PassListError error = error_of(text);
+  EXPECT_EQ(error.line, 11);
+  EXPECT_EQ(error.column, 25);
+  EXPECT_NE(error.message.find("operand n2 of n2 is not an earlier node"), std::string::npos) << error.message;
+}
+
+TEST(PassListReader, AnUnknownOperationIsAnErrorListingTheOperations) {
+  std::string text = edited_shader("n3 = clamp(n2)", "n3 = saturate(n2)");
+  expect_error_at(text, "saturate", "expected an operation (framebuffer, register, add");
+  // An operation with one operand too few.
+  text = edited_shader("n2 = multiply(n0, n1)", "n2 = multiply(n0)");
+  expect_error_at(text, ")\n      n3", "multiply takes two operands");
+}
+
+TEST(PassListReader, RegistersNodesAndIndicesAreChecked) {
+  expect_error_at(edited_shader("register(1) = FB", "register(2) = FB"), "2) = FB",
+                  "register 2 does not exist (the shader pass has 2)");
+  expect_error_at(edited_shader("n4 = register(1)", "n4 = register(9)"), "9)", "register 9 does not exist");
+  expect_error_at(edited_shader("FB = n11", "FB = n12"), "n12",
+                  "node n12 does not exist (the shader pass has 12 nodes)");
+  expect_error_at(edited_shader("lookup(n4 table 0)", "lookup(n4 table 1)"), "1)\n      n6",
+                  "lookup table 1 does not exist (the program has 1)");
+  expect_error_at(edited_shader("constant(parameter 0)", "constant(parameter 1)"), "1)\n      FB",
+                  "hidden parameter 1 does not exist (the program has 1)");
+  expect_error_at(edited_shader("less parameter 0", "less parameter 4"), "4 ||", "hidden parameter 4 does not exist");
+  expect_error_at(edited_shader("mask=0x05", "mask=0x15"), "0x15", "a channel mask has 4 bits");
+  expect_error_at(edited_shader("FB[g]", "FB[x]"), "x]", "expected a channel (r, g, b or a)");
+}
+
+TEST(PassListReader, AShaderPassHasEveryNodeItAnnouncesAndClosesEveryBlock) {
+  // nodes=13 but 12 node lines: the first statement line is where node n12 was expected.
+  std::string text = edited_shader("nodes=12", "nodes=13");
+  PassListError error = error_of(text);
+  EXPECT_EQ(error.line, position_of(text, "FB = n3").first);
+  EXPECT_EQ(error.column, 7);  // the statement, after six spaces
+  EXPECT_NE(error.message.find("expected node n12 (the shader pass of line 8 has nodes=13)"), std::string::npos)
+      << error.message;
+  // A missing '}': the next program's header ends the pass with its while still open.
+  text = edited_shader("          FB = n10  @s.isl:8\n        }\n", "          FB = n10  @s.isl:8\n");
+  text += "# mpshade passes: 0 passes, 0 texture variables, 0 lookup tables, stencil bits 0x00\n";
+  error = error_of(text);
+  EXPECT_EQ(error.line, position_of(text, "# mpshade passes: 0").first);
+  EXPECT_NE(error.message.find("is not closed: expected '}'"), std::string::npos) << error.message;
+  // A '}' too many.
+  text = edited_shader("      FB = n11", "      }\n      FB = n11");
+  expect_error_at(text, "}\n      FB = n11", "'}' closes no if or while");
+}
+
+TEST(PassListReader, ATreeSharesNoNodeAndLoopsAndNestingAreBounded) {
+  expect_error_at(edited_shader("n2 = multiply(n0, n1)", "n2 = multiply(n1, n1)"), "n3  @s.isl:2",
+                  "node n1 is used twice in the tree of n3");
+  // 1000 · 1001 iterations of the inner body, over the limit of a million.
+  std::string text = edited_shader("        while FB[b] lequal 0.25 max_iterations=7 {",
+                                   "        while FB[b] lequal 0.25 max_iterations=1000 {  @s.isl:6\n"
+                                   "        while FB[b] lequal 0.25 max_iterations=1001 {");
+  text.replace(text.find("        }\n      }\n"), 10, "        }\n        }\n");
+  expect_error_at(text, "1001", "may run 1001000 times a fragment, over the limit of 1000000");
+  // 65 nested ifs: the 65th is one too deep (pass.h, max_fragment_nesting).
+  std::string nested;
+  for (int depth = 0; depth < 65; ++depth) nested += "      if FB[r] less 1 {  @s.isl:" + std::to_string(depth) + "\n";
+  for (int depth = 0; depth < 65; ++depth) nested += "      }\n";
+  text =
+      "# mpshade passes: 1 passes, 0 texture variables, 0 lookup tables, stencil bits 0x00\n"
+      "  0 shader  nodes=0 registers=0 blend=off mask=rgba stencil=off alpha=off depth=equal  @s.isl:1\n" +
+      nested;
+  PassListError error = error_of(text);
+  EXPECT_EQ(error.line, 2 + 65);
+  EXPECT_NE(error.message.find("nest at most 64 deep"), std::string::npos) << error.message;
+}
+
+const std::string stages_header =
+    "# mpshade passes: 1 passes, 1 texture variables, 0 lookup tables, stencil bits 0x00\n"
+    "  0 stages  cover=geometry primary=constant(1 1 1 1) blend=off mask=rgba stencil=off alpha=off depth=equal  "
+    "@t.isl:1\n";
+
+TEST(PassListReader, AStagesPassChainsAtMostEightUnits) {
+  std::string text = stages_header;
+  for (int unit = 0; unit < 9; ++unit)
+    text += "      unit " + std::to_string(unit) + ": modulate(previous, texture) texture=none\n";
+  expect_error_at(text, "8: modulate", "a stages pass chains at most 8 stages");
+  text = stages_header + "      unit 1: replace(previous) texture=none\n";
+  expect_error_at(text, "1: replace", "expected unit 0 (units are numbered in order)");
+}
+
+TEST(PassListReader, EveryFieldOfAStageIsChecked) {
+  auto stage = [](const std::string& line) { return stages_header + "      unit 0: " + line + "\n"; };
+  expect_error_at(stage("modulate(previous) texture=none"), ") texture", "modulate takes 2 arguments");
+  expect_error_at(stage("replace(previous) scale=3,1 texture=none"), "3,1", "a stage's scale is 1, 2 or 4");
+  // A missing field: the error is at the end of the line, "      unit 0: replace(previous)" being 31 characters.
+  PassListError missing = error_of(stage("replace(previous)"));
+  EXPECT_EQ(missing.line, 3);
+  EXPECT_EQ(missing.column, 32);
+  EXPECT_NE(missing.message.find("expected 'texture=', found the end of the line"), std::string::npos)
+      << missing.message;
+  expect_error_at(stage("replace(constant) texture=none"), "texture=none", "the stage gives constant=");
+  expect_error_at(stage("replace(previous) constant=constant(1 1 1 1) texture=none"),
+                  "constant=", "no argument of the stage reads the constant");
+  expect_error_at(stage("replace(texture) texture=variable(1)"), "1)\n", "texture variable 1 does not exist");
+  expect_error_at(stage("replace(texture) texture=texture(\"t\" identity modulate(0.5 0.5 0.5 1))"), "texture(",
+                  "a stage's texture has no modulate colour");
+  expect_error_at(stage("replace(texture) texture=diffuse"), "diffuse", "expected a stage's texture");
+  expect_error_at(stage("blend(previous, texture) texture=none"), "blend(", "expected a texture-environment function");
+  expect_error_at(stage("replace(fb) texture=none"), "fb", "expected a stage argument");
+  std::string bbox = stage("replace(texture) texture=texture(\"t\" identity)");
+  bbox.replace(bbox.find("cover=geometry"), 14, "cover=bbox");
+  bbox.replace(bbox.find("depth=equal"), 11, "depth=off");
+  expect_error_at(bbox, "texture(", "a bounding-box pass has no texture coordinates");
+}
+
+TEST(PassListReader, PassesDrawingTrianglesTestDepthEqualAndBoundingBoxesNone) {
+  std::string text = edited_shader("alpha=off depth=equal  @s.isl:2", "alpha=off depth=off  @s.isl:2");
+  expect_error_at(text, "depth=off", "tests depth=equal against the depth pre-pass");
+  text = stages_header;
+  text.replace(text.find("cover=geometry"), 14, "cover=bbox");
+  expect_error_at(text, "depth=equal", "this pass covers the bounding box");
+  // gl12's passes too: a geometry pass's depth write, a bounding box reading a texture.
+  std::string line = geom_line;
+  line.replace(line.find("depth=equal"), 11, "depth=equal,write");
+  expect_error_at(header + table + "parameter 0 (0 0 0 1)\n" + line + copy_line + save_line, "depth=equal,write",
+                  "without write");
+  line = geom_line;
+  line.replace(line.find("cover=geometry"), 14, "cover=bbox");
+  expect_error_at(header + table + "parameter 0 (0 0 0 1)\n" + line + copy_line + save_line, "texture(",
+                  "a bounding-box pass draws no triangles");
 }
 
 }  // namespace
