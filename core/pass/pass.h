@@ -320,7 +320,9 @@ struct FragmentIf {
   std::vector<FragmentStatement> then_branch;
   std::vector<FragmentStatement> else_branch;
   SourceOrigin origin;
-  friend bool operator==(const FragmentIf&, const FragmentIf&) = default;
+  // Defined after FragmentLoop: comparing the branches needs every alternative of FragmentStatement complete
+  // (clang instantiates the variant's comparison where the operator is defaulted).
+  friend bool operator==(const FragmentIf&, const FragmentIf&);
 };
 struct FragmentLoop {  // the body runs while the relation holds, at most max_iterations times
   FragmentRelation relation;
@@ -329,6 +331,10 @@ struct FragmentLoop {  // the body runs while the relation holds, at most max_it
   SourceOrigin origin;
   friend bool operator==(const FragmentLoop&, const FragmentLoop&) = default;
 };
+inline bool operator==(const FragmentIf& a, const FragmentIf& b) {
+  return a.relation == b.relation && a.then_branch == b.then_branch && a.else_branch == b.else_branch &&
+         a.origin == b.origin;
+}
 
 // Varying conditionals and loops nest at most this deep in one fragment program (a limit of ours, far below what
 // GLSL compilers take, so that a generated program cannot exhaust one): target glsl compiles to it and the

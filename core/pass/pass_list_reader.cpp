@@ -20,7 +20,7 @@ namespace {
 
 // What a list may ask for, each a limit of ours far above what the compiler makes, so that a hand-written list
 // cannot make the executor, the pass simulator or the GLSL compiler run out of stack, memory or time.
-constexpr long long max_loop_iterations = 1'000'000;  // a query pass's, or the loops around a fragment statement
+constexpr long long max_loop_iterations = 1'000'000;  // a query pass's; a fragment program's loop bodies, in all
 constexpr long long max_registers = 4096;
 constexpr long long max_nodes = 65536;
 constexpr int max_tree_depth = 4096;             // the executor's and the simulator's walks of a tree recurse
@@ -344,6 +344,31 @@ struct IndexCheck {
   const char* what;
 };
 
+// A statement block of a shader pass still open: an if (its then or else branch) or a loop.
+struct OpenBlock {
+  std::variant<FragmentIf, FragmentLoop> statement;
+  bool in_else = false;
+  int line = 0;
+  long long iterations = 1;  // the times a fragment may run its body: the product of the loops around it
+};
+// The shader or stages pass whose lines are being read (a shader: its nodes, then its statements).
+struct OpenPass {
+  int line = 0;
+  long long nodes = 0;  // a shader's announced nodes
+  std::vector<OpenBlock> blocks;
+  std::vector<int> visited;  // per node: the assignment whose tree last reached it (the tree check)
+  int assignments = 0;
+  long long loop_body_runs = 0;  // the most times a fragment may run loop bodies, over every loop so far
+};
+// A program from its header to its end.
+struct ProgramInProgress {
+  RunnableProgram runnable;
+  int header_line = 0;
+  long long passes = 0, tables = 0;  // as the header announces
+  std::vector<IndexCheck> checks;
+  std::optional<OpenPass> open;
+};
+
 // Reads one list: the lines in order, each program's state kept until its end.
 class ListReader {
  public:
@@ -365,29 +390,6 @@ class ListReader {
   }
 
  private:
-  // A statement block of a shader pass still open: an if (its then or else branch) or a loop.
-  struct OpenBlock {
-    std::variant<FragmentIf, FragmentLoop> statement;
-    bool in_else = false;
-    int line = 0;
-    long long iterations = 1;  // the times a fragment may run its body: the product of the loops around it
-  };
-  // The shader or stages pass whose lines are being read (a shader: its nodes, then its statements).
-  struct OpenPass {
-    int line = 0;
-    long long nodes = 0;  // a shader's announced nodes
-    std::vector<OpenBlock> blocks;
-    std::vector<int> visited;  // per node: the assignment whose tree last reached it (the tree check)
-    int assignments = 0;
-  };
-  struct ProgramInProgress {
-    RunnableProgram runnable;
-    int header_line = 0;
-    long long passes = 0, tables = 0;  // as the header announces
-    std::vector<IndexCheck> checks;
-    std::optional<OpenPass> open;
-  };
-
   void read_line(Cursor& in, const std::string& line) {
     in.skip_spaces();
     if (in.at_end()) return;
@@ -978,10 +980,14 @@ class ListReader {
         in.expect("max_iterations=");
         std::size_t column = (in.skip_spaces(), in.position());
         const long long iterations = in.integer(max_loop_iterations);
+        // A fragment runs this body up to the product of the loops around it times, and all the program's
+        // bodies up to the sum of those: bounded, so that no list keeps llvmpipe in one draw for hours.
         block.iterations *= std::max(1LL, iterations);
-        if (block.iterations > max_loop_iterations)
+        open.loop_body_runs += block.iterations;
+        if (open.loop_body_runs > max_loop_iterations)
           in.fail("with the loops around it, this loop's body may run " + std::to_string(block.iterations) +
-                      " times a fragment, over the limit of " + std::to_string(max_loop_iterations),
+                      " times a fragment, the program's loop bodies " + std::to_string(open.loop_body_runs) +
+                      " in all, over the limit of " + std::to_string(max_loop_iterations),
                   column);
         in.expect("{");
         block.statement = FragmentLoop{std::move(r), {}, static_cast<int>(iterations), origin(in)};

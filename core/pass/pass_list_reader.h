@@ -2,11 +2,15 @@
 // pass list written by `mpshade compile -o FILE.passes` (and edited by hand, which is how a driver engineer
 // isolates a bug) can be run by `mpshade render --passes` and `mpshade triage --passes`.
 //
-// The reader accepts exactly what the writer writes: reading a list and writing it again gives the same
-// text. Numbers are read as the writer's %.9g decimals, so a value read back is the binary32 value the GL
-// executor uses, and within 1e-9 relative of the compiler's fp64 value. Everything is checked before a
-// program is returned (counts in the header, table, variable, parameter and jump indices, stencil bits within
-// the 8 the framebuffer has), so a malformed list is an error at its line and column, never a crash.
+// The reader accepts exactly what the writer writes, for every target's passes (gl12's one-line passes, glsl's
+// `shader` passes with their nodes and statements, combiners' `stages` passes with their units): reading a list
+// and writing it again gives the same text. The file form's numbers are exact decimals of the compiler's
+// binary64 values, so a list read back is the program compiled. Everything is checked before a program is
+// returned (counts in the header, table, variable, parameter, register and jump indices, operands that are
+// earlier nodes, arities, stencil bits within the 8 the framebuffer has, the depth test a pass's cover needs,
+// at most 8 stages) and what a list may ask for is bounded (nesting, loop iterations, nodes, tree depth), so a
+// malformed or hostile list is an error at its line and column, never a crash, a hang or an assertion of the
+// executor or the pass simulator.
 #pragma once
 
 #include <string>

@@ -102,21 +102,26 @@ std::optional<std::string> check_execution_limits(const scene::Scene& scene,
     }
     for (const pass::Pass& p : program.passes) {
       if (const auto* shader = std::get_if<pass::ShaderPass>(&p)) {
-        // The framebuffer copy, each texture and each table is one texture unit of the one program.
+        // The framebuffer copy, each texture, each table and each texture variable read back is one texture unit
+        // of the one program.
         std::set<std::string> textures;
-        std::set<int> tables;
-        for (const auto& [node, origin] : pass::nodes_with_origins(shader->program))
+        std::set<int> tables, variables;
+        for (const auto& [node, origin] : pass::nodes_with_origins(shader->program)) {
           if (node->operation == pass::FragmentOperation::lookup) tables.insert(node->index);
+          if (const auto* restore = std::get_if<pass::RestoreVariable>(&node->source);
+              restore && node->operation == pass::FragmentOperation::source)
+            variables.insert(restore->texture_variable);
+        }
         for (const auto& [name, origin] : textures_read_by(p)) textures.insert(name);
-        const std::size_t units = 1 + textures.size() + tables.size();
+        const std::size_t units = 1 + textures.size() + tables.size() + variables.size();
         const int max_units = gl::current_context_info().max_texture_image_units;
         if (units > static_cast<std::size_t>(max_units))
-          return located(shader->origin, "the shader reads " + std::to_string(textures.size()) + " textures and " +
-                                             std::to_string(tables.size()) +
-                                             " lookup tables in its one pass, with the framebuffer copy " +
-                                             std::to_string(units) + " texture units, over this OpenGL's " +
-                                             std::to_string(max_units) +
-                                             " (GL_MAX_TEXTURE_IMAGE_UNITS): compile it for target gl12");
+          return located(shader->origin,
+                         "the shader reads " + std::to_string(textures.size()) + " textures, " +
+                             std::to_string(tables.size()) + " lookup tables and " + std::to_string(variables.size()) +
+                             " texture variables in its one pass, with the framebuffer copy " + std::to_string(units) +
+                             " texture units, over this OpenGL's " + std::to_string(max_units) +
+                             " (GL_MAX_TEXTURE_IMAGE_UNITS): compile it for target gl12");
       }
       if (const auto* combiner = std::get_if<pass::CombinerPass>(&p)) {
         // One texture unit a stage (a stage reads its own unit's texture, or a white texel on it).

@@ -74,6 +74,34 @@ case "$case_name" in
     [[ $status -eq 1 && ! -e "$work/x.exr" ]] || fail "a malformed list exited $status"
     grep -q "^$work/toon.passes:$line:$column: error: expected a blend factor" "$err" \
       || fail "the error does not name $work/toon.passes:$line:$column"
+    # A glsl list: an operand naming a later node is an error at it.
+    run compile "$paper/marble.isl" --target glsl -o "$work/marble.passes"
+    [[ $status -eq 0 ]] || fail "compile --target glsl -o exited $status"
+    sed -i 's/n3 = multiply(n1, n2)/n3 = multiply(n1, n9)/' "$work/marble.passes"
+    line=$(grep -n 'multiply(n1, n9)' "$work/marble.passes" | cut -d: -f1)
+    column=$(( $(sed -n "${line}p" "$work/marble.passes" | grep -bo 'n9' | head -1 | cut -d: -f1) + 1 ))
+    run render --passes "$work/marble.passes" --precision fp32 -o "$work/x.exr"
+    [[ $status -eq 1 && ! -e "$work/x.exr" ]] || fail "a glsl list with a bad operand exited $status"
+    grep -q "^$work/marble.passes:$line:$column: error: operand n9 of n3 is not an earlier node" "$err" \
+      || fail "the bad operand is not named at $work/marble.passes:$line:$column"
+    # A shader pass reading more texture variables than the GL has texture units: refused before any GL call.
+    python3 - "$work/wide.passes" <<'PY'
+import sys
+variables = 100
+lines = ["# mpshade passes: 1 passes, %d texture variables, 0 lookup tables, stencil bits 0x00" % variables,
+         "  0 shader  nodes=%d registers=0 blend=off mask=rgba stencil=off alpha=off depth=equal  @wide.isl:1"
+         % (2 * variables - 1),
+         "      n0 = variable(0)"]
+for k in range(1, variables):
+    lines.append("      n%d = variable(%d)" % (2 * k - 1, k))
+    lines.append("      n%d = add(n%d, n%d)" % (2 * k, 2 * k - 2, 2 * k - 1))
+lines.append("      FB = n%d  @wide.isl:1" % (2 * variables - 2))
+open(sys.argv[1], "w").write("\n".join(lines) + "\n")
+PY
+    run render --passes "$work/wide.passes" --precision fp32 -o "$work/x.exr"
+    [[ $status -eq 1 && ! -e "$work/x.exr" ]] || fail "a shader pass over the texture units exited $status"
+    grep -q "wide.isl:1: error: the shader reads 0 textures, 0 lookup tables and 100 texture variables" "$err" \
+      || fail "the texture units are not the error"
     run triage --passes "$work/nonexistent.passes" --shader "$paper/toon.isl" --precision fp32
     [[ $status -eq 1 ]] || fail "a missing list exited $status"
     grep -q 'nonexistent.passes: error: cannot read' "$err" || fail "a missing list is not named" ;;

@@ -1,9 +1,10 @@
 // The pass-list file round-trips exactly on every program the compiler makes for the corpus, for every target:
-// every test file is compiled (no GL) for gl12, combiners, glsl and a partitioned glsl, written, read back,
-// written again, and the two texts must be identical. An independent argument that identity is the right
-// expectation: the writer prints every field of a pass that the executor and the simulator read
+// every test file is compiled (no GL) for gl12, combiners and glsl at every precision and for a partitioned glsl,
+// written, read back, written again, and the two texts must be identical. An independent argument that identity
+// is the right expectation: the writer prints every field of a pass that the executor and the simulator read
 // (pass_text.cpp), and the file form prints each number as the shortest decimal that strtod reads back as the
-// same binary64 (std::to_chars' guarantee), so a program read back runs as the program written and prints the same.
+// same binary64 (std::to_chars' guarantee), so a program read back runs as the program written and prints the
+// same.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -85,16 +86,16 @@ TEST(PassListCorpus, EveryGl12ProgramRoundTripsExactly) {
   EXPECT_GT(counted.tables, 0);
 }
 
-// combiners folds gl12's passes where values stay in [0, 1]: at rgba8 (and in isl) its stages passes are many.
+// combiners folds gl12's passes where values stay in [0, 1] (at rgba8, and in isl at every precision).
 TEST(PassListCorpus, EveryCombinersProgramRoundTripsExactly) {
-  RoundTripped counted = round_trip_corpus("combiners", {Precision::rgba8});
-  EXPECT_GT(counted.programs, 2000);
+  RoundTripped counted = round_trip_corpus("combiners", {all_precisions.begin(), all_precisions.end()});
+  EXPECT_GT(counted.programs, 6000);
   EXPECT_GT(counted.stages_passes, 500);
 }
 
 TEST(PassListCorpus, EveryGlslProgramRoundTripsExactly) {
-  RoundTripped counted = round_trip_corpus("glsl", {Precision::fp32});
-  EXPECT_GT(counted.programs, 2000);
+  RoundTripped counted = round_trip_corpus("glsl", {all_precisions.begin(), all_precisions.end()});
+  EXPECT_GT(counted.programs, 6000);
   EXPECT_EQ(counted.shader_passes, counted.programs);  // unlimited: one fragment program a surface shader
   EXPECT_GT(counted.tables, 0);
 }

@@ -419,7 +419,18 @@ TEST(PassListReader, ATreeSharesNoNodeAndLoopsAndNestingAreBounded) {
                                    "        while FB[b] lequal 0.25 max_iterations=1000 {  @s.isl:6\n"
                                    "        while FB[b] lequal 0.25 max_iterations=1001 {");
   text.replace(text.find("        }\n      }\n"), 10, "        }\n        }\n");
-  expect_error_at(text, "1001", "may run 1001000 times a fragment, over the limit of 1000000");
+  expect_error_at(
+      text, "1001",
+      "may run 1001000 times a fragment, the program's loop bodies 1002000 in all, over the limit of 1000000");
+  // Loops one after another add up: 7 (the else branch's) + 999 992 + 1 is the limit, one more is over.
+  const std::string loops =
+      "      while FB[r] less 1 max_iterations=999992 {  @s.isl:20\n      }\n"
+      "      while FB[r] less 1 max_iterations=1 {  @s.isl:21\n      }\n";
+  EXPECT_TRUE(std::holds_alternative<std::vector<RunnableProgram>>(
+      read(edited_shader("      FB = n11", loops + "      FB = n11"))));
+  std::string over = loops;
+  over.replace(over.find("max_iterations=1 "), 17, "max_iterations=2 ");
+  expect_error_at(edited_shader("      FB = n11", over + "      FB = n11"), "2 {  @s.isl:21", "1000001 in all");
   // 65 nested ifs: the 65th is one too deep (pass.h, max_fragment_nesting).
   std::string nested;
   for (int depth = 0; depth < 65; ++depth) nested += "      if FB[r] less 1 {  @s.isl:" + std::to_string(depth) + "\n";
