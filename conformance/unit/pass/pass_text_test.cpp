@@ -93,5 +93,74 @@ TEST(PassText, SourcesAndOperations) {
             std::string::npos);
 }
 
+// A shader pass: its line, then each node and the statements (blocks two spaces deeper), as pass_text.h says.
+TEST(PassText, ShaderPassPrintsItsNodesAndNestedStatements) {
+  ShaderPass shader;
+  shader.state.depth = {true, Comparison::equal, false};
+  shader.origin = {"s.isl", 2};
+  FragmentNode read;
+  read.source = TextureLookup{"a \"b\"", scene::Matrix4::identity()};
+  FragmentNode clamp;
+  clamp.operation = FragmentOperation::clamp;
+  clamp.operands = {0, -1};
+  FragmentNode masked;
+  masked.operation = FragmentOperation::masked;
+  masked.operands = {1, 0};
+  masked.mask = 0x9;
+  shader.program.nodes = {read, clamp, masked};
+  shader.program.registers = 1;
+  FragmentLoop loop{{{2, Comparison::less, 0.5, -1}, {{false, {0, Comparison::greater_equal, 0, 1}}}},
+                    {FragmentAssign{2, {"s.isl", 5}}},
+                    12,
+                    {"s.isl", 4}};
+  shader.program.body = {FragmentAssign{1, {"s.isl", 2}}, FragmentSave{0, {}},
+                         FragmentIf{{{0, Comparison::equal, 1, -1}, {}}, {}, {loop}, {"s.isl", 3}}};
+  EXPECT_EQ(format_pass(shader),
+            "shader  nodes=3 registers=1 blend=off mask=rgba stencil=off alpha=off depth=equal  @s.isl:2\n"
+            "      n0 = texture(\"a \\\"b\\\"\" identity)\n"
+            "      n1 = clamp(n0)\n"
+            "      n2 = masked(n1, n0 mask=0x09)\n"
+            "      FB = n1  @s.isl:2\n"
+            "      register(0) = FB  @compiler\n"
+            "      if FB[r] equal 1 {  @s.isl:3\n"
+            "      } else {\n"
+            "        while FB[b] less 0.5 || FB[r] gequal parameter 1 max_iterations=12 {  @s.isl:4\n"
+            "          FB = n2  @s.isl:5\n"
+            "        }\n"
+            "      }");
+}
+
+// A stages pass: one line a unit, the arguments its function reads, the constant only when one of them reads it.
+TEST(PassText, StagesPassPrintsOneLineAUnit) {
+  CombinerPass stages;
+  stages.coverage = Coverage::bounding_box_under_stencil;
+  stages.primary_colour = ConstantColour{{0.25, 0.5, 1, 1}, -1};
+  CombinerStage first;
+  first.function = CombineFunction::add_signed;
+  first.arguments = {CombineArgument{CombineSource::previous, CombineOperand::one_minus_alpha},
+                     CombineArgument{CombineSource::constant, CombineOperand::colour},
+                     CombineArgument{CombineSource::constant, CombineOperand::colour}};
+  first.constant = ConstantColour{{}, 2};
+  first.alpha_scale = 2;
+  first.texture = RestoreVariable{3};
+  CombinerStage second;  // replace(previous): its unused arguments read the constant, which is not printed
+  second.arguments[1] = CombineArgument{CombineSource::constant, CombineOperand::alpha};
+  stages.stages = {first, second};
+  EXPECT_EQ(format_pass(stages),
+            "stages  cover=bbox primary=constant(0.25 0.5 1 1) blend=off mask=rgba stencil=off alpha=off depth=off"
+            "  @compiler\n"
+            "      unit 0: add_signed(1-previous.a, constant) scale=1,2 constant=constant(parameter 2) "
+            "texture=variable(3)\n"
+            "      unit 1: replace(previous) texture=none");
+}
+
+// A glsl program's tables are binary32 whatever the framebuffer: the header says so.
+TEST(PassText, TablesInBinary32AreInTheHeader) {
+  PassProgram program;
+  program.tables_in_binary32 = true;
+  EXPECT_EQ(format_pass_program(program),
+            "# mpshade passes: 0 passes, 0 texture variables, 0 lookup tables, stencil bits 0x00, binary32 tables\n");
+}
+
 }  // namespace
 }  // namespace mpshade::pass
