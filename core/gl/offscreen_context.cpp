@@ -64,6 +64,7 @@ OffscreenContext::OffscreenContext() : state_(std::make_unique<State>()) {
   glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &info_.max_renderbuffer_size);
   glGetIntegerv(GL_MAX_TEXTURE_IMAGE_UNITS, &info_.max_texture_image_units);
   glGetIntegerv(GL_MAX_TEXTURE_UNITS, &info_.max_texture_units);
+  glGetIntegerv(GL_MAX_FRAGMENT_UNIFORM_COMPONENTS, &info_.max_fragment_uniform_components);
   current_info = &info_;
 
   // Values outside [0,1] must reach float framebuffers untouched: clamping is the compiler's decision

@@ -19,6 +19,7 @@ struct ContextInfo {
   int max_renderbuffer_size = 0;
   int max_texture_image_units = 0;  // GL_MAX_TEXTURE_IMAGE_UNITS: samplers one fragment program may read
   int max_texture_units = 0;        // GL_MAX_TEXTURE_UNITS: fixed-function texture units (texture-environment stages)
+  int max_fragment_uniform_components = 0;  // GL_MAX_FRAGMENT_UNIFORM_COMPONENTS: one fragment program's uniforms
 };
 
 class OffscreenContext {

@@ -122,6 +122,23 @@ std::optional<std::string> check_execution_limits(const scene::Scene& scene,
                              " texture variables in its one pass, with the framebuffer copy " + std::to_string(units) +
                              " texture units, over this OpenGL's " + std::to_string(max_units) +
                              " (GL_MAX_TEXTURE_IMAGE_UNITS): compile it for target gl12");
+        // Every uniform of the generated program (core/gl/fragment_program_glsl.h) counted as a vec4, the most GL
+        // reserves for one: each lighting term's lights (colour and vector; a specular term's exponent and eye
+        // too) and the hidden parameters.
+        long long vectors = static_cast<long long>(object.hidden_parameters.size());
+        for (const auto& [lighting, origin] : lighting_of(p)) {
+          if (lighting->term == pass::LightingTerm::ambient) continue;
+          vectors += 2 * static_cast<long long>(
+                             pass::selected_lights(lighting->term, lighting->selection, scene.lights).size()) +
+                     (lighting->term == pass::LightingTerm::specular ? 2 : 0);
+        }
+        const long long max_vectors = gl::current_context_info().max_fragment_uniform_components / 4;
+        if (vectors > max_vectors)
+          return located(shader->origin, "the shader's one pass needs " + std::to_string(vectors) +
+                                             " uniform vectors (the lights of its lighting terms and its hidden "
+                                             "parameters), over this OpenGL's " +
+                                             std::to_string(max_vectors) +
+                                             " (GL_MAX_FRAGMENT_UNIFORM_COMPONENTS / 4): compile it for target gl12");
       }
       if (const auto* combiner = std::get_if<pass::CombinerPass>(&p)) {
         // One texture unit a stage (a stage reads its own unit's texture, or a white texel on it).

@@ -102,6 +102,24 @@ PY
     [[ $status -eq 1 && ! -e "$work/x.exr" ]] || fail "a shader pass over the texture units exited $status"
     grep -q "wide.isl:1: error: the shader reads 0 textures, 0 lookup tables and 100 texture variables" "$err" \
       || fail "the texture units are not the error"
+    # 2000 diffuse leaves over two lights: more uniforms than one fragment program may have, refused before GL.
+    python3 - "$work/lit.passes" <<'PY'
+import sys
+count = 2000
+lines = ["# mpshade passes: 1 passes, 0 texture variables, 0 lookup tables, stencil bits 0x00",
+         "  0 shader  nodes=%d registers=0 blend=off mask=rgba stencil=off alpha=off depth=equal  @lit.isl:1"
+         % (2 * count - 1),
+         "      n0 = diffuse"]
+for k in range(1, count):
+    lines.append("      n%d = diffuse" % (2 * k - 1))
+    lines.append("      n%d = add(n%d, n%d)" % (2 * k, 2 * k - 2, 2 * k - 1))
+lines.append("      FB = n%d  @lit.isl:1" % (2 * count - 2))
+open(sys.argv[1], "w").write("\n".join(lines) + "\n")
+PY
+    run render --passes "$work/lit.passes" --light distant:0,1,1 --light distant:1,0,1 --precision fp32 -o "$work/x.exr"
+    [[ $status -eq 1 && ! -e "$work/x.exr" ]] || fail "a shader pass over the uniform limit exited $status"
+    grep -q "lit.isl:1: error: the shader's one pass needs 8000 uniform vectors" "$err" \
+      || fail "the uniform limit is not the error"
     run triage --passes "$work/nonexistent.passes" --shader "$paper/toon.isl" --precision fp32
     [[ $status -eq 1 ]] || fail "a missing list exited $status"
     grep -q 'nonexistent.passes: error: cannot read' "$err" || fail "a missing list is not named" ;;
