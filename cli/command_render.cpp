@@ -200,7 +200,8 @@ Command add_render_command(CLI::App& parent) {
       "Compiles each --shader (or the surface shaders of TESTFILE) for --target and runs its passes on llvmpipe:\n"
       "one cold frame (it pays llvmpipe's shader JIT; its image is the one written), then --frames warm\n"
       "frames, whose median gives the rates in --stats. --passes FILE runs a pass-list file (mpshade compile -o,\n"
-      "any target) on the scene instead of compiling: unedited, it draws the compile's image bit for bit.\n"
+      "any target) on the scene instead of compiling: an unedited list draws what render draws for the same\n"
+      "shader and target, bit for bit.\n"
       "Exit status: 0 rendered, 1 a shader, scene or output error (nothing written, or the error says which outputs\n"
       "were), 2 usage errors, 3 an internal error of mpshade.");
   add_scene_options(*app, options->scene);
