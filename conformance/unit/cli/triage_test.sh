@@ -30,6 +30,40 @@ case "$case_name" in
     run diff "$work/compiled.exr" "$work/given.exr" --json
     python3 -c "import json,sys; m=json.load(open(sys.argv[1])); sys.exit(0 if m['maxabs']['value'] == 0 else 1)" "$out" \
       || fail "render --passes differs from render" ;;
+  compile-o-every-target-renders-as-compiled)
+    make_textures
+    # Four stages of one pass at rgba8: texture lookups, a constant and the previous stage.
+    printf 'surface s() { FB = texture("checker"); FB *= texture("noise"); FB *= color(0.5, 0.25, 1, 1); FB += texture("ramp"); }\n' \
+      >"$work/stages.isl"
+    # Each target's list, read back, is the program compiled (its numbers are exact), so render --passes draws
+    # render --target's image bit for bit: glsl's one shader pass (marble: a binary32 table, an environment read,
+    # lighting), combiners' stages passes (shipRockRot's reads a texture variable) and a partitioned glsl (shader
+    # passes saving into texture variables and reading them back).
+    for config in "glsl fp32 $paper/marble.isl shader" "combiners rgba8 $paper/shiprockrot.isl stages" \
+                  "combiners rgba8 $work/stages.isl stages" \
+                  "glsl fp16 $paper/marble.isl copytex --limits instructions=20,textures=2"; do
+      read -r target precision shader kind limits <<<"$config"
+      read -ra limit_options <<<"$limits"
+      label="$target $precision $shader $limits"
+      run compile "$shader" --target "$target" "${limit_options[@]}" --precision "$precision" -o "$work/$target.passes"
+      [[ $status -eq 0 && ! -s "$out" ]] || fail "compile -o ($label) exited $status or printed the listing"
+      grep -qE "^ +[0-9]+ $kind " "$work/$target.passes" || fail "the list ($label) has no $kind pass"
+      run render --shader "$shader" --target "$target" "${limit_options[@]}" "${scene[@]}" --texture-dir "$work/tex" \
+        --precision "$precision" -o "$work/compiled.exr"
+      [[ $status -eq 0 ]] || fail "render ($label) exited $status"
+      run render --passes "$work/$target.passes" "${scene[@]}" --texture-dir "$work/tex" --precision "$precision" \
+        -o "$work/given.exr"
+      [[ $status -eq 0 ]] || fail "render --passes ($label) exited $status"
+      run diff "$work/compiled.exr" "$work/given.exr" --json
+      python3 -c "import json,sys; m=json.load(open(sys.argv[1])); sys.exit(0 if m['maxabs']['value'] == 0 else 1)" \
+        "$out" || fail "render --passes ($label) differs from render"
+      cmp -s "$work/compiled.exr" "$work/given.exr" || fail "the EXR files ($label) differ"
+    done
+    # The oracles run a glsl list too (the partitioned one, the last written): unedited, (a) and (b) hold.
+    run triage --passes "$work/glsl.passes" --shader "$paper/marble.isl" "${scene[@]}" --texture-dir "$work/tex" \
+      --precision fp16
+    [[ $status -eq 0 ]] || fail "triage of the glsl list exited $status"
+    grep -q '^(b) executor .*: holds' "$out" || fail "the executor bucket does not hold on the glsl list" ;;
   malformed-pass-list-is-an-error-at-its-line-and-column)
     run compile "$paper/toon.isl" -o "$work/toon.passes"
     [[ $status -eq 0 ]] || fail "compile -o exited $status"
@@ -40,6 +74,52 @@ case "$case_name" in
     [[ $status -eq 1 && ! -e "$work/x.exr" ]] || fail "a malformed list exited $status"
     grep -q "^$work/toon.passes:$line:$column: error: expected a blend factor" "$err" \
       || fail "the error does not name $work/toon.passes:$line:$column"
+    # A glsl list: an operand naming a later node is an error at it.
+    run compile "$paper/marble.isl" --target glsl -o "$work/marble.passes"
+    [[ $status -eq 0 ]] || fail "compile --target glsl -o exited $status"
+    sed -i 's/n3 = multiply(n1, n2)/n3 = multiply(n1, n9)/' "$work/marble.passes"
+    line=$(grep -n 'multiply(n1, n9)' "$work/marble.passes" | cut -d: -f1)
+    column=$(( $(sed -n "${line}p" "$work/marble.passes" | grep -bo 'n9' | head -1 | cut -d: -f1) + 1 ))
+    run render --passes "$work/marble.passes" --precision fp32 -o "$work/x.exr"
+    [[ $status -eq 1 && ! -e "$work/x.exr" ]] || fail "a glsl list with a bad operand exited $status"
+    grep -q "^$work/marble.passes:$line:$column: error: operand n9 of n3 is not an earlier node" "$err" \
+      || fail "the bad operand is not named at $work/marble.passes:$line:$column"
+    # A shader pass reading more texture variables than the GL has texture units: refused before any GL call.
+    python3 - "$work/wide.passes" <<'PY'
+import sys
+variables = 100
+lines = ["# mpshade passes: 1 passes, %d texture variables, 0 lookup tables, stencil bits 0x00" % variables,
+         "  0 shader  nodes=%d registers=0 blend=off mask=rgba stencil=off alpha=off depth=equal  @wide.isl:1"
+         % (2 * variables - 1),
+         "      n0 = variable(0)"]
+for k in range(1, variables):
+    lines.append("      n%d = variable(%d)" % (2 * k - 1, k))
+    lines.append("      n%d = add(n%d, n%d)" % (2 * k, 2 * k - 2, 2 * k - 1))
+lines.append("      FB = n%d  @wide.isl:1" % (2 * variables - 2))
+open(sys.argv[1], "w").write("\n".join(lines) + "\n")
+PY
+    run render --passes "$work/wide.passes" --precision fp32 -o "$work/x.exr"
+    [[ $status -eq 1 && ! -e "$work/x.exr" ]] || fail "a shader pass over the texture units exited $status"
+    grep -q "wide.isl:1: error: the shader reads 0 textures, 0 lookup tables and 100 texture variables" "$err" \
+      || fail "the texture units are not the error"
+    # 2000 diffuse leaves over two lights: more uniforms than one fragment program may have, refused before GL.
+    python3 - "$work/lit.passes" <<'PY'
+import sys
+count = 2000
+lines = ["# mpshade passes: 1 passes, 0 texture variables, 0 lookup tables, stencil bits 0x00",
+         "  0 shader  nodes=%d registers=0 blend=off mask=rgba stencil=off alpha=off depth=equal  @lit.isl:1"
+         % (2 * count - 1),
+         "      n0 = diffuse"]
+for k in range(1, count):
+    lines.append("      n%d = diffuse" % (2 * k - 1))
+    lines.append("      n%d = add(n%d, n%d)" % (2 * k, 2 * k - 2, 2 * k - 1))
+lines.append("      FB = n%d  @lit.isl:1" % (2 * count - 2))
+open(sys.argv[1], "w").write("\n".join(lines) + "\n")
+PY
+    run render --passes "$work/lit.passes" --light distant:0,1,1 --light distant:1,0,1 --precision fp32 -o "$work/x.exr"
+    [[ $status -eq 1 && ! -e "$work/x.exr" ]] || fail "a shader pass over the uniform limit exited $status"
+    grep -q "lit.isl:1: error: the shader's one pass needs 8000 uniform vectors" "$err" \
+      || fail "the uniform limit is not the error"
     run triage --passes "$work/nonexistent.passes" --shader "$paper/toon.isl" --precision fp32
     [[ $status -eq 1 ]] || fail "a missing list exited $status"
     grep -q 'nonexistent.passes: error: cannot read' "$err" || fail "a missing list is not named" ;;
