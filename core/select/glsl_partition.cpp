@@ -109,12 +109,19 @@ struct ProgramWalk {
   };
   std::vector<Point> points;
 
+  std::set<int> restored;  // texture variables read so far: a second read of the same texel is the first's value
+
   void tree(int root) {
     std::vector<int> nodes;
     tree_nodes(program, root, nodes);
     for (int k : nodes) {
       const FragmentNode& node = program.nodes[static_cast<std::size_t>(k)];
-      instructions += node_instructions(node, context);
+      const auto* restore =
+          node.operation == FragmentOperation::source ? std::get_if<pass::RestoreVariable>(&node.source) : nullptr;
+      // A restore reads the variable at the fragment's own pixel, so every read of one variable in a pass is the
+      // same TEX (as every read of the incoming framebuffer is its one read).
+      if (!restore || restored.insert(restore->texture_variable).second)
+        instructions += node_instructions(node, context);
       if (std::string unit = texture_unit_of(node); !unit.empty()) units.insert(unit);
       if (node.operation == FragmentOperation::variable) register_reads.emplace_back(node.index, position);
     }

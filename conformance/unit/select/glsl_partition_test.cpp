@@ -528,5 +528,21 @@ TEST(GlslLimits, APassEndsBeforeASaveRatherThanSendTheRegisterThroughATexture) {
   expect_renders_as_one_pass(one_pass(b.program), split);
 }
 
+TEST(GlslLimits, EveryReadOfOneTextureVariableInAPassIsOneInstruction) {
+  // A restore reads the variable at the fragment's own pixel: two reads are one TEX, as two reads of the incoming
+  // framebuffer are one. (A statement reading FB twice whose pieces move FB into a texture variable used to count
+  // the second restore and end over the limit it was cut to fit: generated/0195_program_14ops_quad at
+  // instructions=8, an internal error.)
+  ProgramBuilder b;
+  const int restored = b.source(pass::RestoreVariable{0});
+  const int again = b.source(pass::RestoreVariable{0});
+  b.assign(b.operation(FragmentOperation::add, restored, again), 1);
+  EXPECT_EQ(measure_program(b.program, {}).instructions, 2);  // one TEX, one ADD
+  ProgramBuilder c;
+  c.assign(c.operation(FragmentOperation::add, c.source(pass::RestoreVariable{0}), c.source(pass::RestoreVariable{1})),
+           1);
+  EXPECT_EQ(measure_program(c.program, {}).instructions, 3);  // two variables: two TEX
+}
+
 }  // namespace
 }  // namespace mpshade::select
