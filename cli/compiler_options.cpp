@@ -33,8 +33,9 @@ void add_target_option(CLI::App& app, std::string& target) {
   // "glsl:instructions=8", the configured target every later stage finds by that name.
   auto limits = std::make_shared<std::string>();
   add_limits_option(app, *limits,
-                    "; a shader that does not fit is partitioned into several passes through textures (target "
-                    "glsl only; core/select/README.md)");
+                    "; a shader that does not fit is partitioned into several passes through textures, a varying "
+                    "conditional or loop that does not fit into passes under stencil bits (target glsl only; "
+                    "core/select/README.md)");
   app.parse_complete_callback([&target, limits] {
     if (limits->empty()) return;
     const select::Target* chosen = select::find_target(target);
